@@ -1,0 +1,123 @@
+//! The robot description: the URDF read once, checked once, and shared by the simulator and
+//! the robot-side kinematics.
+//!
+//! Parsing gives urdf-rs's faithful data model; [`RobotDescription`] adds the checks that
+//! code interpreting it relies on (a tree of known links, supported joint types, usable
+//! limits, physical inertials), each failure naming the file, line and element.
+
+mod error;
+mod validate;
+
+use std::path::Path;
+
+pub use error::DescriptionError;
+pub use urdf_rs::{Geometry, Joint, JointType, Link, Pose};
+
+/// A validated URDF robot.
+#[derive(Debug, Clone)]
+pub struct RobotDescription {
+    source_name: String,
+    robot: urdf_rs::Robot,
+    root_link: String,
+}
+
+impl RobotDescription {
+    /// Reads and validates the URDF at `path`.
+    pub fn read_file(path: impl AsRef<Path>) -> Result<Self, DescriptionError> {
+        let path = path.as_ref();
+        let text = std::fs::read_to_string(path).map_err(|err| DescriptionError::Io {
+            path: path.display().to_string(),
+            err,
+        })?;
+        Self::from_str(&text, &path.display().to_string())
+    }
+
+    /// Parses and validates URDF text; `source_name` (a path, or a label for inline text)
+    /// is what error messages name.
+    pub fn from_str(text: &str, source_name: &str) -> Result<Self, DescriptionError> {
+        let robot = urdf_rs::read_from_string(text).map_err(|err| DescriptionError::Parse {
+            source_name: source_name.to_owned(),
+            message: err.to_string(),
+        })?;
+        let root_link = validate::validate(&robot, text, source_name)?;
+        Ok(Self {
+            source_name: source_name.to_owned(),
+            robot,
+            root_link,
+        })
+    }
+
+    /// Where the description came from, as error messages name it.
+    pub fn source_name(&self) -> &str {
+        &self.source_name
+    }
+
+    /// The robot's name attribute.
+    pub fn name(&self) -> &str {
+        &self.robot.name
+    }
+
+    /// The one link that is no joint's child.
+    pub fn root_link(&self) -> &str {
+        &self.root_link
+    }
+
+    /// Every link, in file order.
+    pub fn links(&self) -> &[Link] {
+        &self.robot.links
+    }
+
+    /// Every joint, in file order.
+    pub fn joints(&self) -> &[Joint] {
+        &self.robot.joints
+    }
+
+    /// The link called `name`.
+    pub fn link(&self, name: &str) -> Option<&Link> {
+        self.robot.links.iter().find(|link| link.name == name)
+    }
+
+    /// The joint called `name`.
+    pub fn joint(&self, name: &str) -> Option<&Joint> {
+        self.robot.joints.iter().find(|joint| joint.name == name)
+    }
+
+    /// The joint whose child is `link`, `None` for the root.
+    pub fn parent_joint(&self, link: &str) -> Option<&Joint> {
+        self.robot.joints.iter().find(|joint| joint.child.link == link)
+    }
+
+    /// The joints whose parent is `link`, in file order.
+    pub fn child_joints<'a>(&'a self, link: &'a str) -> impl Iterator<Item = &'a Joint> + 'a {
+        self.robot
+            .joints
+            .iter()
+            .filter(move |joint| joint.parent.link == link)
+    }
+
+    /// The joints from `from` down to `to`, in order; `None` if `to` is not below `from`.
+    pub fn chain(&self, from: &str, to: &str) -> Option<Vec<&Joint>> {
+        let mut chain = Vec::new();
+        let mut link = to;
+        while link != from {
+            let joint = self.parent_joint(link)?;
+            chain.push(joint);
+            link = &joint.parent.link;
+        }
+        chain.reverse();
+        Some(chain)
+    }
+}
+
+/// The rigid transform of a URDF `<origin>`: translation, then fixed-axis roll, pitch, yaw.
+pub fn pose_to_isometry(pose: &Pose) -> nalgebra::Isometry3<f64> {
+    let [x, y, z] = pose.xyz.0;
+    let [roll, pitch, yaw] = pose.rpy.0;
+    nalgebra::Isometry3::from_parts(
+        nalgebra::Translation3::new(x, y, z),
+        nalgebra::UnitQuaternion::from_euler_angles(roll, pitch, yaw),
+    )
+}
+
+#[cfg(test)]
+mod tests;

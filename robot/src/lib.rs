@@ -1,0 +1,15 @@
+//! Host-side code of the crawler: everything that runs on the robot's PC, whether the robot
+//! is the simulated twin or the real machine.
+//!
+//! The controller and the mapper are written against the device traits in [`devices`]; the
+//! simulator (`crawler-sim`) and the hardware drivers implement them. This crate never
+//! depends on a physics engine or a viewer.
+
+pub mod description;
+pub mod devices;
+pub mod kinematics;
+pub mod time;
+
+mod error;
+
+pub use error::{Error, Result};
