@@ -79,6 +79,10 @@ mod tests {
         let t = Timestamp::ZERO + Duration::from_millis(2) + Duration::from_micros(3);
         assert_eq!(t.as_nanos(), 2_003_000);
         assert_eq!(t - Timestamp::from_nanos(3_000), Duration::from_millis(2));
-        assert_eq!(Timestamp::ZERO - t, Duration::ZERO, "earlier minus later saturates");
+        assert_eq!(
+            Timestamp::ZERO - t,
+            Duration::ZERO,
+            "earlier minus later saturates"
+        );
     }
 }

@@ -84,7 +84,10 @@ impl RobotDescription {
 
     /// The joint whose child is `link`, `None` for the root.
     pub fn parent_joint(&self, link: &str) -> Option<&Joint> {
-        self.robot.joints.iter().find(|joint| joint.child.link == link)
+        self.robot
+            .joints
+            .iter()
+            .find(|joint| joint.child.link == link)
     }
 
     /// The joints whose parent is `link`, in file order.

@@ -13,7 +13,9 @@ fn error_of(text: &str) -> String {
 fn the_crawler_urdf_is_valid() {
     let description = RobotDescription::from_str(CRAWLER, "crawler.urdf").expect("valid URDF");
     assert_eq!(description.root_link(), "base_link");
-    let chain = description.chain("base_link", "laser").expect("laser below base_link");
+    let chain = description
+        .chain("base_link", "laser")
+        .expect("laser below base_link");
     let names: Vec<&str> = chain.iter().map(|joint| joint.name.as_str()).collect();
     assert_eq!(names, ["shoulder_pitch", "elbow_pitch", "wrist_pitch"]);
 }
@@ -29,7 +31,10 @@ fn a_missing_link_is_named_with_its_joint_and_line() {
         .position(|line| line.contains(r#"<joint name="elbow_pitch""#))
         .map(|index| index + 1)
         .expect("elbow line");
-    assert!(message.starts_with(&format!("test.urdf:{line}:")), "{message}");
+    assert!(
+        message.starts_with(&format!("test.urdf:{line}:")),
+        "{message}"
+    );
 }
 
 #[test]
@@ -39,7 +44,10 @@ fn a_revolute_joint_without_limits_is_rejected() {
         "",
     );
     let message = error_of(&text);
-    assert!(message.contains("revolute joint 'elbow_pitch'"), "{message}");
+    assert!(
+        message.contains("revolute joint 'elbow_pitch'"),
+        "{message}"
+    );
     assert!(message.contains("no <limit>"), "{message}");
 }
 
@@ -57,7 +65,10 @@ fn an_unsupported_joint_type_is_rejected() {
 #[test]
 fn malformed_xml_names_the_file() {
     let message = error_of("<robot name='x'><link name='a'></robot>");
-    assert!(message.starts_with("test.urdf: not a valid URDF"), "{message}");
+    assert!(
+        message.starts_with("test.urdf: not a valid URDF"),
+        "{message}"
+    );
 }
 
 #[test]

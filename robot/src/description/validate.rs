@@ -82,7 +82,11 @@ pub(super) fn validate(
     let mut reached = HashSet::from([*root]);
     let mut frontier = vec![*root];
     while let Some(link) = frontier.pop() {
-        for joint in robot.joints.iter().filter(|joint| joint.parent.link == link) {
+        for joint in robot
+            .joints
+            .iter()
+            .filter(|joint| joint.parent.link == link)
+        {
             if reached.insert(&joint.child.link) {
                 frontier.push(&joint.child.link);
             }
@@ -140,7 +144,9 @@ fn check_link(link: &urdf_rs::Link) -> Result<(), String> {
     let inertial = &link.inertial;
     let mass_kg = inertial.mass.value;
     if !(mass_kg.is_finite() && mass_kg >= 0.0) {
-        return Err(format!("mass {mass_kg} kg is not a finite non-negative number"));
+        return Err(format!(
+            "mass {mass_kg} kg is not a finite non-negative number"
+        ));
     }
     let i = &inertial.inertia;
     let inertia = nalgebra::Matrix3::new(
@@ -191,7 +197,8 @@ fn locate(text: &str, source_name: &str, element: &str, name: &str) -> String {
     let found = text.lines().position(|line| {
         let line = line.trim_start();
         line.starts_with(&format!("<{element}"))
-            && (line.contains(&format!("name=\"{name}\"")) || line.contains(&format!("name='{name}'")))
+            && (line.contains(&format!("name=\"{name}\""))
+                || line.contains(&format!("name='{name}'")))
     });
     match found {
         Some(index) => format!("{source_name}:{}", index + 1),

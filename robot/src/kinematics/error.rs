@@ -45,4 +45,17 @@ pub enum IkError {
         /// Its upper limit, deg.
         upper_deg: f64,
     },
+    /// A target component is NaN or infinite.
+    #[error(
+        "sensor target (x {x_m} m, z {z_m} m, pitch {pitch_deg} deg) in base_link is not a finite \
+         pose"
+    )]
+    NonFiniteTarget {
+        /// Target x in base_link, m.
+        x_m: f64,
+        /// Target z in base_link, m.
+        z_m: f64,
+        /// Target sensor pitch in base_link, deg.
+        pitch_deg: f64,
+    },
 }

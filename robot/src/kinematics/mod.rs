@@ -3,7 +3,22 @@
 //! ([`ArmModel::solve`], [`ArmModel::solve_flat`]).
 
 mod arm_joints;
+mod arm_model;
+mod elbow_branch;
 mod error;
+mod flat;
+mod forward;
+mod inverse;
+mod joint_limit;
+mod planar_chain;
+mod planar_pose;
 
 pub use arm_joints::ArmJoints;
+pub use arm_model::ArmModel;
+pub use elbow_branch::ElbowBranch;
 pub use error::IkError;
+pub use joint_limit::JointLimit;
+pub use planar_pose::PlanarPose;
+
+#[cfg(test)]
+mod tests;

@@ -1,0 +1,34 @@
+//! Keep-flat: the arm holding the sensor level in the world while the body pitches.
+
+use super::{ArmJoints, ArmModel, IkError, PlanarPose};
+
+impl ArmModel {
+    /// The joint angles that put the scan origin at (`x_m`, `z_m`) in base_link with the
+    /// sensor level in the world, for a body pitched by `body_pitch_rad` (about its +y,
+    /// positive nose down): the laser's pitch in base_link is `-body_pitch_rad`.
+    ///
+    /// The arm turns only about y, so a body roll is not compensated.
+    pub fn solve_flat(
+        &self,
+        x_m: f64,
+        z_m: f64,
+        body_pitch_rad: f64,
+    ) -> Result<ArmJoints, IkError> {
+        self.solve(PlanarPose::new(x_m, z_m, -body_pitch_rad))
+    }
+
+    /// As [`ArmModel::solve_flat`], with the scan origin `height_above_top_m` above the
+    /// body's upper surface (the `body_top` frame), measured along base_link's z.
+    pub fn solve_flat_at_height(
+        &self,
+        height_above_top_m: f64,
+        x_m: f64,
+        body_pitch_rad: f64,
+    ) -> Result<ArmJoints, IkError> {
+        self.solve_flat(
+            x_m,
+            self.body_top_height_m() + height_above_top_m,
+            body_pitch_rad,
+        )
+    }
+}

@@ -1,0 +1,98 @@
+//! Reading the arm from the URDF: what it keeps and what it rejects.
+
+use super::*;
+
+#[test]
+fn limits_body_top_and_shoulder_come_from_the_urdf() {
+    let model = crawler();
+    let [shoulder, elbow, wrist] = model.joint_limits();
+    assert_eq!([shoulder.name, elbow.name, wrist.name], ArmJoints::NAMES);
+    assert_eq!((elbow.lower_rad, elbow.upper_rad), (-2.618, 2.618));
+    assert_eq!((wrist.effort_nm, wrist.velocity_radps), (1.0, 5.2));
+    assert_eq!(
+        (shoulder.lower_rad, shoulder.upper_rad, shoulder.effort_nm),
+        (-2.3562, 2.3562, 2.5)
+    );
+    assert!(
+        (model.body_top_height_m() - 0.16).abs() < 1e-12,
+        "{}",
+        model.body_top_height_m()
+    );
+    let shoulder_in_base = model.shoulder_in_base();
+    assert!(
+        (shoulder_in_base - nalgebra::Point3::new(0.14, 0.0, 0.18)).norm() < 1e-12,
+        "{shoulder_in_base:?}"
+    );
+}
+
+#[test]
+fn a_wrist_axis_along_z_is_rejected_naming_the_wrist() {
+    let message = arm_error_of(&edited(
+        "<axis xyz=\"0 1 0\"/>\n    <limit lower=\"-2.3562\" upper=\"2.3562\" effort=\"1.0\"",
+        "<axis xyz=\"0 0 1\"/>\n    <limit lower=\"-2.3562\" upper=\"2.3562\" effort=\"1.0\"",
+    ));
+    assert!(message.starts_with("crawler.urdf"), "{message}");
+    assert!(message.contains("'wrist_pitch'"), "{message}");
+    assert!(message.contains("axis xyz=\"0 0 1\""), "{message}");
+    assert!(message.contains("\"0 1 0\""), "the fix: {message}");
+}
+
+#[test]
+fn an_origin_rolled_out_of_the_plane_is_rejected_naming_its_joint() {
+    let message = arm_error_of(&edited(
+        "<origin xyz=\"0 0 0.16\" rpy=\"0 0 0\"/>\n    <axis xyz=\"0 1 0\"/>\n    <limit lower=\"-2.618\"",
+        "<origin xyz=\"0 0 0.16\" rpy=\"0.1 0 0\"/>\n    <axis xyz=\"0 1 0\"/>\n    <limit lower=\"-2.618\"",
+    ));
+    assert!(message.contains("'elbow_pitch'"), "{message}");
+    assert!(message.contains("rpy=\"0.1 0 0\""), "{message}");
+    assert!(message.contains("rpy=\"0 pitch 0\""), "the fix: {message}");
+}
+
+#[test]
+fn a_missing_arm_joint_is_named() {
+    let message = arm_error_of(&edited(
+        "<joint name=\"elbow_pitch\" type=\"revolute\">",
+        "<joint name=\"elbow_pitch\" type=\"fixed\">",
+    ));
+    assert!(message.contains("'elbow_pitch'"), "{message}");
+    assert!(message.contains("missing"), "{message}");
+}
+
+#[test]
+fn a_misnamed_arm_joint_is_named() {
+    let message = arm_error_of(&edited(
+        "<joint name=\"elbow_pitch\" type=\"revolute\">",
+        "<joint name=\"elbow\" type=\"revolute\">",
+    ));
+    assert!(message.contains("'elbow'"), "{message}");
+    assert!(
+        message.contains("elbow_pitch"),
+        "the expected names: {message}"
+    );
+}
+
+#[test]
+fn a_missing_body_top_is_reported() {
+    let text = edited("<link name=\"body_top\"/>", "").replace(
+        "<joint name=\"body_top_mount\" type=\"fixed\">\n    <parent link=\"base_link\"/>\n    \
+         <child link=\"body_top\"/>\n    <origin xyz=\"0 0 0.16\" rpy=\"0 0 0\"/>\n  </joint>",
+        "",
+    );
+    assert!(
+        !text.contains("body_top_mount"),
+        "the edit must remove the mount"
+    );
+    let message = arm_error_of(&text);
+    assert!(message.contains("'body_top'"), "{message}");
+    assert!(message.contains("body_top_mount"), "the fix: {message}");
+}
+
+#[test]
+fn a_zero_length_forearm_is_rejected() {
+    let message = arm_error_of(&edited(
+        "<origin xyz=\"0 0 0.16\" rpy=\"0 0 0\"/>\n    <axis xyz=\"0 1 0\"/>\n    <limit lower=\"-2.3562\" upper=\"2.3562\" effort=\"1.0\"",
+        "<origin xyz=\"0 0.02 0\" rpy=\"0 0 0\"/>\n    <axis xyz=\"0 1 0\"/>\n    <limit lower=\"-2.3562\" upper=\"2.3562\" effort=\"1.0\"",
+    ));
+    assert!(message.contains("'wrist_pitch'"), "{message}");
+    assert!(message.contains("0 m"), "{message}");
+}

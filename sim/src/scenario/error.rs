@@ -1,0 +1,52 @@
+//! What can be wrong with a scenario file.
+
+use std::path::PathBuf;
+
+/// A scenario that could not be read or is not usable. Each names the file, and the line
+/// or field.
+#[derive(Debug, thiserror::Error)]
+pub enum ScenarioError {
+    /// The file could not be read.
+    #[error("{}: cannot read the scenario: {err}", path.display())]
+    Io {
+        /// The scenario path.
+        path: PathBuf,
+        /// The underlying error.
+        #[source]
+        err: std::io::Error,
+    },
+    /// Not valid TOML, or a field that is unknown, missing or of the wrong type. The message
+    /// gives the line, column and field.
+    #[error("{}: {message}", path.display())]
+    Toml {
+        /// The scenario path.
+        path: PathBuf,
+        /// The TOML parser's message, with line and column.
+        message: String,
+    },
+    /// The robot description the scenario names does not exist.
+    #[error(
+        "{}: field robot.urdf: '{urdf}' (resolved to '{}') does not exist; the path is relative to \
+         the scenario's folder",
+        path.display(),
+        resolved.display()
+    )]
+    MissingUrdf {
+        /// The scenario path.
+        path: PathBuf,
+        /// The path as written.
+        urdf: String,
+        /// The path resolved against the scenario's folder.
+        resolved: PathBuf,
+    },
+    /// A value outside what the simulator accepts.
+    #[error("{}: field {field}: {detail}", path.display())]
+    Invalid {
+        /// The scenario path.
+        path: PathBuf,
+        /// The dotted field name.
+        field: String,
+        /// What is wrong and what is allowed.
+        detail: String,
+    },
+}

@@ -1,0 +1,110 @@
+//! Scenarios: one TOML file per scene and experiment, read into documented data.
+//!
+//! A scenario names the robot description (a path relative to the scenario file), where
+//! the robot starts, the physics settings, and the scene's geometry. Unknown and missing
+//! fields are errors that name the file, line and field; every default is stated on its
+//! field.
+
+mod error;
+mod physics;
+mod robot_start;
+mod scene;
+
+use std::path::{Path, PathBuf};
+
+use serde::Deserialize;
+
+pub use error::ScenarioError;
+pub use physics::PhysicsConfig;
+pub use robot_start::RobotStart;
+pub use scene::{BoxObstacle, Ground, Scene};
+
+/// A scenario as read from its file, with the robot description path resolved.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Scenario {
+    /// Short name, used for output folders (`out/<name>/`).
+    pub name: String,
+    /// What the scenario is for, one or two sentences.
+    #[serde(default)]
+    pub description: String,
+    /// The robot and where it starts.
+    pub robot: RobotStart,
+    /// Simulation settings; every field has a default.
+    #[serde(default)]
+    pub physics: PhysicsConfig,
+    /// The static world around the robot.
+    #[serde(default)]
+    pub scene: Scene,
+    /// The file this came from (or the label given for inline text).
+    #[serde(skip)]
+    pub source: PathBuf,
+}
+
+impl Scenario {
+    /// Reads the scenario at `path`.
+    pub fn read_file(path: impl AsRef<Path>) -> Result<Self, ScenarioError> {
+        let path = path.as_ref();
+        let text = std::fs::read_to_string(path).map_err(|err| ScenarioError::Io {
+            path: path.to_owned(),
+            err,
+        })?;
+        Self::from_toml_str(&text, path)
+    }
+
+    /// Parses scenario text as if read from `source` (relative paths inside it resolve
+    /// against `source`'s folder).
+    pub fn from_toml_str(text: &str, source: &Path) -> Result<Self, ScenarioError> {
+        let mut scenario: Scenario = toml::from_str(text).map_err(|err| ScenarioError::Toml {
+            path: source.to_owned(),
+            message: err.to_string(),
+        })?;
+        scenario.source = source.to_owned();
+        scenario.validate()?;
+        Ok(scenario)
+    }
+
+    /// The robot description's path, resolved against the scenario's folder.
+    pub fn urdf_path(&self) -> PathBuf {
+        let folder = self.source.parent().unwrap_or(Path::new("."));
+        folder.join(&self.robot.urdf)
+    }
+
+    fn validate(&self) -> Result<(), ScenarioError> {
+        let invalid = |field: String, detail: String| ScenarioError::Invalid {
+            path: self.source.clone(),
+            field,
+            detail,
+        };
+        if self.name.trim().is_empty() {
+            return Err(invalid("name".into(), "must not be empty".into()));
+        }
+        let urdf = self.urdf_path();
+        if !urdf.is_file() {
+            return Err(ScenarioError::MissingUrdf {
+                path: self.source.clone(),
+                urdf: self.robot.urdf.clone(),
+                resolved: urdf,
+            });
+        }
+        self.robot.validate().map_err(|(f, d)| invalid(f, d))?;
+        self.physics.validate().map_err(|(f, d)| invalid(f, d))?;
+        self.scene.validate().map_err(|(f, d)| invalid(f, d))?;
+        Ok(())
+    }
+}
+
+/// `Ok` if every value is finite, else the field and what is wrong.
+pub(crate) fn check_finite(field: &str, values: &[f64]) -> Result<(), (String, String)> {
+    if values.iter().all(|v| v.is_finite()) {
+        Ok(())
+    } else {
+        Err((
+            field.to_owned(),
+            format!("{values:?} must be finite numbers"),
+        ))
+    }
+}
+
+#[cfg(test)]
+mod tests;

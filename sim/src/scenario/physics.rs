@@ -1,0 +1,101 @@
+//! Simulation settings.
+
+use serde::Deserialize;
+
+/// How the twin is simulated. Every field is optional; the default is on each field.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct PhysicsConfig {
+    /// Physics time step, s. Default 0.002 (500 Hz): the servo loop and the track contacts
+    /// stay stable and a 100 ms LRF sweep spans 50 steps.
+    pub time_step_s: f64,
+    /// Gravity along world z, m/s^2. Default -9.81.
+    pub gravity_z_mps2: f64,
+    /// Friction coefficient of the rubber track blocks. Default 0.9.
+    pub track_friction: f64,
+    /// Friction coefficient of the chassis and arm. Default 0.5.
+    pub body_friction: f64,
+    /// Highest belt speed the track motors reach, m/s. Default 0.5.
+    pub track_max_speed_mps: f64,
+    /// Belt acceleration of the track motors' speed controllers, m/s^2. Default 2.0.
+    pub track_acceleration_mps2: f64,
+    /// Servo position gain, as the fraction of the joint's effort limit applied per radian
+    /// of error. Default 20 (full torque at about 3 degrees of error).
+    pub servo_stiffness_per_rad: f64,
+    /// Servo damping, as a fraction of the position gain, s. Default 0.05.
+    pub servo_damping_s: f64,
+    /// Body tilt (angle between base_link z and world up) past which the robot is taken to
+    /// have tipped over and the run stops with an error, deg. Default 60.
+    pub tip_limit_deg: f64,
+    /// Speed of any robot body past which the simulation is taken to have become unstable,
+    /// m/s. Default 20.
+    pub max_body_speed_mps: f64,
+}
+
+impl Default for PhysicsConfig {
+    fn default() -> Self {
+        Self {
+            time_step_s: 0.002,
+            gravity_z_mps2: -9.81,
+            track_friction: 0.9,
+            body_friction: 0.5,
+            track_max_speed_mps: 0.5,
+            track_acceleration_mps2: 2.0,
+            servo_stiffness_per_rad: 20.0,
+            servo_damping_s: 0.05,
+            tip_limit_deg: 60.0,
+            max_body_speed_mps: 20.0,
+        }
+    }
+}
+
+impl PhysicsConfig {
+    pub(super) fn validate(&self) -> Result<(), (String, String)> {
+        let positive = [
+            ("physics.time_step_s", self.time_step_s, 1e-5, 0.02),
+            ("physics.track_friction", self.track_friction, 0.0, 10.0),
+            ("physics.body_friction", self.body_friction, 0.0, 10.0),
+            (
+                "physics.track_max_speed_mps",
+                self.track_max_speed_mps,
+                0.0,
+                10.0,
+            ),
+            (
+                "physics.track_acceleration_mps2",
+                self.track_acceleration_mps2,
+                0.0,
+                100.0,
+            ),
+            (
+                "physics.servo_stiffness_per_rad",
+                self.servo_stiffness_per_rad,
+                0.0,
+                1e4,
+            ),
+            ("physics.servo_damping_s", self.servo_damping_s, 0.0, 10.0),
+            ("physics.tip_limit_deg", self.tip_limit_deg, 0.0, 180.0),
+            (
+                "physics.max_body_speed_mps",
+                self.max_body_speed_mps,
+                0.0,
+                1e3,
+            ),
+        ];
+        for (field, value, low, high) in positive {
+            if !(value > low && value <= high) {
+                return Err((
+                    field.to_owned(),
+                    format!("{value} is outside the allowed range ({low}, {high}]"),
+                ));
+            }
+        }
+        if !self.gravity_z_mps2.is_finite() {
+            return Err((
+                "physics.gravity_z_mps2".into(),
+                format!("{} must be finite", self.gravity_z_mps2),
+            ));
+        }
+        Ok(())
+    }
+}

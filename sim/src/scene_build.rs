@@ -1,0 +1,37 @@
+//! The static scene as rapier colliders.
+
+use nalgebra::{Isometry3, Translation3, UnitQuaternion};
+use rapier3d::prelude::*;
+
+use crate::convert;
+use crate::robot_build::{ROBOT_GROUP, SCENE_GROUP};
+use crate::scenario::Scene;
+
+/// Inserts the scene's ground and boxes as fixed colliders.
+pub(crate) fn build_scene(scene: &Scene, colliders: &mut ColliderSet) {
+    let groups = InteractionGroups::new(SCENE_GROUP, ROBOT_GROUP, InteractionTestMode::And);
+    if scene.ground.enabled {
+        colliders.insert(
+            ColliderBuilder::halfspace(nalgebra::Unit::new_unchecked(Vector::Z))
+                .friction(scene.ground.friction as f32)
+                .collision_groups(groups)
+                .build(),
+        );
+    }
+    for obstacle in &scene.boxes {
+        let [hx, hy, hz] = obstacle.size_m.map(|s| (s / 2.0) as f32);
+        let [x, y, z] = obstacle.center_m;
+        let [roll, pitch, yaw] = obstacle.rpy_deg.map(f64::to_radians);
+        let pose = Isometry3::from_parts(
+            Translation3::new(x, y, z),
+            UnitQuaternion::from_euler_angles(roll, pitch, yaw),
+        );
+        colliders.insert(
+            ColliderBuilder::cuboid(hx, hy, hz)
+                .position(convert::pose_from_isometry(&pose))
+                .friction(obstacle.friction as f32)
+                .collision_groups(groups)
+                .build(),
+        );
+    }
+}

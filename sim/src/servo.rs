@@ -1,0 +1,142 @@
+//! An RC servo on a multibody joint: it moves toward its commanded angle at no more than
+//! its rated speed, pushing with no more than its rated torque.
+//!
+//! The speed limit is a setpoint that ramps toward the command (as a servo's internal
+//! controller effectively does); the torque limit is the motor's force cap; between them
+//! a force-based PD motor (N m/rad, N m s/rad) plays the servo's position loop.
+
+use rapier3d::prelude::*;
+
+use crate::scenario::PhysicsConfig;
+
+/// A servo's ratings, from the URDF joint `<limit>`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ServoLimits {
+    /// Lowest angle, rad.
+    pub lower_rad: f64,
+    /// Highest angle, rad.
+    pub upper_rad: f64,
+    /// Stall torque, N m.
+    pub effort_nm: f64,
+    /// No-load speed, rad/s.
+    pub velocity_radps: f64,
+}
+
+/// PD gains of the servo's position loop.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ServoGains {
+    /// N m per rad of error.
+    pub stiffness: f64,
+    /// N m per rad/s of velocity error.
+    pub damping: f64,
+}
+
+/// One servo-driven arm joint.
+#[derive(Debug, Clone)]
+pub struct Servo {
+    joint_name: String,
+    handle: MultibodyJointHandle,
+    limits: ServoLimits,
+    gains: ServoGains,
+    viscous_damping: f64,
+    target_rad: f64,
+    setpoint_rad: f64,
+}
+
+impl Servo {
+    /// The gains the scenario's physics settings give a servo of `limits`.
+    pub fn gains(limits: &ServoLimits, physics: &PhysicsConfig) -> ServoGains {
+        let stiffness = physics.servo_stiffness_per_rad * limits.effort_nm;
+        ServoGains {
+            stiffness,
+            damping: physics.servo_damping_s * stiffness,
+        }
+    }
+
+    pub(crate) fn new(
+        joint_name: String,
+        handle: MultibodyJointHandle,
+        limits: ServoLimits,
+        initial_rad: f64,
+        viscous_damping: f64,
+    ) -> Self {
+        Self {
+            joint_name,
+            handle,
+            limits,
+            gains: ServoGains {
+                stiffness: 0.0,
+                damping: 0.0,
+            },
+            viscous_damping,
+            target_rad: initial_rad,
+            setpoint_rad: initial_rad,
+        }
+    }
+
+    pub(crate) fn with_gains(mut self, gains: ServoGains) -> Self {
+        self.gains = gains;
+        self
+    }
+
+    /// The URDF joint name.
+    pub fn joint_name(&self) -> &str {
+        &self.joint_name
+    }
+
+    /// The servo's ratings.
+    pub fn limits(&self) -> ServoLimits {
+        self.limits
+    }
+
+    /// The commanded angle, rad.
+    pub fn target_rad(&self) -> f64 {
+        self.target_rad
+    }
+
+    /// Commands a new angle, clamped to the joint's limits, rad.
+    pub fn set_target(&mut self, target_rad: f64) {
+        self.target_rad = target_rad.clamp(self.limits.lower_rad, self.limits.upper_rad);
+    }
+
+    /// Moves the setpoint one step toward the target and hands it to the joint motor.
+    pub(crate) fn advance(&mut self, dt_s: f64, multibody_joints: &mut MultibodyJointSet) {
+        let max_step = self.limits.velocity_radps * dt_s;
+        let error = self.target_rad - self.setpoint_rad;
+        let step = error.clamp(-max_step, max_step);
+        self.setpoint_rad += step;
+        let setpoint_velocity = step / dt_s;
+        if let Some((multibody, link_id)) = multibody_joints.get_mut(self.handle)
+            && let Some(link) = multibody.link_mut(link_id)
+        {
+            link.joint.data.set_motor(
+                JointAxis::AngX,
+                self.setpoint_rad as f32,
+                setpoint_velocity as f32,
+                self.gains.stiffness as f32,
+                self.gains.damping as f32,
+            );
+        }
+    }
+
+    /// The joint's measured angle, rad.
+    pub(crate) fn angle_rad(&self, multibody_joints: &MultibodyJointSet) -> f64 {
+        multibody_joints
+            .get(self.handle)
+            .and_then(|(multibody, link_id)| multibody.link(link_id))
+            .map_or(f64::NAN, |link| link.joint.coords()[3] as f64)
+    }
+
+    /// Sets the joint's viscous damping (URDF `<dynamics damping>`) on its degree of freedom.
+    pub(crate) fn apply_joint_damping(&self, multibody: &mut Multibody, link_id: usize) {
+        if let Some(dof) = multibody.link(link_id).map(|link| link.assembly_id())
+            && dof < multibody.damping().len()
+        {
+            multibody.damping_mut()[dof] = self.viscous_damping as f32;
+        }
+    }
+
+    pub(crate) fn handle(&self) -> MultibodyJointHandle {
+        self.handle
+    }
+}

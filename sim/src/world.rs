@@ -1,0 +1,321 @@
+//! The twin's world: rapier's sets, the robot built into them, the scene, and the clock.
+
+use crawler_robot::description::RobotDescription;
+use crawler_robot::devices::TrackSpeeds;
+use crawler_robot::kinematics::ArmJoints;
+use crawler_robot::time::Timestamp;
+use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
+use rapier3d::prelude::*;
+
+use crate::convert;
+use crate::error::{Result, SimError};
+use crate::robot_build::{BuiltRobot, LinkPlacement, build_robot};
+use crate::scenario::{PhysicsConfig, Scenario};
+use crate::scene_build::build_scene;
+use crate::servo::Servo;
+use crate::tracks::TrackDriveState;
+
+/// The simulated robot in its scene. Stepping is deterministic: the same scenario and
+/// commands give bit-identical states.
+pub struct SimWorld {
+    physics: PhysicsConfig,
+    params: IntegrationParameters,
+    gravity: Vector,
+    pipeline: PhysicsPipeline,
+    islands: IslandManager,
+    broad_phase: BroadPhaseBvh,
+    narrow_phase: NarrowPhase,
+    bodies: RigidBodySet,
+    colliders: ColliderSet,
+    impulse_joints: ImpulseJointSet,
+    multibody_joints: MultibodyJointSet,
+    soft_bodies: SoftBodySet,
+    ccd: CCDSolver,
+    robot: BuiltRobot,
+    tracks: TrackDriveState,
+    step_count: u64,
+    step_nanos: u64,
+    fault: Option<SimError>,
+}
+
+impl std::fmt::Debug for SimWorld {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("SimWorld")
+            .field("time", &self.time())
+            .field("bodies", &self.bodies.len())
+            .field("colliders", &self.colliders.len())
+            .field("fault", &self.fault)
+            .finish_non_exhaustive()
+    }
+}
+
+impl SimWorld {
+    /// Builds the world of `scenario` with the robot of `description`.
+    pub fn new(scenario: &Scenario, description: &RobotDescription) -> Result<Self> {
+        let physics = scenario.physics.clone();
+        // Coulomb friction: with the default simplified model differential steering does not
+        // turn (the conveyor-belt tracks need per-contact tangent velocities).
+        let params = IntegrationParameters {
+            dt: physics.time_step_s as f32,
+            friction_model: FrictionModel::Coulomb,
+            ..Default::default()
+        };
+        let mut bodies = RigidBodySet::new();
+        let mut colliders = ColliderSet::new();
+        let mut multibody_joints = MultibodyJointSet::new();
+        build_scene(&scenario.scene, &mut colliders);
+        let [roll, pitch, yaw] = scenario.robot.rpy_deg.map(f64::to_radians);
+        let [x, y, z] = scenario.robot.position_m;
+        let world_from_base = Isometry3::from_parts(
+            Translation3::new(x, y, z),
+            UnitQuaternion::from_euler_angles(roll, pitch, yaw),
+        );
+        let arm = ArmJoints::from_degrees(scenario.robot.arm_deg);
+        let robot = build_robot(
+            description,
+            world_from_base,
+            arm,
+            &physics,
+            &mut bodies,
+            &mut colliders,
+            &mut multibody_joints,
+        )?;
+        let step_nanos = (physics.time_step_s * 1e9).round() as u64;
+        Ok(Self {
+            tracks: TrackDriveState::new(
+                physics.track_max_speed_mps,
+                physics.track_acceleration_mps2,
+            ),
+            gravity: Vector::new(0.0, 0.0, physics.gravity_z_mps2 as f32),
+            physics,
+            params,
+            pipeline: PhysicsPipeline::new(),
+            islands: IslandManager::new(),
+            broad_phase: BroadPhaseBvh::new(),
+            narrow_phase: NarrowPhase::new(),
+            bodies,
+            colliders,
+            impulse_joints: ImpulseJointSet::new(),
+            multibody_joints,
+            soft_bodies: SoftBodySet::new(),
+            ccd: CCDSolver::new(),
+            robot,
+            step_count: 0,
+            step_nanos,
+            fault: None,
+        })
+    }
+
+    /// The physics time step.
+    pub fn time_step(&self) -> std::time::Duration {
+        std::time::Duration::from_nanos(self.step_nanos)
+    }
+
+    /// Simulated time since the start.
+    pub fn time(&self) -> Timestamp {
+        Timestamp::from_nanos(self.step_count * self.step_nanos)
+    }
+
+    /// Advances the world by one time step. Fails, and keeps failing, once the robot has
+    /// tipped over or the simulation has become unstable.
+    pub fn step(&mut self) -> Result<()> {
+        if let Some(fault) = &self.fault {
+            return Err(fault.clone());
+        }
+        let dt_s = self.step_nanos as f64 * 1e-9;
+        self.tracks.advance(dt_s);
+        for servo in &mut self.robot.servos {
+            servo.advance(dt_s, &mut self.multibody_joints);
+        }
+        let hooks = self.tracks.hooks();
+        self.pipeline.step(
+            self.gravity,
+            &self.params,
+            &mut self.islands,
+            &mut self.broad_phase,
+            &mut self.narrow_phase,
+            &mut self.bodies,
+            &mut self.colliders,
+            &mut self.impulse_joints,
+            &mut self.multibody_joints,
+            &mut self.soft_bodies,
+            &mut self.ccd,
+            &hooks,
+            &(),
+        );
+        self.step_count += 1;
+        if let Err(fault) = self.check_health() {
+            self.fault = Some(fault.clone());
+            return Err(fault);
+        }
+        Ok(())
+    }
+
+    /// Steps until at least `span` of simulated time has passed.
+    pub fn advance(&mut self, span: std::time::Duration) -> Result<()> {
+        let end = self.time() + span;
+        while self.time() < end {
+            self.step()?;
+        }
+        Ok(())
+    }
+
+    fn check_health(&self) -> Result<()> {
+        let time_s = self.time().as_secs_f64();
+        for (handle, body) in self.bodies.iter() {
+            let pose = body.position();
+            let speed = body.linvel().length();
+            let finite =
+                pose.translation.is_finite() && pose.rotation.is_finite() && speed.is_finite();
+            if !finite || speed as f64 > self.physics.max_body_speed_mps {
+                let name = self
+                    .robot
+                    .links
+                    .iter()
+                    .find(|link| link.body == handle)
+                    .map_or("?", |link| link.name.as_str());
+                return Err(SimError::Unstable {
+                    time_s,
+                    detail: format!(
+                        "body of link '{name}' at {:?} moving at {speed} m/s (limit {} m/s, \
+                         physics.max_body_speed_mps)",
+                        pose.translation, self.physics.max_body_speed_mps
+                    ),
+                });
+            }
+        }
+        let tilt_deg = self.body_tilt_rad().to_degrees();
+        if tilt_deg > self.physics.tip_limit_deg {
+            return Err(SimError::TippedOver {
+                time_s,
+                tilt_deg,
+                limit_deg: self.physics.tip_limit_deg,
+            });
+        }
+        Ok(())
+    }
+
+    /// Ground truth: base_link in the world.
+    pub fn world_from_base(&self) -> Isometry3<f64> {
+        self.world_from_link_on(self.robot.base, &Isometry3::identity())
+    }
+
+    /// Ground truth: the URDF link `name` in the world, if the robot has it.
+    pub fn world_from_link(&self, name: &str) -> Option<Isometry3<f64>> {
+        let link = self.robot.links.iter().find(|link| link.name == name)?;
+        Some(self.world_from_link_on(link.body, &link.body_from_link))
+    }
+
+    fn world_from_link_on(
+        &self,
+        body: RigidBodyHandle,
+        body_from_link: &Isometry3<f64>,
+    ) -> Isometry3<f64> {
+        let world_from_body = self
+            .bodies
+            .get(body)
+            .map_or_else(Isometry3::identity, |body| {
+                convert::isometry_from_pose(body.position())
+            });
+        world_from_body * body_from_link
+    }
+
+    /// Ground truth: base_link's linear velocity in the world, m/s.
+    pub fn base_velocity_mps(&self) -> Vector3<f64> {
+        self.bodies
+            .get(self.robot.base)
+            .map_or_else(Vector3::zeros, |body| {
+                convert::vector3(body.velocity_at_point(body.position().translation))
+            })
+    }
+
+    /// Ground truth: base_link's angular velocity in the world, rad/s.
+    pub fn base_angular_velocity_radps(&self) -> Vector3<f64> {
+        self.bodies
+            .get(self.robot.base)
+            .map_or_else(Vector3::zeros, |body| convert::vector3(body.angvel()))
+    }
+
+    /// Angle between base_link z and world up, rad.
+    pub fn body_tilt_rad(&self) -> f64 {
+        let up = self.world_from_base().rotation * Vector3::z();
+        up.z.clamp(-1.0, 1.0).acos()
+    }
+
+    /// Commands the belt speeds.
+    pub fn set_track_speeds(&mut self, speeds: TrackSpeeds) {
+        self.tracks.command(speeds);
+    }
+
+    /// The track drive's state (commanded and belt speeds, encoder travel).
+    pub fn tracks(&self) -> &TrackDriveState {
+        &self.tracks
+    }
+
+    /// Commands the arm servos (each clamped to its joint limits).
+    pub fn set_joint_targets(&mut self, targets: ArmJoints) {
+        for (servo, target) in self.robot.servos.iter_mut().zip(targets.to_array()) {
+            servo.set_target(target);
+        }
+    }
+
+    /// The arm's joint angles as the simulation has them.
+    pub fn joint_angles(&self) -> ArmJoints {
+        ArmJoints::from_array(
+            self.robot
+                .servos
+                .each_ref()
+                .map(|servo| servo.angle_rad(&self.multibody_joints)),
+        )
+    }
+
+    /// The arm servos in chain order.
+    pub fn servos(&self) -> &[Servo; 3] {
+        &self.robot.servos
+    }
+
+    /// Every URDF link and the body carrying it.
+    pub fn link_placements(&self) -> &[LinkPlacement] {
+        &self.robot.links
+    }
+
+    /// Total robot mass, kg.
+    pub fn robot_mass_kg(&self) -> f64 {
+        self.robot.mass_kg
+    }
+
+    /// Number of rigid bodies (the robot's; the scene is static colliders).
+    pub fn body_count(&self) -> usize {
+        self.bodies.len()
+    }
+
+    /// Number of colliders, robot and scene.
+    pub fn collider_count(&self) -> usize {
+        self.colliders.len()
+    }
+
+    /// Every body's pose and velocity as raw bits, to check that runs repeat exactly.
+    pub fn state_bits(&self) -> Vec<u32> {
+        let mut bits = Vec::new();
+        for (_, body) in self.bodies.iter() {
+            let pose = body.position();
+            let values = [
+                pose.translation.x,
+                pose.translation.y,
+                pose.translation.z,
+                pose.rotation.x,
+                pose.rotation.y,
+                pose.rotation.z,
+                pose.rotation.w,
+                body.linvel().x,
+                body.linvel().y,
+                body.linvel().z,
+                body.angvel().x,
+                body.angvel().y,
+                body.angvel().z,
+            ];
+            bits.extend(values.iter().map(|v| v.to_bits()));
+        }
+        bits
+    }
+}
