@@ -20,9 +20,11 @@ pub struct PhysicsConfig {
     /// Belt acceleration of the track motors' speed controllers, m/s^2. Default 2.0.
     pub track_acceleration_mps2: f64,
     /// Servo position gain, as the fraction of the joint's effort limit applied per radian
-    /// of error. Default 20 (full torque at about 3 degrees of error).
+    /// of error, 1/rad. Default 60: full torque at about 1 degree of error, as a digital RC
+    /// servo's narrow proportional band gives (the arm's gravity load then bends it by
+    /// well under a degree).
     pub servo_stiffness_per_rad: f64,
-    /// Servo damping, as a fraction of the position gain, s. Default 0.05.
+    /// Servo damping, as a fraction of the position gain, s. Default 0.02.
     pub servo_damping_s: f64,
     /// Body tilt (angle between base_link z and world up) past which the robot is taken to
     /// have tipped over and the run stops with an error, deg. Default 60.
@@ -41,8 +43,8 @@ impl Default for PhysicsConfig {
             body_friction: 0.5,
             track_max_speed_mps: 0.5,
             track_acceleration_mps2: 2.0,
-            servo_stiffness_per_rad: 20.0,
-            servo_damping_s: 0.05,
+            servo_stiffness_per_rad: 60.0,
+            servo_damping_s: 0.02,
             tip_limit_deg: 60.0,
             max_body_speed_mps: 20.0,
         }

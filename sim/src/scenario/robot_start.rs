@@ -19,7 +19,7 @@ pub struct RobotStart {
     #[serde(default)]
     pub rpy_deg: [f64; 3],
     /// Arm joint angles at the start (shoulder, elbow, wrist), deg. Default: `[-60, 120,
-    /// -60]`, the sensor tucked low over the body.
+    /// -60]`: elbow folded back over the body, sensor flat 180 mm above the upper surface.
     #[serde(default = "default_arm_deg")]
     pub arm_deg: [f64; 3],
 }

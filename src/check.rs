@@ -1,0 +1,145 @@
+//! `twin check`: load, build, step briefly, summarise.
+
+use std::path::Path;
+use std::time::Duration;
+
+use crawler_robot::description::JointType;
+use crawler_sim::SimWorld;
+
+use crate::loaded::Loaded;
+
+/// Prints the summary of the scenario at `path` after `settle_s` of simulated time.
+pub fn run(path: &Path, settle_s: f64) -> anyhow::Result<()> {
+    anyhow::ensure!(
+        settle_s.is_finite() && (0.0..=600.0).contains(&settle_s),
+        "--settle-s {settle_s} must be between 0 and 600 s"
+    );
+    let loaded = Loaded::read(path)?;
+    let scenario = &loaded.scenario;
+    let description = &loaded.description;
+    let mut world = SimWorld::new(scenario, description)?;
+
+    println!("scenario   {} ({})", scenario.name, path.display());
+    if !scenario.description.is_empty() {
+        println!("           {}", scenario.description);
+    }
+    println!(
+        "robot      '{}' from {}: {} links, {} joints",
+        description.name(),
+        description.source_name(),
+        description.links().len(),
+        description.joints().len()
+    );
+    println!(
+        "scene      ground {}, {} boxes",
+        if scenario.scene.ground.enabled {
+            "plane z = 0"
+        } else {
+            "none"
+        },
+        scenario.scene.boxes.len()
+    );
+    println!(
+        "physics    {} rigid bodies, {} colliders, step {:.1} ms, total mass {:.3} kg",
+        world.body_count(),
+        world.collider_count(),
+        world.time_step().as_secs_f64() * 1e3,
+        world.robot_mass_kg()
+    );
+    println!("links (mass kg, simulated on the body of)");
+    for placement in world.link_placements() {
+        let mass = description
+            .link(&placement.name)
+            .map_or(0.0, |link| link.inertial.mass.value);
+        let body_link = world
+            .link_placements()
+            .iter()
+            .find(|other| other.body == placement.body)
+            .map_or("?", |other| other.name.as_str());
+        println!("  {:<12} {:>6.3}  {}", placement.name, mass, body_link);
+    }
+    println!("joints");
+    for joint in description.joints() {
+        match joint.joint_type {
+            JointType::Revolute => println!(
+                "  {:<18} revolute {:>8.1}..{:<7.1} deg  {:.2} N m  {:.2} rad/s",
+                joint.name,
+                joint.limit.lower.to_degrees(),
+                joint.limit.upper.to_degrees(),
+                joint.limit.effort,
+                joint.limit.velocity
+            ),
+            _ => println!("  {:<18} fixed", joint.name),
+        }
+    }
+    let (low_m, high_m) = flat_sensor_height_range_m(&loaded);
+    println!(
+        "sensor     flat scan-origin height above the upper surface: {:.3}..{:.3} m",
+        low_m, high_m
+    );
+
+    world.advance(Duration::from_secs_f64(settle_s))?;
+    let world_from_base = world.world_from_base();
+    let (roll, pitch, yaw) = world_from_base.rotation.euler_angles();
+    let t = world_from_base.translation.vector;
+    println!(
+        "after {:.2} s  base_link at ({:.4}, {:.4}, {:.4}) m, roll {:.2} pitch {:.2} yaw {:.2} deg, \
+         arm {:?} deg",
+        world.time().as_secs_f64(),
+        t.x,
+        t.y,
+        t.z,
+        roll.to_degrees(),
+        pitch.to_degrees(),
+        yaw.to_degrees(),
+        world
+            .joint_angles()
+            .to_degrees()
+            .map(|a| (a * 10.0).round() / 10.0)
+    );
+    Ok(())
+}
+
+/// The range of scan-origin heights above the body's upper surface at which the arm can
+/// hold the sensor flat, over x in front of and above the body: lowest with the sensor
+/// case resting on the upper surface, highest at full stretch. Sampled by the analytic
+/// inverse kinematics every millimetre.
+fn flat_sensor_height_range_m(loaded: &Loaded) -> (f64, f64) {
+    let arm = &loaded.arm;
+    let case_below_origin_m = laser_case_depth_m(loaded);
+    let shoulder_x = arm.shoulder_in_base().x;
+    let mut low = f64::INFINITY;
+    let mut high = f64::NEG_INFINITY;
+    for height_mm in 0..=500 {
+        let height_m = f64::from(height_mm) * 1e-3;
+        if height_m < case_below_origin_m {
+            continue;
+        }
+        let reachable = (-400..=400).step_by(10).any(|dx_mm| {
+            arm.solve_flat_at_height(height_m, shoulder_x + f64::from(dx_mm) * 1e-3, 0.0)
+                .is_ok()
+        });
+        if reachable {
+            low = low.min(height_m);
+            high = high.max(height_m);
+        }
+    }
+    (low, high)
+}
+
+/// How far the laser link's collision geometry reaches below its frame, m (0 if none).
+fn laser_case_depth_m(loaded: &Loaded) -> f64 {
+    let Some(laser) = loaded.description.link("laser") else {
+        return 0.0;
+    };
+    laser
+        .collision
+        .iter()
+        .filter_map(|collision| match &collision.geometry {
+            crawler_robot::description::Geometry::Box { size } => {
+                Some(size.0[2] / 2.0 - collision.origin.xyz.0[2])
+            }
+            _ => None,
+        })
+        .fold(0.0, f64::max)
+}

@@ -1,0 +1,219 @@
+//! `twin` as a user runs it: `--help`, `check` on a good scenario, and a clear error (file
+//! and field, joint or line; never a panic) for each kind of bad input.
+
+mod common;
+
+use std::path::Path;
+use std::process::Command;
+
+use common::{root, temp_files};
+
+const CRAWLER_URDF: &str = include_str!("../urdf/crawler.urdf");
+
+struct Outcome {
+    success: bool,
+    stdout: String,
+    stderr: String,
+}
+
+fn twin(args: &[&str]) -> Outcome {
+    let output = Command::new(env!("CARGO_BIN_EXE_twin"))
+        .args(args)
+        .current_dir(root())
+        .output()
+        .expect("run twin");
+    Outcome {
+        success: output.status.success(),
+        stdout: String::from_utf8_lossy(&output.stdout).into_owned(),
+        stderr: String::from_utf8_lossy(&output.stderr).into_owned(),
+    }
+}
+
+/// `twin check` on a scenario (and URDF) written to a temporary folder; returns stderr and
+/// asserts a clean failure.
+fn check_fails(scenario: &str, urdf: &str) -> String {
+    let dir = temp_files(&[("scenario.toml", scenario), ("robot.urdf", urdf)]);
+    let path = dir.path().join("scenario.toml");
+    let outcome = twin(&["check", path.to_str().expect("utf-8 path")]);
+    assert!(
+        !outcome.success,
+        "expected a failure, got:\n{}",
+        outcome.stdout
+    );
+    assert!(!outcome.stderr.contains("panicked"), "{}", outcome.stderr);
+    assert!(outcome.stderr.starts_with("error: "), "{}", outcome.stderr);
+    println!("{}", outcome.stderr);
+    outcome.stderr
+}
+
+const GOOD_SCENARIO: &str = "name = \"t\"\n[robot]\nurdf = \"robot.urdf\"\n";
+
+fn names(message: &str, parts: &[&str]) {
+    for part in parts {
+        assert!(message.contains(part), "expected '{part}' in: {message}");
+    }
+}
+
+#[test]
+fn help_lists_the_commands() {
+    let outcome = twin(&["--help"]);
+    assert!(outcome.success, "{}", outcome.stderr);
+    names(&outcome.stdout, &["check", "bench"]);
+}
+
+#[test]
+fn check_summarises_the_flat_scenario() {
+    let outcome = twin(&["check", "scenarios/flat.toml", "--settle-s", "0.2"]);
+    assert!(outcome.success, "{}", outcome.stderr);
+    names(
+        &outcome.stdout,
+        &[
+            "4 rigid bodies",
+            "total mass 7.940 kg",
+            "shoulder_pitch",
+            "revolute",
+            "height above the upper surface: 0.050..0.340 m",
+        ],
+    );
+}
+
+#[test]
+fn a_missing_scenario_file_is_named() {
+    let message = twin(&["check", "scenarios/no-such.toml"]).stderr;
+    names(&message, &["scenarios/no-such.toml", "cannot read"]);
+}
+
+#[test]
+fn invalid_toml_is_reported_with_file_and_line() {
+    let message = check_fails(
+        "name = \"t\"\n[robot\nurdf = \"robot.urdf\"\n",
+        CRAWLER_URDF,
+    );
+    names(&message, &["scenario.toml", "line 2"]);
+}
+
+#[test]
+fn an_unknown_field_is_reported_with_its_name_and_line() {
+    let message = check_fails(
+        &format!("{GOOD_SCENARIO}arm_dge = [0, 0, 0]\n"),
+        CRAWLER_URDF,
+    );
+    names(
+        &message,
+        &["scenario.toml", "line 4", "unknown field `arm_dge`"],
+    );
+}
+
+#[test]
+fn a_missing_field_is_reported_with_its_name() {
+    let message = check_fails(
+        "name = \"t\"\n[robot]\nposition_m = [0, 0, 0]\n",
+        CRAWLER_URDF,
+    );
+    names(&message, &["scenario.toml", "missing field `urdf`"]);
+}
+
+#[test]
+fn a_missing_urdf_is_reported_with_the_path_it_resolved_to() {
+    let dir = temp_files(&[(
+        "scenario.toml",
+        "name = \"t\"\n[robot]\nurdf = \"gone.urdf\"\n",
+    )]);
+    let path = dir.path().join("scenario.toml");
+    let message = twin(&["check", path.to_str().expect("utf-8")]).stderr;
+    names(
+        &message,
+        &[
+            "scenario.toml",
+            "field robot.urdf",
+            "gone.urdf",
+            "does not exist",
+        ],
+    );
+    assert!(
+        message.contains(&dir.path().join("gone.urdf").display().to_string()),
+        "{message}"
+    );
+}
+
+fn line_of(text: &str, needle: &str) -> usize {
+    text.lines()
+        .position(|line| line.contains(needle))
+        .expect("needle")
+        + 1
+}
+
+#[test]
+fn a_urdf_joint_naming_a_missing_link_is_reported_with_joint_and_line() {
+    let urdf = CRAWLER_URDF.replace(r#"<child link="laser"/>"#, r#"<child link="lidar"/>"#);
+    let message = check_fails(GOOD_SCENARIO, &urdf);
+    let line = line_of(&urdf, r#"<joint name="wrist_pitch""#);
+    names(
+        &message,
+        &[&format!("robot.urdf:{line}"), "'wrist_pitch'", "'lidar'"],
+    );
+}
+
+#[test]
+fn a_revolute_joint_without_limits_is_reported_with_joint_and_line() {
+    let urdf = CRAWLER_URDF.replace(
+        r#"<limit lower="-2.3562" upper="2.3562" effort="2.5" velocity="5.2"/>"#,
+        "",
+    );
+    let message = check_fails(GOOD_SCENARIO, &urdf);
+    let line = line_of(&urdf, r#"<joint name="shoulder_pitch""#);
+    names(
+        &message,
+        &[
+            &format!("robot.urdf:{line}"),
+            "'shoulder_pitch'",
+            "no <limit>",
+        ],
+    );
+}
+
+#[test]
+fn an_unsupported_joint_type_is_reported_with_joint_and_line() {
+    let urdf = CRAWLER_URDF.replace(
+        r#"<joint name="elbow_pitch" type="revolute">"#,
+        r#"<joint name="elbow_pitch" type="prismatic">"#,
+    );
+    let message = check_fails(GOOD_SCENARIO, &urdf);
+    let line = line_of(&urdf, r#"<joint name="elbow_pitch""#);
+    names(
+        &message,
+        &[
+            &format!("robot.urdf:{line}"),
+            "'elbow_pitch'",
+            "'prismatic'",
+        ],
+    );
+}
+
+#[test]
+fn malformed_urdf_xml_names_the_file() {
+    let message = check_fails(GOOD_SCENARIO, "<robot name='broken'><link name='a'>");
+    names(&message, &["robot.urdf", "not a valid URDF"]);
+}
+
+#[test]
+fn the_scenarios_folder_checks_clean() {
+    for entry in std::fs::read_dir(root().join("scenarios")).expect("scenarios/") {
+        let path = entry.expect("entry").path();
+        if path.extension().is_some_and(|ext| ext == "toml") {
+            let relative = path.strip_prefix(root()).unwrap_or(Path::new(&path));
+            let outcome = twin(&[
+                "check",
+                relative.to_str().expect("utf-8"),
+                "--settle-s",
+                "0.1",
+            ]);
+            assert!(
+                outcome.success,
+                "{}: {}",
+                relative.display(),
+                outcome.stderr
+            );
+        }
+    }
+}

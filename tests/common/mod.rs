@@ -1,0 +1,76 @@
+//! Shared helpers of the workspace tests: building the twin from scenario files or inline
+//! text, and assertions that print what they measured.
+
+#![allow(dead_code)]
+
+use std::path::{Path, PathBuf};
+use std::time::Duration;
+
+use crawler_robot::description::RobotDescription;
+use crawler_robot::devices::Clock;
+use crawler_robot::kinematics::ArmModel;
+use crawler_sim::scenario::Scenario;
+use crawler_sim::{SimBackend, SimWorld};
+
+/// The workspace root.
+pub fn root() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+}
+
+/// A scenario file of the repository, by name (`flat` for `scenarios/flat.toml`).
+pub fn scenario(name: &str) -> Scenario {
+    let path = root().join("scenarios").join(format!("{name}.toml"));
+    Scenario::read_file(&path).unwrap_or_else(|err| panic!("{err}"))
+}
+
+/// A scenario from inline TOML, read as if it were a file in `scenarios/`.
+pub fn inline_scenario(text: &str) -> Scenario {
+    let source = root().join("scenarios").join("inline-test.toml");
+    Scenario::from_toml_str(text, &source).unwrap_or_else(|err| panic!("{err}"))
+}
+
+/// The robot description a scenario names.
+pub fn description(scenario: &Scenario) -> RobotDescription {
+    RobotDescription::read_file(scenario.urdf_path()).unwrap_or_else(|err| panic!("{err}"))
+}
+
+/// The arm model of the crawler's URDF.
+pub fn arm_model(scenario: &Scenario) -> ArmModel {
+    ArmModel::from_description(&description(scenario)).unwrap_or_else(|err| panic!("{err}"))
+}
+
+/// The twin of `scenario` behind the device traits.
+pub fn backend(scenario: &Scenario) -> SimBackend {
+    let world =
+        SimWorld::new(scenario, &description(scenario)).unwrap_or_else(|err| panic!("{err}"));
+    SimBackend::new(world)
+}
+
+/// Waits `seconds` on the robot's clock, failing the test on a device error.
+pub fn wait_s(robot: &mut impl Clock, seconds: f64) {
+    robot
+        .wait(Duration::from_secs_f64(seconds))
+        .unwrap_or_else(|err| panic!("waiting {seconds} s: {err}"));
+}
+
+/// Asserts `low <= measured <= high`, naming the quantity and printing the value.
+pub fn assert_within(quantity: &str, measured: f64, low: f64, high: f64) {
+    assert!(
+        measured >= low && measured <= high,
+        "{quantity} = {measured} is outside [{low}, {high}]"
+    );
+    println!("{quantity} = {measured:.6} (bounds [{low}, {high}])");
+}
+
+/// Writes `files` (name, text) into a fresh temporary folder and returns it.
+pub fn temp_files(files: &[(&str, &str)]) -> tempfile::TempDir {
+    let dir = tempfile::tempdir().expect("temporary folder");
+    for (name, text) in files {
+        write(dir.path(), name, text);
+    }
+    dir
+}
+
+fn write(dir: &Path, name: &str, text: &str) {
+    std::fs::write(dir.join(name), text).unwrap_or_else(|err| panic!("writing {name}: {err}"));
+}
