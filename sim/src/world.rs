@@ -35,6 +35,9 @@ pub struct SimWorld {
     tracks: TrackDriveState,
     step_count: u64,
     step_nanos: u64,
+    /// The end of all waits asked of [`SimWorld::advance`] so far: waits shorter than a
+    /// step add up instead of each costing a whole step.
+    waited_until: Timestamp,
     fault: Option<SimError>,
 }
 
@@ -102,6 +105,7 @@ impl SimWorld {
             robot,
             step_count: 0,
             step_nanos,
+            waited_until: Timestamp::ZERO,
             fault: None,
         })
     }
@@ -151,10 +155,19 @@ impl SimWorld {
         Ok(())
     }
 
-    /// Steps until at least `span` of simulated time has passed.
+    /// Lets `span` of simulated time pass: steps until the clock reaches the end of all
+    /// waits asked so far. Time moves in whole steps, so a wait ends on the first step at
+    /// or after its end, and successive short waits keep the requested average pace.
     pub fn advance(&mut self, span: std::time::Duration) -> Result<()> {
-        let end = self.time() + span;
-        while self.time() < end {
+        // Time stepped outside of waits (by `step`) moves the start of this wait along.
+        let now = self.time();
+        let start = if now > self.waited_until + self.time_step() {
+            now
+        } else {
+            self.waited_until
+        };
+        self.waited_until = start + span;
+        while self.time() < self.waited_until {
             self.step()?;
         }
         Ok(())
@@ -317,5 +330,44 @@ impl SimWorld {
             bits.extend(values.iter().map(|v| v.to_bits()));
         }
         bits
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use std::time::Duration;
+
+    use super::*;
+
+    fn flat_world() -> SimWorld {
+        let source =
+            std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../scenarios/inline.toml");
+        let scenario = Scenario::from_toml_str(
+            "name = \"t\"\n[robot]\nurdf = \"../urdf/crawler.urdf\"\n",
+            &source,
+        )
+        .expect("scenario");
+        let description = RobotDescription::read_file(scenario.urdf_path()).expect("crawler URDF");
+        SimWorld::new(&scenario, &description).expect("world")
+    }
+
+    #[test]
+    fn waits_shorter_than_a_step_add_up_to_the_requested_time() {
+        let mut world = flat_world();
+        assert_eq!(world.time_step(), Duration::from_millis(2));
+        for _ in 0..1000 {
+            world.advance(Duration::from_micros(500)).expect("step");
+        }
+        assert_eq!(
+            world.time(),
+            Timestamp::from_nanos(500_000_000),
+            "1000 waits of 0.5 ms"
+        );
+        world.advance(Duration::from_micros(2500)).expect("step");
+        assert_eq!(
+            world.time(),
+            Timestamp::from_nanos(504_000_000),
+            "a wait ends on the next whole step"
+        );
     }
 }

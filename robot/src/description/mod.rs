@@ -17,6 +17,7 @@ pub use urdf_rs::{Geometry, Joint, JointType, Link, Pose};
 #[derive(Debug, Clone)]
 pub struct RobotDescription {
     source_name: String,
+    text: String,
     robot: urdf_rs::Robot,
     root_link: String,
 }
@@ -42,6 +43,7 @@ impl RobotDescription {
         let root_link = validate::validate(&robot, text, source_name)?;
         Ok(Self {
             source_name: source_name.to_owned(),
+            text: text.to_owned(),
             robot,
             root_link,
         })
@@ -50,6 +52,12 @@ impl RobotDescription {
     /// Where the description came from, as error messages name it.
     pub fn source_name(&self) -> &str {
         &self.source_name
+    }
+
+    /// `file:line` of the `<element name="name"` tag (`element` is `link` or `joint`), or
+    /// the file alone when the tag cannot be found: where an error about it should point.
+    pub fn location_of(&self, element: &str, name: &str) -> String {
+        validate::locate(&self.text, &self.source_name, element, name)
     }
 
     /// The robot's name attribute.

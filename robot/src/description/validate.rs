@@ -193,7 +193,7 @@ fn joint_type_name(joint_type: &JointType) -> &'static str {
 }
 
 /// `file:line` of the `<element name="name"` tag in `text`, or the file alone.
-fn locate(text: &str, source_name: &str, element: &str, name: &str) -> String {
+pub(super) fn locate(text: &str, source_name: &str, element: &str, name: &str) -> String {
     let found = text.lines().position(|line| {
         let line = line.trim_start();
         line.starts_with(&format!("<{element}"))

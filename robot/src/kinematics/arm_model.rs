@@ -52,7 +52,7 @@ impl ArmModel {
     pub fn from_description(description: &RobotDescription) -> Result<Self, DescriptionError> {
         let location = description.source_name();
         let invalid = |joint: &Joint, detail: String| DescriptionError::InvalidJoint {
-            location: location.to_owned(),
+            location: description.location_of("joint", &joint.name),
             joint: joint.name.clone(),
             detail,
         };
@@ -67,7 +67,7 @@ impl ArmModel {
             }
         })?;
 
-        check_arm_joint_names(&chain, location)?;
+        check_arm_joint_names(&chain, description)?;
 
         let mut segments = Vec::with_capacity(chain.len());
         let mut limits = ArmJoints::NAMES.map(|name| JointLimit {
@@ -109,7 +109,7 @@ impl ArmModel {
             let length_m = offset.x_m.hypot(offset.z_m);
             if length_m < MIN_LINK_LENGTH_M {
                 return Err(DescriptionError::InvalidJoint {
-                    location: location.to_owned(),
+                    location: description.location_of("joint", ArmJoints::NAMES[index]),
                     joint: ArmJoints::NAMES[index].to_owned(),
                     detail: format!(
                         "its axis is {length_m} m (in x-z) from the axis of '{}'; the arm needs \
@@ -156,7 +156,10 @@ impl ArmModel {
 
 /// Checks that the revolute joints of `chain` are exactly [`ArmJoints::NAMES`], in order;
 /// the error names the first joint out of place (a stray one, or the one missing).
-fn check_arm_joint_names(chain: &[&Joint], location: &str) -> Result<(), DescriptionError> {
+fn check_arm_joint_names(
+    chain: &[&Joint],
+    description: &RobotDescription,
+) -> Result<(), DescriptionError> {
     let revolute: Vec<&str> = chain
         .iter()
         .filter(|joint| joint.joint_type == JointType::Revolute)
@@ -177,7 +180,7 @@ fn check_arm_joint_names(chain: &[&Joint], location: &str) -> Result<(), Descrip
         (None, None) => unreachable!("the lists differ at index {index}"),
     };
     Err(DescriptionError::InvalidJoint {
-        location: location.to_owned(),
+        location: description.location_of("joint", joint),
         joint: joint.to_owned(),
         detail: format!(
             "{role} the revolute joints of the chain '{BASE_LINK}' -> '{LASER_LINK}' are \
@@ -257,7 +260,7 @@ fn body_top_height_m(description: &RobotDescription) -> Result<f64, DescriptionE
     for joint in chain {
         if joint.joint_type != JointType::Fixed {
             return Err(DescriptionError::InvalidJoint {
-                location: location.to_owned(),
+                location: description.location_of("joint", &joint.name),
                 joint: joint.name.clone(),
                 detail: format!(
                     "moves '{BODY_TOP_LINK}' relative to '{BASE_LINK}'; the body's upper \

@@ -27,11 +27,20 @@ fn limits_body_top_and_shoulder_come_from_the_urdf() {
 
 #[test]
 fn a_wrist_axis_along_z_is_rejected_naming_the_wrist() {
-    let message = arm_error_of(&edited(
+    let text = edited(
         "<axis xyz=\"0 1 0\"/>\n    <limit lower=\"-2.3562\" upper=\"2.3562\" effort=\"1.0\"",
         "<axis xyz=\"0 0 1\"/>\n    <limit lower=\"-2.3562\" upper=\"2.3562\" effort=\"1.0\"",
-    ));
-    assert!(message.starts_with("crawler.urdf"), "{message}");
+    );
+    let line = text
+        .lines()
+        .position(|line| line.contains("<joint name=\"wrist_pitch\""))
+        .map(|index| index + 1)
+        .expect("wrist joint line");
+    let message = arm_error_of(&text);
+    assert!(
+        message.starts_with(&format!("crawler.urdf:{line}:")),
+        "{message}"
+    );
     assert!(message.contains("'wrist_pitch'"), "{message}");
     assert!(message.contains("axis xyz=\"0 0 1\""), "{message}");
     assert!(message.contains("\"0 1 0\""), "the fix: {message}");
