@@ -9,6 +9,7 @@ mod error;
 mod physics;
 mod robot_start;
 mod scene;
+mod sensors;
 
 use std::path::{Path, PathBuf};
 
@@ -18,6 +19,7 @@ pub use error::ScenarioError;
 pub use physics::PhysicsConfig;
 pub use robot_start::RobotStart;
 pub use scene::{BoxObstacle, Ground, Scene};
+pub use sensors::SensorsConfig;
 
 /// A scenario as read from its file, with the robot description path resolved.
 #[derive(Debug, Clone, Deserialize)]
@@ -36,6 +38,9 @@ pub struct Scenario {
     /// The static world around the robot.
     #[serde(default)]
     pub scene: Scene,
+    /// The emulated sensors' error and noise models; every field has a default.
+    #[serde(default)]
+    pub sensors: SensorsConfig,
     /// The file this came from (or the label given for inline text).
     #[serde(skip)]
     pub source: PathBuf,
@@ -90,6 +95,7 @@ impl Scenario {
         self.robot.validate().map_err(|(f, d)| invalid(f, d))?;
         self.physics.validate().map_err(|(f, d)| invalid(f, d))?;
         self.scene.validate().map_err(|(f, d)| invalid(f, d))?;
+        self.sensors.validate().map_err(|(f, d)| invalid(f, d))?;
         Ok(())
     }
 }
