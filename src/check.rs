@@ -4,6 +4,7 @@ use std::path::Path;
 use std::time::Duration;
 
 use crawler_robot::description::JointType;
+use crawler_robot::sensing::{SensingController, Sweep, TiltEstimate};
 use crawler_sim::SimWorld;
 
 use crate::loaded::Loaded;
@@ -78,6 +79,8 @@ pub fn run(path: &Path, settle_s: f64) -> anyhow::Result<()> {
         low_m, high_m
     );
 
+    print_sensing_plan(&loaded)?;
+
     world.advance(Duration::from_secs_f64(settle_s))?;
     let world_from_base = world.world_from_base();
     let (roll, pitch, yaw) = world_from_base.rotation.euler_angles();
@@ -96,6 +99,55 @@ pub fn run(path: &Path, settle_s: f64) -> anyhow::Result<()> {
             .joint_angles()
             .to_degrees()
             .map(|a| (a * 10.0).round() / 10.0)
+    );
+    Ok(())
+}
+
+/// Prints each sweep of the plan with its joint ranges, after checking that the arm
+/// reaches every target with the body at the scenario's start tilt.
+fn print_sensing_plan(loaded: &Loaded) -> anyhow::Result<()> {
+    let plan = &loaded.scenario.sensing;
+    if plan.sweeps.is_empty() {
+        println!("sensing    no sweeps");
+        return Ok(());
+    }
+    let [roll_deg, pitch_deg, _] = loaded.scenario.robot.rpy_deg;
+    let tilt = TiltEstimate {
+        roll_rad: roll_deg.to_radians(),
+        pitch_rad: pitch_deg.to_radians(),
+    };
+    let controller = SensingController::new(&loaded.arm, nalgebra::UnitQuaternion::identity());
+    for (index, sweep) in plan.sweeps.iter().enumerate() {
+        let targets = controller.sweep_targets(index, sweep, &tilt)?;
+        let kind = match sweep {
+            Sweep::Vertical { .. } => "vertical",
+            Sweep::Tilt { .. } => "tilt",
+        };
+        let mut low = [f64::INFINITY; 3];
+        let mut high = [f64::NEG_INFINITY; 3];
+        for (_, joints) in &targets {
+            for (i, angle) in joints.to_degrees().into_iter().enumerate() {
+                low[i] = low[i].min(angle);
+                high[i] = high[i].max(angle);
+            }
+        }
+        let ranges: Vec<String> = (0..3)
+            .map(|i| format!("{:.1}..{:.1}", low[i], high[i]))
+            .collect();
+        println!(
+            "sensing    sweep {index}: {kind}, {} scans, joints (deg) {}",
+            targets.len(),
+            ranges.join(", ")
+        );
+    }
+    println!(
+        "           {} reference points{}",
+        loaded.scenario.reference.len(),
+        if loaded.scenario.stairs.is_some() {
+            ", stairs"
+        } else {
+            ""
+        }
     );
     Ok(())
 }

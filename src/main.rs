@@ -3,6 +3,8 @@
 mod bench;
 mod check;
 mod loaded;
+mod replay;
+mod run;
 
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -28,6 +30,28 @@ enum Command {
         #[arg(long, default_value_t = 0.5)]
         settle_s: f64,
     },
+    /// Run a paper experiment on the twin: the sensing controller, eq. (1), and the
+    /// evaluation against ground truth; prints the table and writes report.json, cloud.ply
+    /// and scans.jsonl.
+    Run {
+        /// The scenario file, e.g. scenarios/valley.toml.
+        scenario: PathBuf,
+        /// Output folder [default: out/<scenario name>/].
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Seed of the sensor noise.
+        #[arg(long, default_value_t = 0)]
+        seed: u64,
+        /// Sensor noise: `none` gives exact ranges (still integer mm, still error codes).
+        #[arg(long, value_enum, default_value_t = Noise::Default)]
+        noise: Noise,
+    },
+    /// Recompute the cloud and the report of a run from its scans.jsonl, without
+    /// simulating: writes DIR/replay/{report.json, cloud.ply}.
+    Replay {
+        /// The run's output folder.
+        dir: PathBuf,
+    },
     /// Measure the physics: the cost of one step of the robot on the scenario's ground,
     /// and the real-time factor, as medians over several runs.
     Bench {
@@ -43,10 +67,36 @@ enum Command {
     },
 }
 
+/// Sensor noise on the command line.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+enum Noise {
+    /// Exact ranges and accelerometer.
+    None,
+    /// The scenario's (or the default) noise models.
+    Default,
+}
+
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let outcome = match cli.command {
         Command::Check { scenario, settle_s } => check::run(&scenario, settle_s),
+        Command::Run {
+            scenario,
+            out,
+            seed,
+            noise,
+        } => run::run(
+            &scenario,
+            &run::RunOptions {
+                out,
+                seed,
+                noise: match noise {
+                    Noise::None => crawler_sim::NoiseMode::None,
+                    Noise::Default => crawler_sim::NoiseMode::Default,
+                },
+            },
+        ),
+        Command::Replay { dir } => replay::run(&dir),
         Command::Bench {
             scenario,
             sim_s,

@@ -145,7 +145,7 @@ center_m = [-0.56, 0.0, 0.2]
         }
     }
     let err = outcome.expect_err("the robot should have tipped over within 3 s");
-    let message = format!("{err}");
+    let message = common::error_chain(&err);
     println!("{message}");
     assert!(message.contains("tipped over"), "{message}");
     assert!(

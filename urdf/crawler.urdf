@@ -176,12 +176,16 @@
     </collision>
   </link>
 
+  <!-- The elbow is two RC servos in series (paper sec. III-B: "to make the sensor flat
+       easily when folded"), so it turns further than one servo: +-170 deg, which lets the
+       arm fold the sensor down onto the upper surface and lift it straight up above the
+       shoulder. -->
   <joint name="elbow_pitch" type="revolute">
     <parent link="upper_arm"/>
     <child link="forearm"/>
     <origin xyz="0 0 0.16" rpy="0 0 0"/>
     <axis xyz="0 1 0"/>
-    <limit lower="-2.618" upper="2.618" effort="2.5" velocity="5.2"/>
+    <limit lower="-2.9671" upper="2.9671" effort="2.5" velocity="5.2"/>
     <dynamics damping="0.02" friction="0.0"/>
   </joint>
 

@@ -2,6 +2,7 @@
 
 use crate::description::DescriptionError;
 use crate::devices::DeviceError;
+use crate::evaluation::EvaluationError;
 use crate::kinematics::IkError;
 
 /// Any error of the robot-side code.
@@ -13,9 +14,15 @@ pub enum Error {
     /// An arm target the inverse kinematics cannot reach.
     #[error(transparent)]
     Ik(#[from] IkError),
+    /// A sensing run could not be carried out.
+    #[error(transparent)]
+    Sensing(#[from] crate::sensing::SensingError),
     /// A device (simulated or real) failed.
     #[error(transparent)]
     Device(#[from] DeviceError),
+    /// A point-cloud evaluation (plane fit, reference point, stairs) failed.
+    #[error(transparent)]
+    Evaluation(#[from] EvaluationError),
 }
 
 /// `Result` with this crate's [`Error`].

@@ -5,9 +5,12 @@
 //! simulator (`crawler-sim`) and the hardware drivers implement them. This crate never
 //! depends on a physics engine or a viewer.
 
+pub mod cloud;
 pub mod description;
 pub mod devices;
+pub mod evaluation;
 pub mod kinematics;
+pub mod sensing;
 pub mod time;
 
 mod error;

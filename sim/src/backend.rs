@@ -1,24 +1,73 @@
 //! The twin behind the robot's device traits: what the controller drives on the simulator.
+//! The world provides tracks, arm and clock; the emulated URG-04LX and accelerometer are
+//! built here from the same scenario, with their noise seeded, so a run repeats bit for bit.
 
 use std::time::Duration;
 
-use crawler_robot::devices::{ArmServos, Clock, DeviceError, TrackDrive, TrackSpeeds, TrackTravel};
+use crawler_robot::devices::{
+    AccelSample, Accelerometer, ArmServos, Clock, DeviceError, LaserScan, RangeFinder, TrackDrive,
+    TrackSpeeds, TrackTravel,
+};
 use crawler_robot::kinematics::ArmJoints;
 use crawler_robot::time::Timestamp;
 
+use crate::accelerometer::{AccelerometerEmulator, IMU_LINK, missing_imu_link};
 use crate::error::SimError;
+use crate::lrf::{LASER_LINK, LrfEmulator, ScanTruth, missing_laser_link};
+use crate::noise_mode::NoiseMode;
+use crate::scenario::Scenario;
 use crate::world::SimWorld;
 
-/// The simulated robot as the host code sees it. Waiting on its clock steps the physics.
+/// The simulated robot as the host code sees it. Waiting on its clock, or scanning, steps
+/// the physics.
 #[derive(Debug)]
 pub struct SimBackend {
     world: SimWorld,
+    lrf: LrfEmulator,
+    accelerometer: AccelerometerEmulator,
+    /// Ground truth of every scan taken through [`RangeFinder::scan`], in order.
+    scan_truths: Vec<ScanTruth>,
 }
 
 impl SimBackend {
-    /// Wraps a built world.
-    pub fn new(world: SimWorld) -> Self {
-        Self { world }
+    /// The robot of `world` (built from `scenario`) with its sensors: the URG-04LX sees
+    /// `scenario`'s scene and both sensors use `scenario.sensors`; their noise is drawn
+    /// from streams seeded by `seed`, or left out with [`NoiseMode::None`]. Fails if the
+    /// robot has no `laser` or `imu_link` link.
+    pub fn new(
+        world: SimWorld,
+        scenario: &Scenario,
+        seed: u64,
+        noise: NoiseMode,
+    ) -> Result<Self, SimError> {
+        if world.world_from_link(LASER_LINK).is_none() {
+            return Err(missing_laser_link());
+        }
+        if world.world_from_link(IMU_LINK).is_none() {
+            return Err(missing_imu_link());
+        }
+        Ok(Self {
+            lrf: LrfEmulator::new(&scenario.scene, &scenario.sensors.lrf, seed, noise),
+            accelerometer: AccelerometerEmulator::new(&scenario.sensors.accelerometer, seed, noise),
+            world,
+            scan_truths: Vec::new(),
+        })
+    }
+
+    /// The emulated URG-04LX (its scene, model and `cast_scan_at` for fixed poses).
+    pub fn lrf(&self) -> &LrfEmulator {
+        &self.lrf
+    }
+
+    /// Ground truth of every scan taken so far through [`RangeFinder::scan`], in the order
+    /// taken: the robot's and the sensor's poses when the front step passed.
+    pub fn scan_truths(&self) -> &[ScanTruth] {
+        &self.scan_truths
+    }
+
+    /// The emulated accelerometer (its bias, for ground truth).
+    pub fn accelerometer(&self) -> &AccelerometerEmulator {
+        &self.accelerometer
     }
 
     /// The world, for ground truth.
@@ -107,5 +156,24 @@ impl Clock for SimBackend {
         self.world
             .advance(span)
             .map_err(|err| Self::backend_error("twin", err))
+    }
+}
+
+impl RangeFinder for SimBackend {
+    fn scan(&mut self) -> Result<LaserScan, DeviceError> {
+        let (scan, truth) = self
+            .lrf
+            .scan(&mut self.world)
+            .map_err(|err| Self::backend_error("range finder", err))?;
+        self.scan_truths.push(truth);
+        Ok(scan)
+    }
+}
+
+impl Accelerometer for SimBackend {
+    fn read_acceleration(&mut self) -> Result<AccelSample, DeviceError> {
+        self.accelerometer
+            .sample(&self.world)
+            .map_err(|err| Self::backend_error("accelerometer", err))
     }
 }

@@ -1,20 +1,26 @@
 //! The crawler's digital twin: a rapier3d world built from the robot's URDF and a scenario,
 //! with conveyor-belt tracks, force-limited servo joints and a simulated clock, behind the
-//! device traits of `crawler-robot`.
+//! device traits of `crawler-robot`, with an emulated URG-04LX ([`lrf`]) and accelerometer.
 
+pub mod lrf;
 pub mod scenario;
 
+mod accelerometer;
 mod backend;
 mod convert;
 mod error;
+mod noise_mode;
 mod robot_build;
 mod scene_build;
 mod servo;
 mod tracks;
 mod world;
 
+pub use accelerometer::{AccelerometerConfig, AccelerometerEmulator, IMU_LINK};
 pub use backend::SimBackend;
 pub use error::{Result, SimError};
+pub use lrf::{LrfConfig, LrfEmulator, ScanTruth};
+pub use noise_mode::NoiseMode;
 pub use robot_build::LinkPlacement;
 pub use servo::{Servo, ServoLimits};
 pub use tracks::{TrackDriveState, TrackSide};

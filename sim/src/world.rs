@@ -1,4 +1,6 @@
 //! The twin's world: rapier's sets, the robot built into them, the scene, and the clock.
+//! It also tracks the accelerometer point's acceleration from step to step (rapier keeps
+//! velocities, not accelerations).
 
 use crawler_robot::description::RobotDescription;
 use crawler_robot::devices::TrackSpeeds;
@@ -7,6 +9,7 @@ use crawler_robot::time::Timestamp;
 use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
 use rapier3d::prelude::*;
 
+use crate::accelerometer::IMU_LINK;
 use crate::convert;
 use crate::error::{Result, SimError};
 use crate::robot_build::{BuiltRobot, LinkPlacement, build_robot};
@@ -39,6 +42,22 @@ pub struct SimWorld {
     /// step add up instead of each costing a whole step.
     waited_until: Timestamp,
     fault: Option<SimError>,
+    /// The accelerometer's point, if the robot has an imu_link.
+    imu: Option<ImuPoint>,
+}
+
+/// The origin of imu_link, followed across steps. Rapier integrates velocities first
+/// (symplectic Euler: `v += dt * a`, then `x += dt * v`), so the change of the point's
+/// velocity over a step, divided by the step, is the point's acceleration over that step.
+#[derive(Debug, Clone)]
+struct ImuPoint {
+    body: RigidBodyHandle,
+    body_from_imu: Isometry3<f64>,
+    /// The point's velocity in the world after the last step, m/s.
+    velocity_mps: Vector3<f64>,
+    /// The point's acceleration in the world over the last step, m/s^2 (zero before the
+    /// first step: the robot is placed at rest).
+    acceleration_mps2: Vector3<f64>,
 }
 
 impl std::fmt::Debug for SimWorld {
@@ -84,6 +103,17 @@ impl SimWorld {
             &mut multibody_joints,
         )?;
         let step_nanos = (physics.time_step_s * 1e9).round() as u64;
+        let imu = robot
+            .links
+            .iter()
+            .find(|link| link.name == IMU_LINK)
+            .map(|link| ImuPoint {
+                body: link.body,
+                body_from_imu: link.body_from_link,
+                // Every body is built at rest.
+                velocity_mps: Vector3::zeros(),
+                acceleration_mps2: Vector3::zeros(),
+            });
         Ok(Self {
             tracks: TrackDriveState::new(
                 physics.track_max_speed_mps,
@@ -107,6 +137,7 @@ impl SimWorld {
             step_nanos,
             waited_until: Timestamp::ZERO,
             fault: None,
+            imu,
         })
     }
 
@@ -148,6 +179,7 @@ impl SimWorld {
             &(),
         );
         self.step_count += 1;
+        self.track_imu(dt_s);
         if let Err(fault) = self.check_health() {
             self.fault = Some(fault.clone());
             return Err(fault);
@@ -171,6 +203,54 @@ impl SimWorld {
             self.step()?;
         }
         Ok(())
+    }
+
+    fn track_imu(&mut self, dt_s: f64) {
+        let Some(imu) = &self.imu else { return };
+        let velocity_mps = self.point_velocity_mps(imu.body, &imu.body_from_imu);
+        if let Some(imu) = &mut self.imu {
+            imu.acceleration_mps2 = (velocity_mps - imu.velocity_mps) / dt_s;
+            imu.velocity_mps = velocity_mps;
+        }
+    }
+
+    /// The world velocity of the origin of `body_from_point` on `body`, m/s.
+    fn point_velocity_mps(
+        &self,
+        body: RigidBodyHandle,
+        body_from_point: &Isometry3<f64>,
+    ) -> Vector3<f64> {
+        let point = self
+            .world_from_link_on(body, body_from_point)
+            .translation
+            .vector;
+        self.bodies.get(body).map_or_else(Vector3::zeros, |body| {
+            convert::vector3(body.velocity_at_point(Vector::new(
+                point.x as f32,
+                point.y as f32,
+                point.z as f32,
+            )))
+        })
+    }
+
+    /// Ground truth: the linear acceleration of the imu_link origin in the world over the
+    /// last step, m/s^2; `None` if the robot has no imu_link.
+    pub fn imu_acceleration_mps2(&self) -> Option<Vector3<f64>> {
+        self.imu.as_ref().map(|imu| imu.acceleration_mps2)
+    }
+
+    /// What an ideal accelerometer at imu_link reads: the specific force in imu_link,
+    /// `R_world_from_imu^T * (a_imu_world - g_world)`, m/s^2 (+9.81 along z at rest on
+    /// level ground); `None` if the robot has no imu_link.
+    pub fn imu_specific_force_mps2(&self) -> Option<Vector3<f64>> {
+        let imu = self.imu.as_ref()?;
+        let world_from_imu = self.world_from_link_on(imu.body, &imu.body_from_imu);
+        let gravity_mps2 = Vector3::new(0.0, 0.0, self.physics.gravity_z_mps2);
+        Some(
+            world_from_imu
+                .rotation
+                .inverse_transform_vector(&(imu.acceleration_mps2 - gravity_mps2)),
+        )
     }
 
     fn check_health(&self) -> Result<()> {

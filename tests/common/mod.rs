@@ -10,7 +10,7 @@ use crawler_robot::description::RobotDescription;
 use crawler_robot::devices::Clock;
 use crawler_robot::kinematics::ArmModel;
 use crawler_sim::scenario::Scenario;
-use crawler_sim::{SimBackend, SimWorld};
+use crawler_sim::{NoiseMode, SimBackend, SimWorld};
 
 /// The workspace root.
 pub fn root() -> PathBuf {
@@ -39,11 +39,17 @@ pub fn arm_model(scenario: &Scenario) -> ArmModel {
     ArmModel::from_description(&description(scenario)).unwrap_or_else(|err| panic!("{err}"))
 }
 
-/// The twin of `scenario` behind the device traits.
+/// The twin of `scenario` behind the device traits, with the sensors' default noise from
+/// seed 0.
 pub fn backend(scenario: &Scenario) -> SimBackend {
+    backend_with(scenario, 0, NoiseMode::Default)
+}
+
+/// The twin of `scenario` behind the device traits, with sensor noise `noise` from `seed`.
+pub fn backend_with(scenario: &Scenario, seed: u64, noise: NoiseMode) -> SimBackend {
     let world =
         SimWorld::new(scenario, &description(scenario)).unwrap_or_else(|err| panic!("{err}"));
-    SimBackend::new(world)
+    SimBackend::new(world, scenario, seed, noise).unwrap_or_else(|err| panic!("{err}"))
 }
 
 /// Waits `seconds` on the robot's clock, failing the test on a device error.
@@ -73,4 +79,16 @@ pub fn temp_files(files: &[(&str, &str)]) -> tempfile::TempDir {
 
 fn write(dir: &Path, name: &str, text: &str) {
     std::fs::write(dir.join(name), text).unwrap_or_else(|err| panic!("writing {name}: {err}"));
+}
+
+/// An error and its sources, as `outer: inner: ...` (what `twin` prints).
+pub fn error_chain(err: &dyn std::error::Error) -> String {
+    let mut text = err.to_string();
+    let mut source = err.source();
+    while let Some(inner) = source {
+        text.push_str(": ");
+        text.push_str(&inner.to_string());
+        source = inner.source();
+    }
+    text
 }

@@ -120,6 +120,20 @@ impl RobotDescription {
     }
 }
 
+impl RobotDescription {
+    /// `from_from_to`: the frame of link `to` in link `from`, when only fixed joints lie
+    /// between them (a sensor mount, the body's upper surface); `None` otherwise.
+    pub fn fixed_transform(&self, from: &str, to: &str) -> Option<nalgebra::Isometry3<f64>> {
+        let chain = self.chain(from, to)?;
+        chain
+            .iter()
+            .try_fold(nalgebra::Isometry3::identity(), |acc, joint| {
+                (joint.joint_type == JointType::Fixed)
+                    .then(|| acc * pose_to_isometry(&joint.origin))
+            })
+    }
+}
+
 /// The rigid transform of a URDF `<origin>`: translation, then fixed-axis roll, pitch, yaw.
 pub fn pose_to_isometry(pose: &Pose) -> nalgebra::Isometry3<f64> {
     let [x, y, z] = pose.xyz.0;

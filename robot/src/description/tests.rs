@@ -40,7 +40,7 @@ fn a_missing_link_is_named_with_its_joint_and_line() {
 #[test]
 fn a_revolute_joint_without_limits_is_rejected() {
     let text = CRAWLER.replace(
-        r#"<limit lower="-2.618" upper="2.618" effort="2.5" velocity="5.2"/>"#,
+        r#"<limit lower="-2.9671" upper="2.9671" effort="2.5" velocity="5.2"/>"#,
         "",
     );
     let message = error_of(&text);

@@ -23,7 +23,7 @@ pub enum DeviceError {
     },
     /// The backend behind the device failed: a broken link, or the simulated robot
     /// tipping over or becoming unstable. The source says which.
-    #[error("{device}: {source}")]
+    #[error("{device} failed")]
     Backend {
         /// Which device.
         device: &'static str,

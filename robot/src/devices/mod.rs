@@ -12,9 +12,9 @@ mod track_drive;
 
 pub use accelerometer::{AccelSample, Accelerometer};
 pub use arm_servos::ArmServos;
-pub use range_finder::{LaserScan, RangeFinder, RangeReading, ScanGeometry};
 pub use clock::Clock;
 pub use error::DeviceError;
+pub use range_finder::{LaserScan, RangeFinder, RangeReading, ScanGeometry};
 pub use track_drive::{TrackDrive, TrackSpeeds, TrackTravel};
 
 /// Everything the controller drives: tracks, arm, range finder, accelerometer and clock of

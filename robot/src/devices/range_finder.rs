@@ -86,7 +86,7 @@ impl LaserScan {
                     RangeReading::Error { code: raw_mm }
                 } else {
                     RangeReading::Distance {
-                        range_m: f64::from(raw_mm) * 1e-3,
+                        range_m: f64::from(raw_mm) / 1000.0,
                     }
                 };
                 (step, geometry.angle_rad(step), reading)
@@ -118,8 +118,12 @@ mod tests {
         let last_rad = g.angle_rad(g.last_step);
         assert!((first_rad + 2.08621).abs() < 1e-5, "{first_rad}");
         assert!((last_rad - 2.09235).abs() < 1e-5, "{last_rad}");
+        // 681 steps between the first and last beam centres; 682 beams of 0.3516 deg each
+        // cover the 239.77 deg the datasheet quotes.
         let span_deg = (last_rad - first_rad).to_degrees();
-        assert!((span_deg - 239.77).abs() < 0.01, "{span_deg}");
+        assert!((span_deg - 239.414).abs() < 0.001, "{span_deg}");
+        let coverage_deg = g.beam_count() as f64 * 360.0 / f64::from(g.steps_per_turn);
+        assert!((coverage_deg - 239.77).abs() < 0.01, "{coverage_deg}");
         let step_us = g.time_of_step(1).as_secs_f64() * 1e6;
         assert!((step_us - 97.66).abs() < 0.01, "{step_us}");
     }

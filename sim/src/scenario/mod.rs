@@ -6,19 +6,24 @@
 //! field.
 
 mod error;
+mod experiment;
 mod physics;
 mod robot_start;
 mod scene;
+mod scene_faces;
 mod sensors;
 
 use std::path::{Path, PathBuf};
 
 use serde::Deserialize;
 
+pub use crawler_robot::sensing::SensingPlan;
 pub use error::ScenarioError;
+pub use experiment::{FaceRef, PaperRow, ReferenceSpec, StairsSpec};
 pub use physics::PhysicsConfig;
 pub use robot_start::RobotStart;
 pub use scene::{BoxObstacle, Ground, Scene};
+pub use scene_faces::SceneFace;
 pub use sensors::SensorsConfig;
 
 /// A scenario as read from its file, with the robot description path resolved.
@@ -41,6 +46,16 @@ pub struct Scenario {
     /// The emulated sensors' error and noise models; every field has a default.
     #[serde(default)]
     pub sensors: SensorsConfig,
+    /// The experiment: the sweeps the controller carries out. Empty for a scene that is
+    /// only driven or checked.
+    #[serde(default)]
+    pub sensing: SensingPlan,
+    /// Reference points the cloud is measured at, as the paper's Tables I and II.
+    #[serde(default)]
+    pub reference: Vec<ReferenceSpec>,
+    /// Stairs whose rise and run are recovered from the cloud.
+    #[serde(default)]
+    pub stairs: Option<StairsSpec>,
     /// The file this came from (or the label given for inline text).
     #[serde(skip)]
     pub source: PathBuf,
@@ -96,6 +111,17 @@ impl Scenario {
         self.physics.validate().map_err(|(f, d)| invalid(f, d))?;
         self.scene.validate().map_err(|(f, d)| invalid(f, d))?;
         self.sensors.validate().map_err(|(f, d)| invalid(f, d))?;
+        self.sensing.validate().map_err(|(f, d)| invalid(f, d))?;
+        for (index, reference) in self.reference.iter().enumerate() {
+            reference
+                .validate(index, &self.scene)
+                .map_err(|(f, d)| invalid(f, d))?;
+        }
+        if let Some(stairs) = &self.stairs {
+            stairs
+                .validate(&self.scene)
+                .map_err(|(f, d)| invalid(f, d))?;
+        }
         Ok(())
     }
 }

@@ -9,7 +9,7 @@ use super::check_finite;
 #[derive(Debug, Clone, Deserialize, Default)]
 #[serde(deny_unknown_fields)]
 pub struct Scene {
-    /// The ground plane z = 0. Default: present, friction 0.8.
+    /// The ground plane z = 0. Default: present, friction 0.8, not dark.
     #[serde(default)]
     pub ground: Ground,
     /// Boxes: walls, steps, slopes, obstacles.
@@ -25,6 +25,10 @@ pub struct Ground {
     pub enabled: bool,
     /// Friction coefficient. Default 0.8 (rubber on concrete or wood).
     pub friction: f64,
+    /// Whether the surface is dark (black rubber, asphalt, dark carpet): the emulated
+    /// URG-04LX gets a return from it only up to `sensors.lrf.dark_max_range_m` and reports
+    /// a weak-reflection error beyond. Default false (a bright, diffuse floor).
+    pub dark: bool,
 }
 
 impl Default for Ground {
@@ -32,6 +36,7 @@ impl Default for Ground {
         Self {
             enabled: true,
             friction: 0.8,
+            dark: false,
         }
     }
 }
@@ -52,6 +57,12 @@ pub struct BoxObstacle {
     /// Friction coefficient. Default 0.8.
     #[serde(default = "default_friction")]
     pub friction: f64,
+    /// Whether the surface is dark (black paint, rubber, absorbent foam): the emulated
+    /// URG-04LX gets a return from it only up to `sensors.lrf.dark_max_range_m` and reports
+    /// a weak-reflection error beyond. Default false (a bright, diffuse surface such as
+    /// white paper or painted wood, as the datasheet's ranges are stated for).
+    #[serde(default)]
+    pub dark: bool,
 }
 
 fn default_friction() -> f64 {

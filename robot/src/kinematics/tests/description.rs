@@ -7,7 +7,7 @@ fn limits_body_top_and_shoulder_come_from_the_urdf() {
     let model = crawler();
     let [shoulder, elbow, wrist] = model.joint_limits();
     assert_eq!([shoulder.name, elbow.name, wrist.name], ArmJoints::NAMES);
-    assert_eq!((elbow.lower_rad, elbow.upper_rad), (-2.618, 2.618));
+    assert_eq!((elbow.lower_rad, elbow.upper_rad), (-2.9671, 2.9671));
     assert_eq!((wrist.effort_nm, wrist.velocity_radps), (1.0, 5.2));
     assert_eq!(
         (shoulder.lower_rad, shoulder.upper_rad, shoulder.effort_nm),
@@ -49,8 +49,8 @@ fn a_wrist_axis_along_z_is_rejected_naming_the_wrist() {
 #[test]
 fn an_origin_rolled_out_of_the_plane_is_rejected_naming_its_joint() {
     let message = arm_error_of(&edited(
-        "<origin xyz=\"0 0 0.16\" rpy=\"0 0 0\"/>\n    <axis xyz=\"0 1 0\"/>\n    <limit lower=\"-2.618\"",
-        "<origin xyz=\"0 0 0.16\" rpy=\"0.1 0 0\"/>\n    <axis xyz=\"0 1 0\"/>\n    <limit lower=\"-2.618\"",
+        "<origin xyz=\"0 0 0.16\" rpy=\"0 0 0\"/>\n    <axis xyz=\"0 1 0\"/>\n    <limit lower=\"-2.9671\"",
+        "<origin xyz=\"0 0 0.16\" rpy=\"0.1 0 0\"/>\n    <axis xyz=\"0 1 0\"/>\n    <limit lower=\"-2.9671\"",
     ));
     assert!(message.contains("'elbow_pitch'"), "{message}");
     assert!(message.contains("rpy=\"0.1 0 0\""), "{message}");

@@ -61,8 +61,8 @@ fn a_positive_wrist_angle_pitches_the_sensor_nose_down() {
 #[test]
 fn the_elbow_axis_sign_is_taken_from_the_urdf() {
     let text = edited(
-        "<axis xyz=\"0 1 0\"/>\n    <limit lower=\"-2.618\"",
-        "<axis xyz=\"0 -1 0\"/>\n    <limit lower=\"-2.618\"",
+        "<axis xyz=\"0 1 0\"/>\n    <limit lower=\"-2.9671\"",
+        "<axis xyz=\"0 -1 0\"/>\n    <limit lower=\"-2.9671\"",
     );
     // With the axis reversed a positive elbow angle leans the forearm backward.
     let laser = model_of(&text).laser_planar(ArmJoints::from_degrees([0.0, 90.0, 0.0]));

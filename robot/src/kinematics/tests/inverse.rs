@@ -133,8 +133,8 @@ fn a_sensor_pitched_past_the_wrist_limit_names_the_wrist() {
 
 #[test]
 fn a_wrist_close_to_the_shoulder_names_the_elbow() {
-    // Either branch folds the elbow 165 deg; it is limited to +-150 deg.
-    assert_needs_beyond_limit([-80.0, 165.0, -85.0], "elbow_pitch", 165.0);
+    // Either branch folds the elbow 175 deg; it is limited to +-170 deg.
+    assert_needs_beyond_limit([-80.0, 175.0, -95.0], "elbow_pitch", 175.0);
 }
 
 #[test]

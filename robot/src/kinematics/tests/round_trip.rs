@@ -89,8 +89,8 @@ fn fk_of_ik_returns_the_target_over_the_workspace() {
 #[test]
 fn fk_of_ik_round_trips_with_a_reversed_elbow_axis() {
     let text = edited(
-        "<axis xyz=\"0 1 0\"/>\n    <limit lower=\"-2.618\"",
-        "<axis xyz=\"0 -1 0\"/>\n    <limit lower=\"-2.618\"",
+        "<axis xyz=\"0 1 0\"/>\n    <limit lower=\"-2.9671\"",
+        "<axis xyz=\"0 -1 0\"/>\n    <limit lower=\"-2.9671\"",
     );
     assert_round_trip(&round_trip_grid(&model_of(&text)), 0.60);
 }

@@ -1,0 +1,40 @@
+//! Settings of a stairs measurement.
+
+use super::RobustFitConfig;
+use super::config_error::{ConfigError, check_length};
+
+/// How [`measure_stairs`](super::measure_stairs) picks and fits treads and risers.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StairsConfig {
+    /// Half thickness of a face's region of interest about its nominal plane, m. Keep it
+    /// below the rise and the run, or a tread picks up the next tread. Default 0.03.
+    /// Finite, > 0.
+    pub band_m: f64,
+    /// Shrinks each face's rectangle on every side, m, keeping the nosing and the inner
+    /// corner (where tread and riser meet) out of both. Default 0.02. Finite, >= 0.
+    pub edge_margin_m: f64,
+    /// Fewest points a face needs, selected and kept by the robust fit. Default 12.
+    pub min_points_per_face: usize,
+    /// The robust plane fit of each face. Default [`RobustFitConfig::default`].
+    pub fit: RobustFitConfig,
+}
+
+impl Default for StairsConfig {
+    fn default() -> Self {
+        Self {
+            band_m: 0.03,
+            edge_margin_m: 0.02,
+            min_points_per_face: 12,
+            fit: RobustFitConfig::default(),
+        }
+    }
+}
+
+impl StairsConfig {
+    /// An error naming the first field out of range.
+    pub fn validate(&self) -> Result<(), ConfigError> {
+        check_length("band_m", self.band_m, false)?;
+        check_length("edge_margin_m", self.edge_margin_m, true)?;
+        self.fit.validate()
+    }
+}

@@ -1,0 +1,66 @@
+//! Rows of the reference-point table.
+
+use nalgebra::Point3;
+
+use crate::evaluation::{ReferenceRow, RowError};
+
+#[test]
+fn row_has_the_papers_columns_and_the_position_error() {
+    let row = ReferenceRow::from_positions(
+        "A",
+        &Point3::new(0.0, 0.0, 0.5),
+        &Point3::new(3.0, 4.0, 0.5),
+        &Point3::new(0.01, 0.0, 0.5),
+        &Point3::new(3.01, 4.003, 0.5),
+    )
+    .unwrap_or_else(|err| panic!("{err}"));
+    // actual |(3, 4, 0)| = 5 m; measured |(3.0, 4.003, 0)| = sqrt(25.024009) m.
+    let expected_measured_mm = 25.024_009_f64.sqrt() * 1e3;
+    let close = |a: f64, b: f64| (a - b).abs() < 1e-9;
+    assert!(close(row.actual_mm, 5000.0), "{row:?}");
+    assert!(close(row.measured_mm, expected_measured_mm), "{row:?}");
+    assert!(
+        close(row.error_mm, expected_measured_mm - 5000.0),
+        "{row:?}"
+    );
+    assert!((row.error_mm - 2.400_32).abs() < 1e-5, "{row:?}");
+    let ratio = row.error_ratio_pct.unwrap_or(f64::NAN);
+    assert!((ratio - 0.048_006_4).abs() < 1e-6, "{row:?}");
+    // |(0.01, 0.003, 0)| m.
+    assert!(
+        close(row.position_error_mm, 0.000_109_f64.sqrt() * 1e3),
+        "{row:?}"
+    );
+}
+
+#[test]
+fn zero_actual_distance_has_no_ratio() {
+    let origin = Point3::new(1.0, 2.0, 3.0);
+    let row = ReferenceRow::from_positions(
+        "Z",
+        &origin,
+        &origin,
+        &origin,
+        &Point3::new(1.0, 2.0, 3.001),
+    )
+    .unwrap_or_else(|err| panic!("{err}"));
+    assert_eq!(row.actual_mm, 0.0);
+    assert!((row.error_mm - 1.0).abs() < 1e-9, "{row:?}");
+    assert_eq!(row.error_ratio_pct, None);
+}
+
+#[test]
+fn non_finite_inputs_are_named() {
+    let p = Point3::new(1.0, 0.0, 0.0);
+    let bad = Point3::new(f64::NAN, 0.0, 0.0);
+    assert_eq!(
+        ReferenceRow::from_positions("A", &p, &p, &bad, &p).err(),
+        Some(RowError {
+            reference: "A".into(),
+            input: "measured sensor origin"
+        })
+    );
+    let huge = Point3::new(f64::MAX, 0.0, 0.0);
+    let err = ReferenceRow::from_positions("A", &-huge, &huge, &p, &p).err();
+    assert!(err.is_some_and(|e| e.input.contains("overflows")));
+}

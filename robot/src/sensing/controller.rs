@@ -1,0 +1,147 @@
+//! The sensing controller: carries out a plan through the device traits only, so the same
+//! code runs on the twin and on the real robot.
+
+use nalgebra::UnitQuaternion;
+
+use super::error::SensingError;
+use super::plan::{SensingPlan, Sweep};
+use super::record::{RecordedScan, ScanTarget, SensingRun};
+use super::settle::{ArmSettle, wait_for_arm};
+use super::tilt::{TiltEstimate, estimate_tilt};
+use crate::devices::Robot;
+use crate::kinematics::{ArmJoints, ArmModel, PlanarPose};
+
+/// Runs sensing plans on a robot whose arm is `arm`.
+#[derive(Debug, Clone)]
+pub struct SensingController<'a> {
+    arm: &'a ArmModel,
+    base_from_imu: UnitQuaternion<f64>,
+}
+
+impl<'a> SensingController<'a> {
+    /// A controller for `arm`, with the accelerometer mounted at `base_from_imu`.
+    pub fn new(arm: &'a ArmModel, base_from_imu: UnitQuaternion<f64>) -> Self {
+        Self { arm, base_from_imu }
+    }
+
+    /// The joint targets of a sweep for a body tilt, in order; the first unreachable
+    /// target is an error naming the sweep and the target.
+    pub fn sweep_targets(
+        &self,
+        sweep_index: usize,
+        sweep: &Sweep,
+        tilt: &TiltEstimate,
+    ) -> Result<Vec<(ScanTarget, ArmJoints)>, SensingError> {
+        let unreachable = |target: ScanTarget| {
+            move |source| SensingError::Unreachable {
+                sweep: sweep_index,
+                target: target.to_string(),
+                source,
+            }
+        };
+        match sweep {
+            Sweep::Vertical {
+                x_m,
+                heights_above_top_mm,
+            } => heights_above_top_mm
+                .iter()
+                .map(|height_mm| {
+                    let target = ScanTarget::Height {
+                        above_top_m: height_mm * 1e-3,
+                    };
+                    self.arm
+                        .solve_flat_at_height(height_mm * 1e-3, *x_m, tilt.pitch_rad)
+                        .map(|joints| (target, joints))
+                        .map_err(unreachable(target))
+                })
+                .collect(),
+            Sweep::Tilt {
+                x_m,
+                z_m,
+                pitch_deg,
+            } => {
+                let pitches = pitch_deg.angles_rad().unwrap_or_default();
+                pitches
+                    .into_iter()
+                    .map(|pitch_rad| {
+                        let target = ScanTarget::Pitch { pitch_rad };
+                        self.arm
+                            .solve(PlanarPose::new(*x_m, *z_m, pitch_rad))
+                            .map(|joints| (target, joints))
+                            .map_err(unreachable(target))
+                    })
+                    .collect()
+            }
+        }
+    }
+
+    /// Carries out `plan`: for each sweep, estimates the tilt with the robot at rest,
+    /// checks every target is reachable, then for each target moves the arm, waits for it
+    /// to settle, scans, and records the scan with the measured joint angles and tilt.
+    /// `on_scan` sees each scan as it is recorded (to log or stream it).
+    pub fn run(
+        &self,
+        robot: &mut impl Robot,
+        plan: &SensingPlan,
+        mut on_scan: impl FnMut(&RecordedScan),
+    ) -> Result<SensingRun, SensingError> {
+        let mut run = SensingRun::default();
+        for (sweep_index, sweep) in plan.sweeps.iter().enumerate() {
+            let tilt = estimate_tilt(robot, &self.base_from_imu, &plan.tilt)?;
+            let targets = self.sweep_targets(sweep_index, sweep, &tilt)?;
+            for (target, joints) in targets {
+                robot.set_joint_targets(joints)?;
+                let before = match wait_for_arm(robot, joints, &plan.settle)? {
+                    ArmSettle::Settled(angles) => angles,
+                    ArmSettle::TimedOut(angles) => {
+                        return Err(not_settled(sweep_index, target, joints, angles, plan));
+                    }
+                };
+                let scan = robot.scan()?;
+                let after = robot.joint_angles()?;
+                let measured = ArmJoints::from_array(
+                    [0, 1, 2].map(|i| 0.5 * (before.to_array()[i] + after.to_array()[i])),
+                );
+                let recorded = RecordedScan {
+                    index: u32::try_from(run.scans.len()).unwrap_or(u32::MAX),
+                    sweep: sweep_index,
+                    target,
+                    scan,
+                    joints: measured,
+                    tilt,
+                    base_from_laser: self.arm.base_from_laser(measured),
+                    map_from_base: tilt.map_from_base(),
+                };
+                on_scan(&recorded);
+                run.scans.push(recorded);
+            }
+        }
+        Ok(run)
+    }
+}
+
+fn not_settled(
+    sweep: usize,
+    target: ScanTarget,
+    joints: ArmJoints,
+    angles: ArmJoints,
+    plan: &SensingPlan,
+) -> SensingError {
+    let (index, _) = joints
+        .to_array()
+        .iter()
+        .zip(angles.to_array())
+        .map(|(t, a)| (t - a).abs())
+        .enumerate()
+        .fold((0, f64::NEG_INFINITY), |best, (i, e)| {
+            if e > best.1 { (i, e) } else { best }
+        });
+    SensingError::ArmNotSettled {
+        sweep,
+        target: target.to_string(),
+        joint: ArmJoints::NAMES[index],
+        angle_deg: angles.to_array()[index].to_degrees(),
+        target_deg: joints.to_array()[index].to_degrees(),
+        timeout_s: plan.settle.timeout_s,
+    }
+}

@@ -1,0 +1,19 @@
+//! The paper's 3D sensing (sec. III-E, IV): sensing plans, the controller that carries them
+//! out through the device traits, the tilt estimate from the accelerometer, and the 3D
+//! points of eq. (1).
+
+mod controller;
+mod error;
+mod plan;
+mod points;
+mod record;
+mod settle;
+mod tilt;
+
+pub use controller::SensingController;
+pub use error::SensingError;
+pub use plan::{AngleRange, SensingPlan, SettleConfig, Sweep, TiltConfig};
+pub use points::{ScanPointStats, scan_points};
+pub use record::{RecordedScan, ScanTarget, SensingRun};
+pub use settle::wait_for_arm;
+pub use tilt::{TiltEstimate, estimate_tilt, tilt_from_specific_force};

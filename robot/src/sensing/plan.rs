@@ -1,0 +1,238 @@
+//! Sensing plans as scenario data: which sweeps, at which arm targets, and how long to
+//! wait for the arm and the tilt estimate.
+
+use serde::{Deserialize, Serialize};
+
+/// An inclusive range of angles, deg: `from`, `from + step`, ... up to `to` (the last
+/// value is `to` itself when the span is a whole number of steps).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct AngleRange {
+    /// First angle, deg.
+    pub from: f64,
+    /// Last angle, deg.
+    pub to: f64,
+    /// Spacing, deg; positive (the direction follows `from` -> `to`).
+    pub step: f64,
+}
+
+impl AngleRange {
+    /// The angles, rad; an error message if the range is not usable.
+    pub fn angles_rad(&self) -> Result<Vec<f64>, String> {
+        if !(self.from.is_finite() && self.to.is_finite() && self.step.is_finite()) {
+            return Err(format!("{self:?} must be finite"));
+        }
+        if self.step <= 0.0 {
+            return Err(format!("step {} must be positive", self.step));
+        }
+        let span = self.to - self.from;
+        let count = (span.abs() / self.step + 1e-9).floor() as usize + 1;
+        if count > 10_000 {
+            return Err(format!("{count} angles is more than 10000"));
+        }
+        let direction = span.signum();
+        Ok((0..count)
+            .map(|index| (self.from + direction * self.step * index as f64).to_radians())
+            .collect())
+    }
+}
+
+/// One sweep of the sensor.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
+pub enum Sweep {
+    /// The paper's vertical sweep: the sensor held flat (its pitch compensated from the
+    /// measured body tilt) and lifted through a list of heights above the body's upper
+    /// surface at one x in base_link; one scan per height.
+    Vertical {
+        /// Sensor x in base_link, m.
+        x_m: f64,
+        /// Scan-origin heights above the upper surface, mm (the paper speaks mm).
+        heights_above_top_mm: Vec<f64>,
+    },
+    /// The paper's tilt sweep: the sensor held at one point in base_link and pitched
+    /// through a range of angles; one scan per angle.
+    Tilt {
+        /// Sensor x in base_link, m.
+        x_m: f64,
+        /// Sensor z in base_link, m.
+        z_m: f64,
+        /// Sensor pitch in base_link (positive nose-down), deg.
+        pitch_deg: AngleRange,
+    },
+}
+
+/// When the arm counts as settled before a scan.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct SettleConfig {
+    /// Every joint within this of its target, deg. Default 2 (the servos' gravity sag
+    /// stays under 1 deg; the measured angles, not the targets, go into eq. (1)).
+    pub position_tolerance_deg: f64,
+    /// Every joint slower than this, deg/s. Default 0.5.
+    pub speed_tolerance_degps: f64,
+    /// For this long, s. Default 0.1.
+    pub hold_s: f64,
+    /// Polling interval, s. Default 0.02.
+    pub poll_s: f64,
+    /// Give up (the arm is blocked, a servo failed) after this long, s. Default 5.
+    pub timeout_s: f64,
+}
+
+impl Default for SettleConfig {
+    fn default() -> Self {
+        Self {
+            position_tolerance_deg: 2.0,
+            speed_tolerance_degps: 0.5,
+            hold_s: 0.1,
+            poll_s: 0.02,
+            timeout_s: 5.0,
+        }
+    }
+}
+
+/// How the body tilt is estimated before each sweep.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct TiltConfig {
+    /// Accelerometer samples averaged. Default 50.
+    pub samples: usize,
+    /// Time between samples, s. Default 0.01 (100 Hz, 0.5 s in all).
+    pub interval_s: f64,
+}
+
+impl Default for TiltConfig {
+    fn default() -> Self {
+        Self {
+            samples: 50,
+            interval_s: 0.01,
+        }
+    }
+}
+
+/// A whole sensing experiment: sweeps in order, and the waits around them.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
+#[serde(deny_unknown_fields)]
+pub struct SensingPlan {
+    /// The sweeps, carried out in order.
+    #[serde(default, rename = "sweep")]
+    pub sweeps: Vec<Sweep>,
+    /// When the arm counts as settled.
+    #[serde(default)]
+    pub settle: SettleConfig,
+    /// How the tilt is estimated.
+    #[serde(default)]
+    pub tilt: TiltConfig,
+}
+
+impl SensingPlan {
+    /// Checks the plan's numbers; the error is the field and what is wrong.
+    pub fn validate(&self) -> Result<(), (String, String)> {
+        for (index, sweep) in self.sweeps.iter().enumerate() {
+            let field = |name: &str| format!("sensing.sweep[{index}].{name}");
+            match sweep {
+                Sweep::Vertical {
+                    x_m,
+                    heights_above_top_mm,
+                } => {
+                    if !x_m.is_finite() {
+                        return Err((field("x_m"), format!("{x_m} must be finite")));
+                    }
+                    if heights_above_top_mm.is_empty()
+                        || heights_above_top_mm.iter().any(|h| !h.is_finite())
+                    {
+                        return Err((
+                            field("heights_above_top_mm"),
+                            "must be a non-empty list of finite heights".to_owned(),
+                        ));
+                    }
+                }
+                Sweep::Tilt {
+                    x_m,
+                    z_m,
+                    pitch_deg,
+                } => {
+                    if !(x_m.is_finite() && z_m.is_finite()) {
+                        return Err((field("x_m"), format!("({x_m}, {z_m}) must be finite")));
+                    }
+                    pitch_deg
+                        .angles_rad()
+                        .map_err(|detail| (field("pitch_deg"), detail))?;
+                }
+            }
+        }
+        let s = &self.settle;
+        for (name, value) in [
+            ("position_tolerance_deg", s.position_tolerance_deg),
+            ("speed_tolerance_degps", s.speed_tolerance_degps),
+            ("hold_s", s.hold_s),
+            ("poll_s", s.poll_s),
+            ("timeout_s", s.timeout_s),
+        ] {
+            if !(value.is_finite() && value > 0.0) {
+                return Err((
+                    format!("sensing.settle.{name}"),
+                    format!("{value} must be positive"),
+                ));
+            }
+        }
+        if !(self.tilt.interval_s.is_finite()
+            && self.tilt.interval_s > 0.0
+            && self.tilt.samples > 0)
+        {
+            return Err((
+                "sensing.tilt".to_owned(),
+                format!("{:?}: samples and interval_s must be positive", self.tilt),
+            ));
+        }
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_papers_tilt_ranges_have_the_papers_counts() {
+        let valley = AngleRange {
+            from: 0.0,
+            to: 90.0,
+            step: 1.8,
+        }
+        .angles_rad()
+        .expect("valid");
+        assert_eq!(valley.len(), 51);
+        assert!(
+            (valley[50].to_degrees() - 90.0).abs() < 1e-9,
+            "{}",
+            valley[50].to_degrees()
+        );
+        let cave = AngleRange {
+            from: 0.0,
+            to: 70.0,
+            step: 1.8,
+        }
+        .angles_rad()
+        .expect("valid");
+        assert_eq!(cave.len(), 39, "0..70 in 1.8 deg steps ends at 68.4");
+        let down = AngleRange {
+            from: 215.0,
+            to: 145.0,
+            step: 1.8,
+        }
+        .angles_rad()
+        .expect("valid");
+        assert_eq!(down.len(), 39);
+        assert!(down[1] < down[0]);
+        assert!(
+            AngleRange {
+                from: 0.0,
+                to: 1.0,
+                step: 0.0
+            }
+            .angles_rad()
+            .is_err()
+        );
+    }
+}

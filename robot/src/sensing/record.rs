@@ -1,0 +1,63 @@
+//! What a sensing run records: every scan with the poses eq. (1) needs.
+
+use nalgebra::Isometry3;
+use serde::{Deserialize, Serialize};
+
+use super::tilt::TiltEstimate;
+use crate::devices::LaserScan;
+use crate::kinematics::ArmJoints;
+
+/// The arm target a scan was taken at.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "snake_case")]
+pub enum ScanTarget {
+    /// Vertical sweep: flat at this height above the upper surface, m.
+    Height { above_top_m: f64 },
+    /// Tilt sweep: this sensor pitch in base_link, rad.
+    Pitch { pitch_rad: f64 },
+}
+
+impl std::fmt::Display for ScanTarget {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Self::Height { above_top_m } => write!(f, "height {:.0} mm", above_top_m * 1e3),
+            Self::Pitch { pitch_rad } => write!(f, "pitch {:.1} deg", pitch_rad.to_degrees()),
+        }
+    }
+}
+
+/// One scan and the poses it was taken at: the raw readings (error codes kept), the arm's
+/// measured angles, and the transforms of eq. (1).
+#[derive(Debug, Clone, PartialEq)]
+pub struct RecordedScan {
+    /// Position in the run, from 0.
+    pub index: u32,
+    /// Which sweep of the plan.
+    pub sweep: usize,
+    /// The target the arm was commanded to.
+    pub target: ScanTarget,
+    /// The scan as the device gave it.
+    pub scan: LaserScan,
+    /// The arm's measured joint angles, the mean of the readings before and after the scan.
+    pub joints: ArmJoints,
+    /// The body tilt estimated before the sweep.
+    pub tilt: TiltEstimate,
+    /// rH_s of eq. (1): the laser in base_link, from the measured joint angles.
+    pub base_from_laser: Isometry3<f64>,
+    /// 0H_r of eq. (1): base_link in the robot's gravity-aligned map frame (its start pose).
+    pub map_from_base: Isometry3<f64>,
+}
+
+impl RecordedScan {
+    /// The laser in the map frame: 0H_r * rH_s.
+    pub fn map_from_laser(&self) -> Isometry3<f64> {
+        self.map_from_base * self.base_from_laser
+    }
+}
+
+/// Everything a sensing run produced, in order.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct SensingRun {
+    /// The scans in the order taken.
+    pub scans: Vec<RecordedScan>,
+}

@@ -1,0 +1,285 @@
+//! The emulated URG-04LX: a sweep of 682 beams cast against the static scene, each from
+//! the laser pose at its own time, through the device's error and noise model.
+//!
+//! `scan` waits for the next scan start (a multiple of 100 ms), steps the physics through
+//! the sweep, and returns as soon as the last measurable step (725, 70.8 ms after the
+//! stamp) has passed, as a GD request to the real device returns once its range is
+//! measured. The rest of the 100 ms turn is the host's: the next `scan` waits for the
+//! following start.
+
+use crawler_robot::devices::{LaserScan, ScanGeometry};
+use crawler_robot::time::Timestamp;
+use nalgebra::{Isometry3, Vector3};
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+use rapier3d::math::Vector;
+
+use super::config::LrfConfig;
+use super::reading_model::ReadingModel;
+use super::scan_truth::ScanTruth;
+use super::scene_caster::SceneRayCaster;
+use super::sweep::{SweepTiming, interpolate_pose};
+use crate::error::{Result, SimError};
+use crate::noise_mode::NoiseMode;
+use crate::scenario::Scene;
+use crate::world::SimWorld;
+
+/// The URDF link whose frame is the scan origin (x = step 384, z = the scan plane's
+/// normal).
+pub const LASER_LINK: &str = "laser";
+
+/// ChaCha stream of the range noise, so it is independent of the other sensors' noise
+/// drawn from the same seed.
+const NOISE_STREAM: u64 = 1;
+
+/// One emulated URG-04LX looking at one static scene.
+#[derive(Debug, Clone)]
+pub struct LrfEmulator {
+    geometry: ScanGeometry,
+    timing: SweepTiming,
+    caster: SceneRayCaster,
+    model: ReadingModel,
+    /// Beam directions in the laser frame, steps `first_step..=last_step`.
+    beams_in_laser: Vec<Vector3<f64>>,
+    /// The range noise; `None` in [`NoiseMode::None`].
+    noise: Option<ChaCha8Rng>,
+}
+
+impl LrfEmulator {
+    /// A URG-04LX seeing `scene`, measuring as `config` says, with its noise drawn from a
+    /// stream seeded by `seed`.
+    pub fn new(scene: &Scene, config: &LrfConfig, seed: u64, noise: NoiseMode) -> Self {
+        let geometry = ScanGeometry::URG_04LX;
+        let beams_in_laser = (geometry.first_step..=geometry.last_step)
+            .map(|step| {
+                let angle_rad = geometry.angle_rad(step);
+                Vector3::new(angle_rad.cos(), angle_rad.sin(), 0.0)
+            })
+            .collect();
+        let noise = match noise {
+            NoiseMode::None => None,
+            NoiseMode::Default => {
+                let mut rng = ChaCha8Rng::seed_from_u64(seed);
+                rng.set_stream(NOISE_STREAM);
+                Some(rng)
+            }
+        };
+        Self {
+            geometry,
+            timing: SweepTiming::new(geometry),
+            caster: SceneRayCaster::from_scene(scene),
+            model: ReadingModel::new(config, &geometry),
+            beams_in_laser,
+            noise,
+        }
+    }
+
+    /// The device's step geometry.
+    pub fn geometry(&self) -> ScanGeometry {
+        self.geometry
+    }
+
+    /// The static scene it casts against.
+    pub fn caster(&self) -> &SceneRayCaster {
+        &self.caster
+    }
+
+    /// The error and noise model.
+    pub fn reading_model(&self) -> &ReadingModel {
+        &self.model
+    }
+
+    /// The exact raw readings (no noise, still whole millimetres and error codes) of all
+    /// 682 beams from one fixed pose: ray casting alone, with no physics. For benchmarks
+    /// and geometry checks.
+    pub fn cast_scan_at(&self, world_from_laser: &Isometry3<f64>) -> Vec<u16> {
+        let origin = rapier_vector(&world_from_laser.translation.vector);
+        let limit_m = self.model.cast_limit_m();
+        self.beams_in_laser
+            .iter()
+            .map(|beam| {
+                let direction = rapier_vector(&(world_from_laser.rotation * beam));
+                let hit = self.caster.cast_ray_in_world(origin, direction, limit_m);
+                self.model.reading_mm(hit, None)
+            })
+            .collect()
+    }
+
+    /// One scan, with the physics of `world` stepped through its sweep: waits for the next
+    /// scan start at or after `world`'s time, casts each beam from the laser pose at its
+    /// own time, and returns once the last measurable step has passed, with the scan's
+    /// ground truth. Fails if the world fails during the sweep (the robot tipped over, the
+    /// simulation became unstable) or the robot has no laser link.
+    pub fn scan(&mut self, world: &mut SimWorld) -> Result<(LaserScan, ScanTruth)> {
+        let stamp = self.timing.next_scan_start(world.time());
+        let beam_times = self.timing.beam_times(stamp);
+        let front_time = stamp + self.geometry.time_of_step(self.geometry.front_step);
+        let limit_m = self.model.cast_limit_m();
+        let mut beams = beam_times.iter().zip(&self.beams_in_laser).peekable();
+        let mut ranges_mm = Vec::with_capacity(beam_times.len());
+        let mut truth = None;
+        let mut start_time = world.time();
+        let mut start_pose = laser_pose(world)?;
+        let mut start_base = world.world_from_base();
+        while beams.peek().is_some() {
+            world.step()?;
+            let end_time = world.time();
+            let end_pose = laser_pose(world)?;
+            let end_base = world.world_from_base();
+            if truth.is_none() && front_time < end_time {
+                truth = Some(ScanTruth {
+                    stamp,
+                    front_time,
+                    world_from_base: interpolate_pose(
+                        &start_base,
+                        start_time,
+                        &end_base,
+                        end_time,
+                        front_time,
+                    ),
+                    world_from_laser: interpolate_pose(
+                        &start_pose,
+                        start_time,
+                        &end_pose,
+                        end_time,
+                        front_time,
+                    ),
+                });
+            }
+            // The beams whose time is within this step, [start_time, end_time).
+            while let Some((&beam_time, beam_in_laser)) =
+                beams.next_if(|&(&beam_time, _)| beam_time < end_time)
+            {
+                let pose =
+                    interpolate_pose(&start_pose, start_time, &end_pose, end_time, beam_time);
+                let hit = self.caster.cast_ray_in_world(
+                    rapier_vector(&pose.translation.vector),
+                    rapier_vector(&(pose.rotation * beam_in_laser)),
+                    limit_m,
+                );
+                ranges_mm.push(self.model.reading_mm(hit, self.noise.as_mut()));
+            }
+            start_time = end_time;
+            start_pose = end_pose;
+            start_base = end_base;
+        }
+        let scan = LaserScan {
+            stamp,
+            geometry: self.geometry,
+            ranges_mm,
+        };
+        // The front step lies inside the measurable range, so the loop recorded it; the
+        // fallback is the pose at the end of the sweep.
+        let truth = truth.unwrap_or(ScanTruth {
+            stamp,
+            front_time,
+            world_from_base: start_base,
+            world_from_laser: start_pose,
+        });
+        Ok((scan, truth))
+    }
+
+    /// When the scan that `scan` would take at `now` is stamped.
+    pub fn next_scan_start(&self, now: Timestamp) -> Timestamp {
+        self.timing.next_scan_start(now)
+    }
+}
+
+fn laser_pose(world: &SimWorld) -> Result<Isometry3<f64>> {
+    world
+        .world_from_link(LASER_LINK)
+        .ok_or_else(missing_laser_link)
+}
+
+/// The error for a robot without a laser link.
+pub(crate) fn missing_laser_link() -> SimError {
+    SimError::Model {
+        source_name: "robot description".into(),
+        detail: format!(
+            "the emulated URG-04LX scans from the link '{LASER_LINK}', and the robot has none"
+        ),
+    }
+}
+
+fn rapier_vector(v: &Vector3<f64>) -> Vector {
+    Vector::new(v.x as f32, v.y as f32, v.z as f32)
+}
+
+#[cfg(test)]
+mod tests {
+    use nalgebra::{Translation3, UnitQuaternion};
+
+    use super::*;
+    use crate::lrf::LrfErrorCode;
+    use crate::scenario::BoxObstacle;
+
+    /// A wall 6 m wide whose near face is the plane x = `face_x_m`.
+    fn wall_scene(face_x_m: f64) -> Scene {
+        Scene {
+            boxes: vec![BoxObstacle {
+                name: "wall".into(),
+                size_m: [0.2, 6.0, 2.0],
+                center_m: [face_x_m + 0.1, 0.0, 1.0],
+                rpy_deg: [0.0; 3],
+                friction: 0.8,
+                dark: false,
+            }],
+            ..Scene::default()
+        }
+    }
+
+    fn emulator(scene: &Scene) -> LrfEmulator {
+        LrfEmulator::new(scene, &LrfConfig::default(), 0, NoiseMode::None)
+    }
+
+    fn level_at(x: f64, z: f64) -> Isometry3<f64> {
+        Isometry3::from_parts(Translation3::new(x, 0.0, z), UnitQuaternion::identity())
+    }
+
+    #[test]
+    fn a_beam_at_angle_a_reads_d_over_cos_a() {
+        let lrf = emulator(&wall_scene(1.0));
+        let raw = lrf.cast_scan_at(&level_at(0.0, 0.3));
+        assert_eq!(raw.len(), 682);
+        let g = lrf.geometry();
+        for step in [384_u16, 300, 450, 250, 520] {
+            let angle_rad = g.angle_rad(step);
+            let expected_mm = 1000.0 / angle_rad.cos();
+            let read_mm = f64::from(raw[usize::from(step - g.first_step)]);
+            println!(
+                "step {step} ({:.2} deg): {read_mm} mm, d/cos(a) = {expected_mm:.2} mm",
+                angle_rad.to_degrees()
+            );
+            assert!((read_mm - expected_mm).abs() <= 0.5 + 1e-3, "step {step}");
+        }
+    }
+
+    #[test]
+    fn a_wall_under_20_mm_is_too_close_and_none_is_no_return() {
+        let too_close = emulator(&wall_scene(0.01)).cast_scan_at(&level_at(0.0, 0.3));
+        let front = too_close[384 - 44];
+        assert_eq!(front, LrfErrorCode::TooClose.code(), "wall 10 mm ahead");
+        let nothing = emulator(&Scene::default()).cast_scan_at(&level_at(0.0, 0.3));
+        assert!(
+            nothing
+                .iter()
+                .all(|&raw| raw == LrfErrorCode::NoReturn.code()),
+            "an empty scene: {:?}",
+            &nothing[..8]
+        );
+    }
+
+    #[test]
+    fn the_sensor_pose_turns_the_scan() {
+        // Turned 90 deg left, the wall ahead in the world is on the sensor's right: step
+        // 384 - 256 = 128 looks at it head-on.
+        let lrf = emulator(&wall_scene(1.0));
+        let turned = Isometry3::from_parts(
+            Translation3::new(0.0, 0.0, 0.3),
+            UnitQuaternion::from_axis_angle(&Vector3::z_axis(), std::f64::consts::FRAC_PI_2),
+        );
+        let raw = lrf.cast_scan_at(&turned);
+        assert_eq!(raw[128 - 44], 1000);
+        assert_eq!(raw[384 - 44], LrfErrorCode::NoReturn.code());
+    }
+}

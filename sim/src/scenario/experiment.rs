@@ -1,0 +1,180 @@
+//! What an experiment measures: reference points at corners and edges of the scene, and
+//! stairs whose steps are recovered from the cloud, each tied to scene faces by name.
+
+use serde::Deserialize;
+
+use super::Scene;
+use super::check_finite;
+
+/// A face of the scene, as a scenario names it: `ground`, or `<box name>:<side>` with side
+/// one of `+x -x +y -y +z -z` (the box's own axes).
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum FaceRef {
+    /// The ground plane's upper side.
+    Ground,
+    /// A side of a box.
+    BoxSide {
+        /// The box's name.
+        name: String,
+        /// 0, 1, 2 for the box's x, y, z axis.
+        axis: usize,
+        /// +1.0 or -1.0: which side along it.
+        outward_positive: bool,
+    },
+}
+
+impl FaceRef {
+    /// Parses `ground` or `name:+x`-style face names.
+    pub fn parse(text: &str) -> Result<Self, String> {
+        if text == "ground" {
+            return Ok(Self::Ground);
+        }
+        let Some((name, side)) = text.rsplit_once(':') else {
+            return Err(format!(
+                "face '{text}' must be 'ground' or '<box name>:<+x|-x|+y|-y|+z|-z>'"
+            ));
+        };
+        let (outward_positive, axis) = match side {
+            "+x" => (true, 0),
+            "-x" => (false, 0),
+            "+y" => (true, 1),
+            "-y" => (false, 1),
+            "+z" => (true, 2),
+            "-z" => (false, 2),
+            _ => {
+                return Err(format!(
+                    "face '{text}': side '{side}' must be one of +x -x +y -y +z -z"
+                ));
+            }
+        };
+        Ok(Self::BoxSide {
+            name: name.to_owned(),
+            axis,
+            outward_positive,
+        })
+    }
+}
+
+/// What the paper's table gives for a reference point, for comparison.
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize, serde::Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct PaperRow {
+    /// The paper's actual distance from the sensor origin, mm.
+    pub actual_mm: f64,
+    /// The paper's measured distance, mm.
+    pub measured_mm: f64,
+    /// The paper's error ratio, %.
+    pub error_ratio_pct: f64,
+}
+
+/// A reference point: a corner (three faces) or an edge point (two faces) of the scene.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ReferenceSpec {
+    /// The paper's letter (a, b, ...).
+    pub name: String,
+    /// Its true position in the world, m; checked to lie on every face named.
+    pub position_m: [f64; 3],
+    /// The faces that meet there: three for a corner, two for an edge point.
+    pub faces: Vec<String>,
+    /// The paper's values for this point, if it tabulates one.
+    #[serde(default)]
+    pub paper: Option<PaperRow>,
+}
+
+/// Stairs to recover from the cloud: the floor and the tread tops bottom-up, the risers
+/// front-to-back, and the true step size.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct StairsSpec {
+    /// The floor in front of the stairs, then the top of each step, bottom-up.
+    pub treads: Vec<String>,
+    /// The front face of each step, bottom-up.
+    pub risers: Vec<String>,
+    /// True rise of every step, mm.
+    pub rise_mm: f64,
+    /// True run of every step, mm.
+    pub run_mm: f64,
+}
+
+/// How far a reference point may lie from a face it names, m.
+const ON_FACE_TOLERANCE_M: f64 = 1e-3;
+
+/// Checks a face name against the scene: the box exists, the ground is enabled.
+pub(super) fn check_face(
+    scene: &Scene,
+    field: &str,
+    text: &str,
+) -> Result<FaceRef, (String, String)> {
+    let face = FaceRef::parse(text).map_err(|detail| (field.to_owned(), detail))?;
+    match &face {
+        FaceRef::Ground if !scene.ground.enabled => Err((
+            field.to_owned(),
+            "names 'ground', but scene.ground.enabled is false".to_owned(),
+        )),
+        FaceRef::BoxSide { name, .. } if !scene.boxes.iter().any(|b| &b.name == name) => Err((
+            field.to_owned(),
+            format!("face '{text}' names box '{name}', which scene.box does not define"),
+        )),
+        _ => Ok(face),
+    }
+}
+
+impl ReferenceSpec {
+    pub(super) fn validate(&self, index: usize, scene: &Scene) -> Result<(), (String, String)> {
+        let field = |name: &str| format!("reference[{index}] ('{}').{name}", self.name);
+        check_finite(&field("position_m"), &self.position_m)?;
+        if !(2..=3).contains(&self.faces.len()) {
+            return Err((
+                field("faces"),
+                format!(
+                    "{} faces given: a corner needs three, an edge point two",
+                    self.faces.len()
+                ),
+            ));
+        }
+        for text in &self.faces {
+            let face = check_face(scene, &field("faces"), text)?;
+            let (point, normal) = scene
+                .face_plane(&face)
+                .ok_or_else(|| (field("faces"), format!("face '{text}' is not in the scene")))?;
+            let p = nalgebra::Point3::from(self.position_m);
+            let off_m = (p - point).dot(&normal);
+            if off_m.abs() > ON_FACE_TOLERANCE_M {
+                return Err((
+                    field("position_m"),
+                    format!(
+                        "{:?} is {:.1} mm off face '{text}'; a reference point must lie on every \
+                         face it names",
+                        self.position_m,
+                        off_m * 1e3
+                    ),
+                ));
+            }
+        }
+        Ok(())
+    }
+}
+
+impl StairsSpec {
+    pub(super) fn validate(&self, scene: &Scene) -> Result<(), (String, String)> {
+        if self.treads.len() < 2 || self.risers.is_empty() {
+            return Err((
+                "stairs".to_owned(),
+                "needs the floor and at least one tread, and at least one riser".to_owned(),
+            ));
+        }
+        for text in self.treads.iter().chain(&self.risers) {
+            check_face(scene, "stairs", text)?;
+        }
+        for (name, value) in [("rise_mm", self.rise_mm), ("run_mm", self.run_mm)] {
+            if !(value.is_finite() && value > 0.0) {
+                return Err((
+                    format!("stairs.{name}"),
+                    format!("{value} must be positive"),
+                ));
+            }
+        }
+        Ok(())
+    }
+}

@@ -1,0 +1,143 @@
+//! `twin run`: a paper experiment on the twin, end to end: the real sensing controller
+//! drives the simulated robot through the device traits, eq. (1) turns the scans into a
+//! cloud, and the cloud is measured against the ground truth only the simulator knows.
+
+mod analysis;
+mod evaluate;
+mod report;
+pub mod scan_log;
+mod stairs;
+mod truth;
+
+use std::fs::File;
+use std::io::BufWriter;
+use std::path::{Path, PathBuf};
+use std::time::{Duration, Instant};
+
+use anyhow::Context;
+use crawler_robot::devices::Clock;
+use crawler_robot::sensing::SensingController;
+use crawler_sim::{NoiseMode, SimBackend, SimWorld};
+
+pub use analysis::{RunMeta, analyse};
+use scan_log::{ScanLine, StoredPose, StoredTruth};
+
+use crate::loaded::Loaded;
+
+/// How long the robot is left to settle on the ground before sensing starts, s.
+const LANDING_S: f64 = 0.5;
+
+/// What `twin run` was asked for.
+#[derive(Debug, Clone)]
+pub struct RunOptions {
+    /// Output folder; default `out/<scenario name>/`.
+    pub out: Option<PathBuf>,
+    /// Seed of every noise stream.
+    pub seed: u64,
+    /// Sensor noise on or off.
+    pub noise: NoiseMode,
+}
+
+/// Runs the scenario at `path` and writes its outputs.
+pub fn run(path: &Path, options: &RunOptions) -> anyhow::Result<()> {
+    let wall = Instant::now();
+    let loaded = Loaded::read(path)?;
+    let scenario = &loaded.scenario;
+    anyhow::ensure!(
+        !scenario.sensing.sweeps.is_empty(),
+        "{}: the scenario has no [[sensing.sweep]]; `twin check` shows what it holds",
+        path.display()
+    );
+    let out = options
+        .out
+        .clone()
+        .unwrap_or_else(|| Path::new("out").join(&scenario.name));
+    std::fs::create_dir_all(&out).with_context(|| format!("creating {}", out.display()))?;
+
+    let world = SimWorld::new(scenario, &loaded.description)?;
+    let mut robot = SimBackend::new(world, scenario, options.seed, options.noise)?;
+    robot.wait(Duration::from_secs_f64(LANDING_S))?;
+
+    let base_from_imu = loaded
+        .description
+        .fixed_transform("base_link", "imu_link")
+        .with_context(|| {
+            format!(
+                "{}: the accelerometer frame 'imu_link' must be fixed to base_link",
+                loaded.description.source_name()
+            )
+        })?
+        .rotation;
+    let controller = SensingController::new(&loaded.arm, base_from_imu);
+    let scans_path = out.join("scans.jsonl");
+    let mut scans_file = BufWriter::new(
+        File::create(&scans_path).with_context(|| format!("creating {}", scans_path.display()))?,
+    );
+    let mut log_error = None;
+    let outcome = controller.run(&mut robot, &scenario.sensing, |scan| {
+        if log_error.is_none()
+            && let Err(err) = scan_log::append(&mut scans_file, &ScanLine::new(scan))
+        {
+            log_error = Some(err);
+        }
+    });
+    if let Some(err) = log_error {
+        return Err(err.context(format!("writing {}", scans_path.display())));
+    }
+    let sensing = outcome.with_context(|| {
+        format!(
+            "the run stopped at t = {:.3} s; the scans taken so far are in {}",
+            robot.now().as_secs_f64(),
+            scans_path.display()
+        )
+    })?;
+
+    // The scans again, now with the ground truth the simulator recorded for each.
+    let truths = robot.scan_truths();
+    let lines: Vec<ScanLine> = sensing
+        .scans
+        .iter()
+        .zip(truths)
+        .map(|(scan, truth)| ScanLine {
+            truth: Some(StoredTruth {
+                world_from_base: StoredPose::from_isometry(&truth.world_from_base),
+                world_from_laser: StoredPose::from_isometry(&truth.world_from_laser),
+            }),
+            ..ScanLine::new(scan)
+        })
+        .collect();
+    let mut scans_file = BufWriter::new(
+        File::create(&scans_path).with_context(|| format!("creating {}", scans_path.display()))?,
+    );
+    for line in &lines {
+        scan_log::append(&mut scans_file, line)?;
+    }
+
+    let meta = RunMeta {
+        scenario_file: path.display().to_string(),
+        seed: options.seed,
+        noise: noise_name(options.noise),
+        sim_time_s: robot.now().as_secs_f64(),
+    };
+    let analysis = analyse(scenario, &lines, &meta, wall.elapsed().as_secs_f64())?;
+    analysis.write(&out)?;
+    print!("{}", analysis.report.table());
+    let sim_s = analysis.report.sim_time_s;
+    let wall_s = wall.elapsed().as_secs_f64();
+    println!(
+        "wrote {}/{{report.json, cloud.ply, scans.jsonl}}; {:.1} s simulated in {:.2} s (real-time factor {:.0}x)",
+        out.display(),
+        sim_s,
+        wall_s,
+        sim_s / wall_s
+    );
+    Ok(())
+}
+
+/// The `--noise` name of a mode.
+pub fn noise_name(noise: NoiseMode) -> &'static str {
+    match noise {
+        NoiseMode::None => "none",
+        NoiseMode::Default => "default",
+    }
+}
