@@ -7,6 +7,7 @@ pub mod scenario;
 
 mod accelerometer;
 mod backend;
+mod clearance;
 mod convert;
 mod error;
 mod noise_mode;

@@ -7,16 +7,22 @@ use crate::convert;
 use crate::robot_build::{ROBOT_GROUP, SCENE_GROUP};
 use crate::scenario::Scene;
 
-/// Inserts the scene's ground and boxes as fixed colliders.
-pub(crate) fn build_scene(scene: &Scene, colliders: &mut ColliderSet) {
+/// Inserts the scene's ground and boxes as fixed colliders; returns each collider with its
+/// name (`ground`, or the box's).
+pub(crate) fn build_scene(
+    scene: &Scene,
+    colliders: &mut ColliderSet,
+) -> Vec<(ColliderHandle, String)> {
     let groups = InteractionGroups::new(SCENE_GROUP, ROBOT_GROUP, InteractionTestMode::And);
+    let mut named = Vec::with_capacity(scene.boxes.len() + 1);
     if scene.ground.enabled {
-        colliders.insert(
+        let handle = colliders.insert(
             ColliderBuilder::halfspace(nalgebra::Unit::new_unchecked(Vector::Z))
                 .friction(scene.ground.friction as f32)
                 .collision_groups(groups)
                 .build(),
         );
+        named.push((handle, "ground".to_owned()));
     }
     for obstacle in &scene.boxes {
         let [hx, hy, hz] = obstacle.size_m.map(|s| (s / 2.0) as f32);
@@ -26,12 +32,14 @@ pub(crate) fn build_scene(scene: &Scene, colliders: &mut ColliderSet) {
             Translation3::new(x, y, z),
             UnitQuaternion::from_euler_angles(roll, pitch, yaw),
         );
-        colliders.insert(
+        let handle = colliders.insert(
             ColliderBuilder::cuboid(hx, hy, hz)
                 .position(convert::pose_from_isometry(&pose))
                 .friction(obstacle.friction as f32)
                 .collision_groups(groups)
                 .build(),
         );
+        named.push((handle, obstacle.name.clone()));
     }
+    named
 }

@@ -28,8 +28,8 @@ pub struct SimWorld {
     islands: IslandManager,
     broad_phase: BroadPhaseBvh,
     narrow_phase: NarrowPhase,
-    bodies: RigidBodySet,
-    colliders: ColliderSet,
+    pub(crate) bodies: RigidBodySet,
+    pub(crate) colliders: ColliderSet,
     impulse_joints: ImpulseJointSet,
     multibody_joints: MultibodyJointSet,
     soft_bodies: SoftBodySet,
@@ -44,6 +44,8 @@ pub struct SimWorld {
     fault: Option<SimError>,
     /// The accelerometer's point, if the robot has an imu_link.
     imu: Option<ImuPoint>,
+    /// The scene's colliders with their names, for clearance checks.
+    pub(crate) scene_colliders: Vec<(ColliderHandle, String)>,
 }
 
 /// The origin of imu_link, followed across steps. Rapier integrates velocities first
@@ -85,7 +87,7 @@ impl SimWorld {
         let mut bodies = RigidBodySet::new();
         let mut colliders = ColliderSet::new();
         let mut multibody_joints = MultibodyJointSet::new();
-        build_scene(&scenario.scene, &mut colliders);
+        let scene_colliders = build_scene(&scenario.scene, &mut colliders);
         let [roll, pitch, yaw] = scenario.robot.rpy_deg.map(f64::to_radians);
         let [x, y, z] = scenario.robot.position_m;
         let world_from_base = Isometry3::from_parts(
@@ -137,6 +139,7 @@ impl SimWorld {
             step_nanos,
             waited_until: Timestamp::ZERO,
             fault: None,
+            scene_colliders,
             imu,
         })
     }

@@ -16,7 +16,7 @@ use std::time::{Duration, Instant};
 
 use anyhow::Context;
 use crawler_robot::devices::Clock;
-use crawler_robot::sensing::SensingController;
+use crawler_robot::sensing::{SensingController, TiltEstimate};
 use crawler_sim::{NoiseMode, SimBackend, SimWorld};
 
 pub use analysis::{RunMeta, analyse};
@@ -69,6 +69,7 @@ pub fn run(path: &Path, options: &RunOptions) -> anyhow::Result<()> {
         })?
         .rotation;
     let controller = SensingController::new(&loaded.arm, base_from_imu);
+    check_clearance(&loaded, &controller, robot.world())?;
     let scans_path = out.join("scans.jsonl");
     let mut scans_file = BufWriter::new(
         File::create(&scans_path).with_context(|| format!("creating {}", scans_path.display()))?,
@@ -131,6 +132,38 @@ pub fn run(path: &Path, options: &RunOptions) -> anyhow::Result<()> {
         wall_s,
         sim_s / wall_s
     );
+    Ok(())
+}
+
+/// Checks, before the arm moves, that no sweep target would put an arm link into the scene
+/// (the twin knows the scene; on the real robot the controller's settle timeout catches a
+/// blocked arm instead).
+fn check_clearance(
+    loaded: &Loaded,
+    controller: &SensingController<'_>,
+    world: &SimWorld,
+) -> anyhow::Result<()> {
+    let world_from_base = world.world_from_base();
+    let (roll_rad, pitch_rad, _) = world_from_base.rotation.euler_angles();
+    let tilt = TiltEstimate {
+        roll_rad,
+        pitch_rad,
+    };
+    for (index, sweep) in loaded.scenario.sensing.sweeps.iter().enumerate() {
+        for (target, joints) in controller.sweep_targets(index, sweep, &tilt)? {
+            for (link, base_from_link) in loaded.arm.link_poses(joints) {
+                if let Some(shape) =
+                    world.link_scene_contact(&link, &(world_from_base * base_from_link))
+                {
+                    anyhow::bail!(
+                        "sensing.sweep[{index}] target {target} would drive link '{link}' into \
+                         the scene's '{shape}' (joints {:?} deg); move the sweep or the robot",
+                        joints.to_degrees().map(|a| (a * 10.0).round() / 10.0)
+                    );
+                }
+            }
+        }
+    }
     Ok(())
 }
 

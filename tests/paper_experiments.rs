@@ -1,0 +1,207 @@
+//! The paper's three measurement experiments (sec. V) run end to end through `twin run`:
+//! the real sensing controller, the emulated URG-04LX and accelerometer, eq. (1) and the
+//! evaluation against ground truth, with the report checked as a user reads it.
+
+mod common;
+
+use std::path::Path;
+use std::process::Command;
+
+use common::{assert_within, root, temp_files};
+use serde_json::Value;
+
+/// Runs `twin run SCENARIO --out DIR ARGS...` and returns the parsed report.json.
+fn run(scenario: &str, out: &Path, args: &[&str]) -> Value {
+    let output = Command::new(env!("CARGO_BIN_EXE_twin"))
+        .arg("run")
+        .arg(scenario)
+        .arg("--out")
+        .arg(out)
+        .args(args)
+        .current_dir(root())
+        .output()
+        .expect("run twin");
+    let stdout = String::from_utf8_lossy(&output.stdout);
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert!(
+        output.status.success(),
+        "twin run {scenario} failed:\n{stdout}\n{stderr}"
+    );
+    println!("{stdout}");
+    report(out)
+}
+
+fn report(out: &Path) -> Value {
+    let text = std::fs::read_to_string(out.join("report.json")).expect("report.json");
+    serde_json::from_str(&text).expect("report.json is JSON")
+}
+
+fn number(value: &Value, what: &str) -> f64 {
+    value
+        .as_f64()
+        .unwrap_or_else(|| panic!("{what} is not a number: {value}"))
+}
+
+fn rows(report: &Value) -> &Vec<Value> {
+    report["reference_points"]
+        .as_array()
+        .expect("reference_points")
+}
+
+/// Every reference point measured, none excluded, each 3D error within `bound_mm`.
+fn assert_all_points_within(report: &Value, expected: usize, bound_mm: f64) {
+    let excluded = report["excluded_reference_points"]
+        .as_array()
+        .expect("excluded");
+    assert!(excluded.is_empty(), "excluded: {excluded:?}");
+    assert_eq!(rows(report).len(), expected, "{report}");
+    for row in rows(report) {
+        let name = row["name"].as_str().unwrap_or("?");
+        assert_within(
+            &format!("point {name}: |measured - true|, mm"),
+            number(&row["position_error_mm"], "position_error_mm"),
+            0.0,
+            bound_mm,
+        );
+    }
+}
+
+/// Every beam is a point or an error code; error codes never become points.
+fn assert_beams_accounted(report: &Value) {
+    let scans = number(&report["scans"], "scans");
+    let points = number(&report["points"], "points");
+    let error_beams = number(&report["error_beams"], "error_beams");
+    assert_eq!(points + error_beams, scans * 682.0, "{report}");
+}
+
+#[test]
+fn without_noise_every_valley_and_cave_reference_point_is_within_2_mm() {
+    let dir = temp_files(&[]);
+    for (scenario, count) in [("scenarios/valley.toml", 6), ("scenarios/cave.toml", 8)] {
+        let out = dir.path().join(scenario.replace('/', "_"));
+        let report = run(scenario, &out, &["--noise", "none"]);
+        assert_all_points_within(&report, count, 2.0);
+        assert_beams_accounted(&report);
+        for row in rows(&report) {
+            assert_within(
+                "error ratio without noise, %",
+                number(&row["error_ratio_pct"], "error_ratio_pct"),
+                0.0,
+                0.2,
+            );
+        }
+    }
+}
+
+#[test]
+fn without_noise_every_stairs_step_is_within_2_mm_of_80_mm() {
+    let dir = temp_files(&[]);
+    let report = run("scenarios/stairs.toml", dir.path(), &["--noise", "none"]);
+    assert_beams_accounted(&report);
+    let steps = report["stairs"]["steps"].as_array().expect("steps");
+    assert_eq!(steps.len(), 5);
+    let mut measured = 0;
+    for step in steps {
+        for key in ["rise_error_mm", "run_error_mm"] {
+            if let Some(error_mm) = step[key].as_f64() {
+                assert_within(
+                    &format!("step {}: {key}", step["step"]),
+                    error_mm.abs(),
+                    0.0,
+                    2.0,
+                );
+                measured += 1;
+            }
+        }
+    }
+    // Every rise, and every run but the top step's (it has no riser behind it).
+    assert_eq!(measured, 5 + 4, "{steps:?}");
+}
+
+#[test]
+fn with_the_default_noise_every_error_ratio_is_at_most_5_percent() {
+    let dir = temp_files(&[]);
+    for (scenario, count) in [("scenarios/valley.toml", 6), ("scenarios/cave.toml", 8)] {
+        let out = dir.path().join(scenario.replace('/', "_"));
+        let report = run(scenario, &out, &["--seed", "7"]);
+        // The cloud's noise (10 mm, 1 %) averages out over each face's fit; the worst
+        // points are the cave's front corners, whose front face is seen only in a band
+        // about 90 mm tall at 60..80 deg incidence (measured up to 8.2 mm over seeds 1..5).
+        assert_all_points_within(&report, count, 15.0);
+        let summary = &report["summary"];
+        assert_within(
+            &format!("{scenario}: max error ratio, %"),
+            number(&summary["max_error_ratio_pct"], "max_error_ratio_pct"),
+            0.0,
+            5.0,
+        );
+        assert!(
+            summary["paper_max_error_ratio_pct"].is_number(),
+            "{summary}"
+        );
+        assert!(summary["mean_error_ratio_pct"].is_number(), "{summary}");
+    }
+    let report = run(
+        "scenarios/stairs.toml",
+        &dir.path().join("stairs"),
+        &["--seed", "7"],
+    );
+    let worst_mm = number(&report["stairs"]["max_abs_error_mm"], "max_abs_error_mm");
+    assert_within(
+        "stairs: largest step error with noise, mm",
+        worst_mm,
+        0.0,
+        5.0,
+    );
+}
+
+/// report.json without the one field that depends on the machine.
+fn without_wall_time(out: &Path) -> String {
+    let text = std::fs::read_to_string(out.join("report.json")).expect("report.json");
+    text.lines()
+        .filter(|line| !line.trim_start().starts_with("\"wall_time_s\""))
+        .collect::<Vec<_>>()
+        .join("\n")
+}
+
+#[test]
+fn the_same_seed_gives_a_byte_identical_report_and_replay_reproduces_it() {
+    let dir = temp_files(&[]);
+    let first = dir.path().join("first");
+    let second = dir.path().join("second");
+    let other = dir.path().join("other");
+    run("scenarios/valley.toml", &first, &["--seed", "3"]);
+    run("scenarios/valley.toml", &second, &["--seed", "3"]);
+    run("scenarios/valley.toml", &other, &["--seed", "4"]);
+    assert_eq!(without_wall_time(&first), without_wall_time(&second));
+    assert_ne!(
+        without_wall_time(&first),
+        without_wall_time(&other),
+        "the seed matters"
+    );
+    for name in ["cloud.ply", "scans.jsonl"] {
+        let a = std::fs::read(first.join(name)).expect("first");
+        let b = std::fs::read(second.join(name)).expect("second");
+        assert!(a == b, "{name} differs between runs with the same seed");
+    }
+
+    let output = Command::new(env!("CARGO_BIN_EXE_twin"))
+        .arg("replay")
+        .arg(&first)
+        .current_dir(root())
+        .output()
+        .expect("run twin replay");
+    assert!(
+        output.status.success(),
+        "{}",
+        String::from_utf8_lossy(&output.stderr)
+    );
+    assert_eq!(
+        without_wall_time(&first),
+        without_wall_time(&first.join("replay")),
+        "replaying the scans gives the run's report"
+    );
+    let cloud = std::fs::read(first.join("cloud.ply")).expect("cloud");
+    let replayed = std::fs::read(first.join("replay").join("cloud.ply")).expect("replayed cloud");
+    assert!(cloud == replayed, "replay rebuilds the same cloud");
+}
