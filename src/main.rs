@@ -52,18 +52,10 @@ enum Command {
         /// The run's output folder.
         dir: PathBuf,
     },
-    /// Measure the physics: the cost of one step of the robot on the scenario's ground,
-    /// and the real-time factor, as medians over several runs.
+    /// Measure what the twin costs, as medians over several runs.
     Bench {
-        /// The scenario file.
-        #[arg(default_value = "scenarios/flat.toml")]
-        scenario: PathBuf,
-        /// Simulated seconds per run.
-        #[arg(long, default_value_t = 5.0)]
-        sim_s: f64,
-        /// Number of runs.
-        #[arg(long, default_value_t = 7)]
-        runs: usize,
+        #[command(subcommand)]
+        what: bench::Bench,
     },
 }
 
@@ -97,11 +89,7 @@ fn main() -> ExitCode {
             },
         ),
         Command::Replay { dir } => replay::run(&dir),
-        Command::Bench {
-            scenario,
-            sim_s,
-            runs,
-        } => bench::run(&scenario, sim_s, runs),
+        Command::Bench { what } => bench::run(&what),
     };
     match outcome {
         Ok(()) => ExitCode::SUCCESS,

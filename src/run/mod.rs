@@ -38,8 +38,25 @@ pub struct RunOptions {
     pub noise: NoiseMode,
 }
 
-/// Runs the scenario at `path` and writes its outputs.
+/// Runs the scenario at `path`, writes its outputs and prints the table.
 pub fn run(path: &Path, options: &RunOptions) -> anyhow::Result<()> {
+    execute(path, options, Verbosity::Table).map(|_| ())
+}
+
+/// Runs the scenario at `path` and writes its outputs, printing nothing; returns the
+/// simulated time, s.
+pub fn run_quiet(path: &Path, options: &RunOptions) -> anyhow::Result<f64> {
+    execute(path, options, Verbosity::Quiet)
+}
+
+/// Whether a run prints its table.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Verbosity {
+    Table,
+    Quiet,
+}
+
+fn execute(path: &Path, options: &RunOptions, verbosity: Verbosity) -> anyhow::Result<f64> {
     let wall = Instant::now();
     let loaded = Loaded::read(path)?;
     let scenario = &loaded.scenario;
@@ -122,17 +139,20 @@ pub fn run(path: &Path, options: &RunOptions) -> anyhow::Result<()> {
     };
     let analysis = analyse(scenario, &lines, &meta, wall.elapsed().as_secs_f64())?;
     analysis.write(&out)?;
-    print!("{}", analysis.report.table());
     let sim_s = analysis.report.sim_time_s;
-    let wall_s = wall.elapsed().as_secs_f64();
-    println!(
-        "wrote {}/{{report.json, cloud.ply, scans.jsonl}}; {:.1} s simulated in {:.2} s (real-time factor {:.0}x)",
-        out.display(),
-        sim_s,
-        wall_s,
-        sim_s / wall_s
-    );
-    Ok(())
+    if verbosity == Verbosity::Table {
+        print!("{}", analysis.report.table());
+        let wall_s = wall.elapsed().as_secs_f64();
+        println!(
+            "wrote {}/{{report.json, cloud.ply, scans.jsonl}}; {:.1} s simulated in {:.2} s \
+             (real-time factor {:.0}x)",
+            out.display(),
+            sim_s,
+            wall_s,
+            sim_s / wall_s
+        );
+    }
+    Ok(sim_s)
 }
 
 /// Checks, before the arm moves, that no sweep target would put an arm link into the scene

@@ -7,7 +7,7 @@
 #[derive(Debug, thiserror::Error)]
 pub enum DescriptionError {
     /// The file could not be read.
-    #[error("{path}: cannot read the robot description: {err}")]
+    #[error("{path}: cannot read the robot description")]
     Io {
         /// The path as given.
         path: String,

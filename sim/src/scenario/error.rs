@@ -7,7 +7,7 @@ use std::path::PathBuf;
 #[derive(Debug, thiserror::Error)]
 pub enum ScenarioError {
     /// The file could not be read.
-    #[error("{}: cannot read the scenario: {err}", path.display())]
+    #[error("{}: cannot read the scenario", path.display())]
     Io {
         /// The scenario path.
         path: PathBuf,
