@@ -39,6 +39,16 @@ pub enum Bench {
         #[arg(long, default_value_t = 20)]
         batch: u32,
     },
+    /// One ICP registration of a 683-point level scan pair: two scans of the corridor
+    /// scenario taken 0.4 m apart at the same height, registered from the odometry guess.
+    Icp {
+        /// Number of timed batches.
+        #[arg(long, default_value_t = 50)]
+        runs: usize,
+        /// Registrations per batch.
+        #[arg(long, default_value_t = 10)]
+        batch: u32,
+    },
     /// Whole experiments (`twin run`, outputs written under out/bench/): wall time and
     /// real-time factor.
     Run {
@@ -64,6 +74,7 @@ pub fn run(bench: &Bench) -> anyhow::Result<()> {
             runs,
             batch,
         } => scan(scenario, *runs, *batch),
+        Bench::Icp { runs, batch } => icp(*runs, *batch),
         Bench::Run { scenarios, runs } => experiments(scenarios, *runs),
     }
 }
@@ -170,6 +181,68 @@ fn bench_laser_pose(loaded: &Loaded, world: &SimWorld) -> anyhow::Result<nalgebr
     let targets = controller.sweep_targets(index, sweep, &tilt)?;
     let (_, joints) = targets[targets.len() / 2];
     Ok(world_from_base * loaded.arm.base_from_laser(joints))
+}
+
+fn icp(runs: usize, batch: u32) -> anyhow::Result<()> {
+    use crawler_robot::mapping::{IcpConfig, register_icp};
+    anyhow::ensure!(
+        runs > 0 && batch > 0,
+        "--runs and --batch must be at least 1"
+    );
+    let loaded = Loaded::read(Path::new("scenarios/corridor.toml"))?;
+    let world = SimWorld::new(&loaded.scenario, &loaded.description)?;
+    let robot = SimBackend::new(world, &loaded.scenario, 0, NoiseMode::Default)?;
+    let world_from_laser = robot
+        .world()
+        .world_from_link("laser")
+        .ok_or_else(|| anyhow::anyhow!("the robot has no laser link"))?;
+    let moved = nalgebra::Isometry3::translation(0.4, 0.0, 0.0) * world_from_laser;
+    let points = |pose: &nalgebra::Isometry3<f64>| -> Vec<nalgebra::Point3<f64>> {
+        let geometry = crawler_robot::devices::ScanGeometry::URG_04LX;
+        robot
+            .lrf()
+            .cast_scan_at(pose)
+            .iter()
+            .zip(geometry.first_step..)
+            .filter(|(r, _)| **r >= geometry.min_range_mm)
+            .map(|(r, step)| {
+                let angle = geometry.angle_rad(step);
+                let range_m = f64::from(*r) / 1000.0;
+                pose * nalgebra::Point3::new(range_m * angle.cos(), range_m * angle.sin(), 0.0)
+            })
+            .collect()
+    };
+    let target = points(&world_from_laser);
+    let source = points(&moved);
+    // The odometry guess: 20 mm and 0.5 deg off.
+    let guess = nalgebra::Isometry3::new(
+        nalgebra::Vector3::new(0.02, -0.01, 0.0),
+        nalgebra::Vector3::z() * 0.5f64.to_radians(),
+    );
+    let config = IcpConfig::default();
+    let result = register_icp(&source, &target, &guess, &config)?;
+    let mut per_registration_us: Vec<f64> = (0..runs)
+        .map(|_| {
+            let start = Instant::now();
+            for _ in 0..batch {
+                let _ = std::hint::black_box(register_icp(&source, &target, &guess, &config));
+            }
+            start.elapsed().as_secs_f64() * 1e6 / f64::from(batch)
+        })
+        .collect();
+    let stats = Stats::of(&mut per_registration_us);
+    println!(
+        "one ICP registration ({} source, {} target points, {} iterations, RMS {:.1} mm): median \
+         {:.0} us (min {:.0}, max {:.0}) over {runs} x {batch}",
+        source.len(),
+        target.len(),
+        result.iterations,
+        result.rms_m * 1e3,
+        stats.median,
+        stats.min,
+        stats.max
+    );
+    Ok(())
 }
 
 fn experiments(paths: &[PathBuf], runs: usize) -> anyhow::Result<()> {

@@ -3,6 +3,7 @@
 mod bench;
 mod check;
 mod loaded;
+mod mapping_run;
 mod replay;
 mod run;
 

@@ -7,7 +7,7 @@ use std::path::Path;
 use anyhow::Context;
 use crawler_sim::scenario::Scenario;
 
-use crate::run::scan_log;
+use crate::run::scan_log::{self, StoredPose};
 use crate::run::{RunMeta, analyse};
 
 /// Reads `dir/report.json` (for the scenario, seed and noise) and `dir/scans.jsonl`, and
@@ -48,9 +48,29 @@ pub fn run(dir: &Path) -> anyhow::Result<()> {
         noise,
         sim_time_s,
     };
-    let analysis = analyse(&scenario, &lines, &meta, 0.0)?;
     let out = dir.join("replay");
     std::fs::create_dir_all(&out).with_context(|| format!("creating {}", out.display()))?;
+    if let Some(spec) = &scenario.mapping {
+        let origin: StoredPose = serde_json::from_value(field("map_origin_in_world")?.clone())
+            .with_context(|| format!("{}: map_origin_in_world", report_path.display()))?;
+        let mut report = crate::mapping_run::analyse(
+            &scenario,
+            spec,
+            &lines,
+            &origin.to_isometry(),
+            &meta,
+            &out,
+        )?;
+        report.wall_time_s = wall.elapsed().as_secs_f64();
+        crate::mapping_run::write_report(&report, &out)?;
+        print!("{}", crate::mapping_run::table(&report));
+        println!(
+            "wrote {}/{{report.json, cloud.ply, trajectory_*.tum}}",
+            out.display()
+        );
+        return Ok(());
+    }
+    let analysis = analyse(&scenario, &lines, &meta, 0.0)?;
     let mut analysis = analysis;
     analysis.report.wall_time_s = wall.elapsed().as_secs_f64();
     analysis.write(&out)?;

@@ -23,6 +23,9 @@ pub enum Error {
     /// A point-cloud evaluation (plane fit, reference point, stairs) failed.
     #[error(transparent)]
     Evaluation(#[from] EvaluationError),
+    /// A mapping step (model interpolation, bracket choice, ICP registration) failed.
+    #[error(transparent)]
+    Mapping(#[from] crate::mapping::MappingError),
 }
 
 /// `Result` with this crate's [`Error`].

@@ -10,6 +10,9 @@ pub mod description;
 pub mod devices;
 pub mod evaluation;
 pub mod kinematics;
+pub mod mapper;
+pub mod mapping;
+pub mod odometry;
 pub mod sensing;
 pub mod time;
 

@@ -65,17 +65,20 @@ pub struct TrackDriveState {
     travel_m: [f64; 2],
     max_speed_mps: f64,
     acceleration_mps2: f64,
+    ground_speed_factor: [f64; 2],
 }
 
 impl TrackDriveState {
-    /// Both belts at rest, with the motors' limits.
-    pub fn new(max_speed_mps: f64, acceleration_mps2: f64) -> Self {
+    /// Both belts at rest, with the motors' limits and each belt's ground-speed error
+    /// (left, right; see [`PhysicsConfig::track_ground_speed_error`](crate::scenario::PhysicsConfig)).
+    pub fn new(max_speed_mps: f64, acceleration_mps2: f64, ground_speed_error: [f64; 2]) -> Self {
         Self {
             commanded_mps: [0.0; 2],
             belt_mps: [0.0; 2],
             travel_m: [0.0; 2],
             max_speed_mps,
             acceleration_mps2,
+            ground_speed_factor: ground_speed_error.map(|e| 1.0 + e),
         }
     }
 
@@ -117,10 +120,13 @@ impl TrackDriveState {
         }
     }
 
-    /// The contact hook for the current belt speeds.
+    /// The contact hook for the current belt speeds: the speed the belt surface really
+    /// has at the ground, which the encoders (sprocket turns times the nominal radius) do
+    /// not see.
     pub fn hooks(&self) -> BeltContactHooks {
         BeltContactHooks {
-            belt_mps: self.belt_mps.map(|v| v as f32),
+            belt_mps: [0, 1]
+                .map(|side| (self.belt_mps[side] * self.ground_speed_factor[side]) as f32),
         }
     }
 }

@@ -120,6 +120,7 @@ impl SimWorld {
             tracks: TrackDriveState::new(
                 physics.track_max_speed_mps,
                 physics.track_acceleration_mps2,
+                physics.track_ground_speed_error,
             ),
             gravity: Vector::new(0.0, 0.0, physics.gravity_z_mps2 as f32),
             physics,

@@ -21,11 +21,12 @@ use crawler_sim::{NoiseMode, SimBackend, SimWorld};
 
 pub use analysis::{RunMeta, analyse};
 use scan_log::{ScanLine, StoredPose, StoredTruth};
+pub use truth::MapTruth;
 
 use crate::loaded::Loaded;
 
 /// How long the robot is left to settle on the ground before sensing starts, s.
-const LANDING_S: f64 = 0.5;
+pub const LANDING_S: f64 = 0.5;
 
 /// What `twin run` was asked for.
 #[derive(Debug, Clone)]
@@ -60,6 +61,26 @@ fn execute(path: &Path, options: &RunOptions, verbosity: Verbosity) -> anyhow::R
     let wall = Instant::now();
     let loaded = Loaded::read(path)?;
     let scenario = &loaded.scenario;
+    if let Some(spec) = &scenario.mapping {
+        let out = options
+            .out
+            .clone()
+            .unwrap_or_else(|| Path::new("out").join(&scenario.name));
+        std::fs::create_dir_all(&out).with_context(|| format!("creating {}", out.display()))?;
+        let report = crate::mapping_run::execute(&loaded, spec, path, &out, options)?;
+        if verbosity == Verbosity::Table {
+            print!("{}", crate::mapping_run::table(&report));
+            println!(
+                "wrote {}/{{report.json, cloud.ply, scans.jsonl, trajectory_*.tum}}; {:.1} s simulated \
+                 in {:.2} s (real-time factor {:.0}x)",
+                out.display(),
+                report.sim_time_s,
+                report.wall_time_s,
+                report.sim_time_s / report.wall_time_s
+            );
+        }
+        return Ok(report.sim_time_s);
+    }
     anyhow::ensure!(
         !scenario.sensing.sweeps.is_empty(),
         "{}: the scenario has no [[sensing.sweep]]; `twin check` shows what it holds",
@@ -75,16 +96,7 @@ fn execute(path: &Path, options: &RunOptions, verbosity: Verbosity) -> anyhow::R
     let mut robot = SimBackend::new(world, scenario, options.seed, options.noise)?;
     robot.wait(Duration::from_secs_f64(LANDING_S))?;
 
-    let base_from_imu = loaded
-        .description
-        .fixed_transform("base_link", "imu_link")
-        .with_context(|| {
-            format!(
-                "{}: the accelerometer frame 'imu_link' must be fixed to base_link",
-                loaded.description.source_name()
-            )
-        })?
-        .rotation;
+    let base_from_imu = base_from_imu(&loaded)?;
     let controller = SensingController::new(&loaded.arm, base_from_imu);
     check_clearance(&loaded, &controller, robot.world())?;
     let scans_path = out.join("scans.jsonl");
@@ -153,6 +165,20 @@ fn execute(path: &Path, options: &RunOptions, verbosity: Verbosity) -> anyhow::R
         );
     }
     Ok(sim_s)
+}
+
+/// The accelerometer's mounting rotation in base_link.
+pub fn base_from_imu(loaded: &Loaded) -> anyhow::Result<nalgebra::UnitQuaternion<f64>> {
+    Ok(loaded
+        .description
+        .fixed_transform("base_link", "imu_link")
+        .with_context(|| {
+            format!(
+                "{}: the accelerometer frame 'imu_link' must be fixed to base_link",
+                loaded.description.source_name()
+            )
+        })?
+        .rotation)
 }
 
 /// Checks, before the arm moves, that no sweep target would put an arm link into the scene

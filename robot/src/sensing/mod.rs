@@ -3,7 +3,9 @@
 //! points of eq. (1).
 
 mod controller;
+mod drive_plan;
 mod error;
+mod moving;
 mod plan;
 mod points;
 mod record;
@@ -11,7 +13,9 @@ mod settle;
 mod tilt;
 
 pub use controller::SensingController;
+pub use drive_plan::DrivePlan;
 pub use error::SensingError;
+pub use moving::{MovingRun, run_moving};
 pub use plan::{AngleRange, SensingPlan, SettleConfig, Sweep, TiltConfig};
 pub use points::{ScanPointStats, scan_points};
 pub use record::{RecordedScan, ScanTarget, SensingRun};

@@ -7,6 +7,7 @@
 
 mod error;
 mod experiment;
+mod mapping;
 mod physics;
 mod robot_start;
 mod scene;
@@ -20,6 +21,7 @@ use serde::Deserialize;
 pub use crawler_robot::sensing::SensingPlan;
 pub use error::ScenarioError;
 pub use experiment::{FaceRef, PaperRow, ReferenceSpec, StairsSpec};
+pub use mapping::{MappingEvaluationSpec, MappingSpec};
 pub use physics::PhysicsConfig;
 pub use robot_start::RobotStart;
 pub use scene::{BoxObstacle, Ground, Scene};
@@ -56,6 +58,9 @@ pub struct Scenario {
     /// Stairs whose rise and run are recovered from the cloud.
     #[serde(default)]
     pub stairs: Option<StairsSpec>,
+    /// A moving-mapping run (paper sec. VI) instead of sweeps.
+    #[serde(default)]
+    pub mapping: Option<MappingSpec>,
     /// The file this came from (or the label given for inline text).
     #[serde(skip)]
     pub source: PathBuf,
@@ -119,6 +124,11 @@ impl Scenario {
         }
         if let Some(stairs) = &self.stairs {
             stairs
+                .validate(&self.scene)
+                .map_err(|(f, d)| invalid(f, d))?;
+        }
+        if let Some(mapping) = &self.mapping {
+            mapping
                 .validate(&self.scene)
                 .map_err(|(f, d)| invalid(f, d))?;
         }

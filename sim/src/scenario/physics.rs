@@ -19,6 +19,11 @@ pub struct PhysicsConfig {
     pub track_max_speed_mps: f64,
     /// Belt acceleration of the track motors' speed controllers, m/s^2. Default 2.0.
     pub track_acceleration_mps2: f64,
+    /// Each belt's (left, right) true ground speed over what its encoder reports, minus 1:
+    /// the effective rolling radius of a rubber-block track differs from the nominal one
+    /// (block compression, sinkage, wear), so odometry drifts even driving straight, as on
+    /// the real robot. Default [0, 0]; a few 1e-3 is typical.
+    pub track_ground_speed_error: [f64; 2],
     /// Servo position gain, as the fraction of the joint's effort limit applied per radian
     /// of error, 1/rad. Default 60: full torque at about 1 degree of error, as a digital RC
     /// servo's narrow proportional band gives (the arm's gravity load then bends it by
@@ -43,6 +48,7 @@ impl Default for PhysicsConfig {
             body_friction: 0.5,
             track_max_speed_mps: 0.5,
             track_acceleration_mps2: 2.0,
+            track_ground_speed_error: [0.0, 0.0],
             servo_stiffness_per_rad: 60.0,
             servo_damping_s: 0.02,
             tip_limit_deg: 60.0,
@@ -91,6 +97,19 @@ impl PhysicsConfig {
                     format!("{value} is outside the allowed range ({low}, {high}]"),
                 ));
             }
+        }
+        if !self
+            .track_ground_speed_error
+            .iter()
+            .all(|e| e.is_finite() && e.abs() < 0.2)
+        {
+            return Err((
+                "physics.track_ground_speed_error".into(),
+                format!(
+                    "{:?} must be two errors of magnitude below 0.2",
+                    self.track_ground_speed_error
+                ),
+            ));
         }
         if !self.gravity_z_mps2.is_finite() {
             return Err((

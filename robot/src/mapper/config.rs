@@ -1,0 +1,57 @@
+//! The mapper's settings: the registration and the bounds past which a registration is
+//! taken to have diverged.
+
+use serde::{Deserialize, Serialize};
+
+use crate::mapping::IcpConfig;
+
+/// How scans are registered and when a registration is rejected. Every field has a
+/// default.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct MapperConfig {
+    /// The ICP. Default [`IcpConfig::default`] (planar: x, y, yaw).
+    pub icp: IcpConfig,
+    /// A registration whose RMS residual exceeds this is rejected, m. Default 0.05.
+    pub max_rms_m: f64,
+    /// A registration that moves the odometry pose by more than this is rejected, m.
+    /// Default 0.25: several times the odometry drift over one 40 cm scan interval.
+    pub max_jump_m: f64,
+    /// ... or turns it by more than this, deg. Default 10.
+    pub max_jump_deg: f64,
+    /// A registration in which fewer than this fraction of the scan's points found a
+    /// correspondence is rejected: the scan and its model see too little in common (other
+    /// heights, other obstacles) for a trustworthy fit. Default 0.5.
+    pub min_inlier_ratio: f64,
+}
+
+impl Default for MapperConfig {
+    fn default() -> Self {
+        Self {
+            icp: IcpConfig::default(),
+            max_rms_m: 0.05,
+            max_jump_m: 0.25,
+            max_jump_deg: 10.0,
+            min_inlier_ratio: 0.5,
+        }
+    }
+}
+
+impl MapperConfig {
+    /// Checks the bounds and the ICP settings; the error is the field and what is wrong.
+    pub fn validate(&self) -> Result<(), (String, String)> {
+        for (name, value) in [
+            ("max_rms_m", self.max_rms_m),
+            ("max_jump_m", self.max_jump_m),
+            ("max_jump_deg", self.max_jump_deg),
+            ("min_inlier_ratio", self.min_inlier_ratio),
+        ] {
+            if !(value.is_finite() && value > 0.0) {
+                return Err((name.to_owned(), format!("{value} must be positive")));
+            }
+        }
+        self.icp
+            .validate()
+            .map_err(|err| ("icp".to_owned(), err.to_string()))
+    }
+}

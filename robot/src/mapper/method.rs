@@ -1,0 +1,30 @@
+//! The three ways of placing a scan the twin compares.
+
+use serde::Serialize;
+
+/// How a scan's pose is found.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum MappingMethod {
+    /// The odometry pose (track encoders and tilt), uncorrected.
+    Odometry,
+    /// ICP against the earlier scan nearest in height (no interpolation).
+    IcpNearest,
+    /// ICP against the interpolated model scan between the bracketing earlier scans (the
+    /// paper's method).
+    IcpInterpolated,
+}
+
+impl MappingMethod {
+    /// All three, in the order reports list them.
+    pub const ALL: [Self; 3] = [Self::Odometry, Self::IcpNearest, Self::IcpInterpolated];
+
+    /// The report key.
+    pub fn key(self) -> &'static str {
+        match self {
+            Self::Odometry => "odometry",
+            Self::IcpNearest => "icp_nearest",
+            Self::IcpInterpolated => "icp_interpolated",
+        }
+    }
+}

@@ -1,0 +1,112 @@
+//! The interpolated model scan of eq. (8).
+
+use nalgebra::{Isometry3, Point3};
+
+use super::{assert_pose_near, pose};
+use crate::mapping::{InterpolationError, ModelScan, ModelSide, PlacedScan, interpolate_pose};
+
+/// Two level scans 0.4 m apart in travel, at heights 0.125 m and 0.375 m (the sensor's z
+/// in the world; binary-exact, so r = 0.5 is exact), turned 6 deg from each other; 3 points
+/// in the lower, 4 in the upper.
+fn scans() -> (PlacedScan, PlacedScan) {
+    let lower = PlacedScan {
+        world_from_laser: pose(1.0, 0.1, 0.125, 0.0, 0.0, 2.0),
+        height_m: 0.125,
+        points_in_laser_m: vec![
+            Point3::new(1.0, 1.0, 0.0),
+            Point3::new(2.0, -1.0, 0.0),
+            Point3::new(0.5, 0.9, 0.0),
+        ],
+    };
+    let upper = PlacedScan {
+        world_from_laser: pose(1.4, 0.05, 0.375, 0.0, 0.0, 8.0),
+        height_m: 0.375,
+        points_in_laser_m: vec![
+            Point3::new(1.1, 1.0, 0.0),
+            Point3::new(2.1, -1.0, 0.0),
+            Point3::new(0.6, 0.95, 0.0),
+            Point3::new(-0.4, -1.0, 0.0),
+        ],
+    };
+    (lower, upper)
+}
+
+/// The model at `height_m`, which must be valid.
+fn model(lower: &PlacedScan, upper: &PlacedScan, height_m: f64) -> ModelScan {
+    ModelScan::interpolate(lower, upper, height_m).unwrap_or_else(|err| panic!("{err}"))
+}
+
+#[test]
+fn up_to_half_way_the_model_is_the_lower_scan_moved_to_the_interpolated_pose() {
+    let (lower, upper) = scans();
+    for (height_m, expected_r) in [(0.125, 0.0), (0.1875, 0.25), (0.25, 0.5)] {
+        let model = model(&lower, &upper, height_m);
+        assert_eq!(model.side, ModelSide::Lower, "h_i = {height_m} m");
+        assert!(
+            (model.r - expected_r).abs() < 1e-12,
+            "h_i = {height_m} m: r = {}",
+            model.r
+        );
+        let expected_pose =
+            interpolate_pose(&lower.world_from_laser, &upper.world_from_laser, model.r);
+        assert_pose_near(&model.world_from_laser, &expected_pose, 0.0, 0.0, "T_i");
+        assert_eq!(model.points_in_world_m.len(), lower.points_in_laser_m.len());
+        for (model_m, laser_m) in model.points_in_world_m.iter().zip(&lower.points_in_laser_m) {
+            assert_eq!(*model_m, expected_pose * laser_m);
+        }
+    }
+}
+
+#[test]
+fn past_half_way_the_model_is_the_upper_scan() {
+    let (lower, upper) = scans();
+    let model = model(&lower, &upper, 0.3125);
+    assert_eq!(model.side, ModelSide::Upper);
+    assert!((model.r - 0.75).abs() < 1e-12, "r = {}", model.r);
+    assert_eq!(model.points_in_world_m.len(), upper.points_in_laser_m.len());
+    let model_top = self::model(&lower, &upper, 0.375);
+    assert_eq!(model_top.world_from_laser, upper.world_from_laser);
+    assert_eq!(model_top.points_in_world_m, upper.points_in_world_m());
+}
+
+#[test]
+fn the_model_points_lie_at_the_current_height() {
+    let (lower, upper) = scans();
+    for height_m in [0.13, 0.2, 0.25, 0.26, 0.37] {
+        let model = model(&lower, &upper, height_m);
+        for p in &model.points_in_world_m {
+            assert!(
+                (p.z - height_m).abs() < 1e-12,
+                "h_i = {height_m} m: model point {p:?} at z = {} m",
+                p.z
+            );
+        }
+    }
+}
+
+#[test]
+fn the_model_refuses_heights_outside_the_bracket_and_bad_scans() {
+    let (lower, mut upper) = scans();
+    assert!(matches!(
+        ModelScan::interpolate(&lower, &upper, 0.38),
+        Err(InterpolationError::OutsideBracket { .. })
+    ));
+    assert!(matches!(
+        ModelScan::interpolate(&upper, &lower, 0.25),
+        Err(InterpolationError::EmptyBracket { .. })
+    ));
+    upper.points_in_laser_m[2].x = f64::NAN;
+    assert!(matches!(
+        ModelScan::interpolate(&lower, &upper, 0.35),
+        Err(InterpolationError::NonFinitePoint {
+            which: "upper",
+            index: 2,
+            ..
+        })
+    ));
+    upper.world_from_laser = Isometry3::translation(f64::NAN, 0.0, 0.0);
+    assert!(matches!(
+        ModelScan::interpolate(&lower, &upper, 0.2),
+        Err(InterpolationError::NonFinitePose { which: "upper", .. })
+    ));
+}

@@ -1,0 +1,97 @@
+//! The paper's moving mapping run (sec. VI-C) as scenario data: drive straight at a set
+//! speed while the arm moves the sensor up and down, and scan every so many metres of travel.
+
+use serde::{Deserialize, Serialize};
+
+/// How the robot drives and moves the sensor while mapping.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct DrivePlan {
+    /// Belt speed of both tracks, m/s.
+    pub speed_mps: f64,
+    /// Stop after this much odometric travel, m.
+    pub distance_m: f64,
+    /// Scan every this much odometric travel, m. Default 0.4 (the paper's 40 cm).
+    #[serde(default = "default_scan_every_m")]
+    pub scan_every_m: f64,
+    /// Sensor x in base_link while it moves up and down, m.
+    pub sensor_x_m: f64,
+    /// Lowest scan-origin height above the upper surface, mm.
+    pub low_above_top_mm: f64,
+    /// Highest scan-origin height above the upper surface, mm.
+    pub high_above_top_mm: f64,
+    /// Period of the up-and-down (triangle) motion, s; chosen against the scan interval
+    /// so that the scans fall at scattered heights.
+    pub period_s: f64,
+    /// Control tick: arm setpoint, odometry and tilt update, s. Default 0.02.
+    #[serde(default = "default_control_interval_s")]
+    pub control_interval_s: f64,
+    /// Time constant of the accelerometer low-pass for the tilt while driving, s.
+    /// Default 0.5.
+    #[serde(default = "default_tilt_time_constant_s")]
+    pub tilt_time_constant_s: f64,
+    /// Skid-steer effective tread over the geometric tread (see
+    /// [`OdometryConfig`](crate::odometry::OdometryConfig)). Default 1.
+    #[serde(default = "default_tread_factor")]
+    pub effective_tread_factor: f64,
+}
+
+fn default_scan_every_m() -> f64 {
+    0.4
+}
+fn default_control_interval_s() -> f64 {
+    0.02
+}
+fn default_tilt_time_constant_s() -> f64 {
+    0.5
+}
+fn default_tread_factor() -> f64 {
+    1.0
+}
+
+impl DrivePlan {
+    /// The sensor's height above the upper surface at time `t_s` into the run, m: a
+    /// triangle wave from the lowest height up and back.
+    pub fn height_above_top_m(&self, t_s: f64) -> f64 {
+        let phase = (t_s / self.period_s).rem_euclid(1.0);
+        let up_down = 1.0 - (2.0 * phase - 1.0).abs();
+        (self.low_above_top_mm + (self.high_above_top_mm - self.low_above_top_mm) * up_down) * 1e-3
+    }
+
+    /// Checks the numbers; the error is the field and what is wrong.
+    pub fn validate(&self) -> Result<(), (String, String)> {
+        let positive = [
+            ("speed_mps", self.speed_mps),
+            ("distance_m", self.distance_m),
+            ("scan_every_m", self.scan_every_m),
+            ("period_s", self.period_s),
+            ("control_interval_s", self.control_interval_s),
+            ("tilt_time_constant_s", self.tilt_time_constant_s),
+            ("effective_tread_factor", self.effective_tread_factor),
+        ];
+        for (name, value) in positive {
+            if !(value.is_finite() && value > 0.0) {
+                return Err((
+                    format!("mapping.{name}"),
+                    format!("{value} must be positive"),
+                ));
+            }
+        }
+        if !(self.low_above_top_mm.is_finite()
+            && self.high_above_top_mm.is_finite()
+            && self.low_above_top_mm < self.high_above_top_mm)
+        {
+            return Err((
+                "mapping.low_above_top_mm".to_owned(),
+                format!(
+                    "{}..{} mm must be finite with low < high",
+                    self.low_above_top_mm, self.high_above_top_mm
+                ),
+            ));
+        }
+        if !self.sensor_x_m.is_finite() {
+            return Err(("mapping.sensor_x_m".to_owned(), "must be finite".to_owned()));
+        }
+        Ok(())
+    }
+}
