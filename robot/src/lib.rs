@@ -17,5 +17,7 @@ pub mod sensing;
 pub mod time;
 
 mod error;
+#[cfg(test)]
+mod test_rng;
 
 pub use error::{Error, Result};

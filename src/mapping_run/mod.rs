@@ -25,7 +25,7 @@ use nalgebra::Isometry3;
 use serde::Serialize;
 
 use crate::loaded::Loaded;
-use crate::run::scan_log::{self, ScanLine, StoredPose, StoredTruth};
+use crate::run::scan_log::{self, ScanLine, ScanLogWriter, StoredPose};
 use crate::run::{MapTruth, RunMeta, RunOptions};
 pub use metrics::MethodMetrics;
 
@@ -67,27 +67,16 @@ pub fn execute(
     let base_from_imu = crate::run::base_from_imu(loaded)?;
     let track_separation_m = track_separation_m(loaded)?;
     let scans_path = out.join("scans.jsonl");
-    let mut scans_file = BufWriter::new(
-        File::create(&scans_path).with_context(|| format!("creating {}", scans_path.display()))?,
-    );
-    let mut log_error = None;
+    let mut log = ScanLogWriter::create(&scans_path)?;
     let outcome = run_moving(
         &mut robot,
         &loaded.arm,
         &base_from_imu,
         track_separation_m,
         &spec.drive,
-        |scan, _| {
-            if log_error.is_none()
-                && let Err(err) = scan_log::append(&mut scans_file, &ScanLine::new(scan))
-            {
-                log_error = Some(err);
-            }
-        },
+        |scan, _| log.record(scan),
     );
-    if let Some(err) = log_error {
-        return Err(err.context(format!("writing {}", scans_path.display())));
-    }
+    log.finish()?;
     let moving = outcome.with_context(|| {
         format!(
             "the run stopped at t = {:.3} s; the scans taken so far are in {}",
@@ -95,24 +84,7 @@ pub fn execute(
             scans_path.display()
         )
     })?;
-    let lines: Vec<ScanLine> = moving
-        .scans
-        .iter()
-        .zip(robot.scan_truths())
-        .map(|(scan, truth)| ScanLine {
-            truth: Some(StoredTruth {
-                world_from_base: StoredPose::from_isometry(&truth.world_from_base),
-                world_from_laser: StoredPose::from_isometry(&truth.world_from_laser),
-            }),
-            ..ScanLine::new(scan)
-        })
-        .collect();
-    let mut scans_file = BufWriter::new(
-        File::create(&scans_path).with_context(|| format!("creating {}", scans_path.display()))?,
-    );
-    for line in &lines {
-        scan_log::append(&mut scans_file, line)?;
-    }
+    let lines = scan_log::rewrite_with_truth(&scans_path, &moving.scans, robot.scan_truths())?;
     let meta = RunMeta {
         scenario_file: path.display().to_string(),
         seed: options.seed,

@@ -9,8 +9,6 @@ pub mod scan_log;
 mod stairs;
 mod truth;
 
-use std::fs::File;
-use std::io::BufWriter;
 use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
 
@@ -20,7 +18,7 @@ use crawler_robot::sensing::{SensingController, TiltEstimate};
 use crawler_sim::{NoiseMode, SimBackend, SimWorld};
 
 pub use analysis::{RunMeta, analyse};
-use scan_log::{ScanLine, StoredPose, StoredTruth};
+use scan_log::ScanLogWriter;
 pub use truth::MapTruth;
 
 use crate::loaded::Loaded;
@@ -100,20 +98,9 @@ fn execute(path: &Path, options: &RunOptions, verbosity: Verbosity) -> anyhow::R
     let controller = SensingController::new(&loaded.arm, base_from_imu);
     check_clearance(&loaded, &controller, robot.world())?;
     let scans_path = out.join("scans.jsonl");
-    let mut scans_file = BufWriter::new(
-        File::create(&scans_path).with_context(|| format!("creating {}", scans_path.display()))?,
-    );
-    let mut log_error = None;
-    let outcome = controller.run(&mut robot, &scenario.sensing, |scan| {
-        if log_error.is_none()
-            && let Err(err) = scan_log::append(&mut scans_file, &ScanLine::new(scan))
-        {
-            log_error = Some(err);
-        }
-    });
-    if let Some(err) = log_error {
-        return Err(err.context(format!("writing {}", scans_path.display())));
-    }
+    let mut log = ScanLogWriter::create(&scans_path)?;
+    let outcome = controller.run(&mut robot, &scenario.sensing, |scan| log.record(scan));
+    log.finish()?;
     let sensing = outcome.with_context(|| {
         format!(
             "the run stopped at t = {:.3} s; the scans taken so far are in {}",
@@ -121,27 +108,7 @@ fn execute(path: &Path, options: &RunOptions, verbosity: Verbosity) -> anyhow::R
             scans_path.display()
         )
     })?;
-
-    // The scans again, now with the ground truth the simulator recorded for each.
-    let truths = robot.scan_truths();
-    let lines: Vec<ScanLine> = sensing
-        .scans
-        .iter()
-        .zip(truths)
-        .map(|(scan, truth)| ScanLine {
-            truth: Some(StoredTruth {
-                world_from_base: StoredPose::from_isometry(&truth.world_from_base),
-                world_from_laser: StoredPose::from_isometry(&truth.world_from_laser),
-            }),
-            ..ScanLine::new(scan)
-        })
-        .collect();
-    let mut scans_file = BufWriter::new(
-        File::create(&scans_path).with_context(|| format!("creating {}", scans_path.display()))?,
-    );
-    for line in &lines {
-        scan_log::append(&mut scans_file, line)?;
-    }
+    let lines = scan_log::rewrite_with_truth(&scans_path, &sensing.scans, robot.scan_truths())?;
 
     let meta = RunMeta {
         scenario_file: path.display().to_string(),

@@ -145,3 +145,66 @@ pub fn read(reader: impl BufRead, source: &str) -> anyhow::Result<Vec<ScanLine>>
     }
     Ok(lines)
 }
+
+/// `scans.jsonl` as a run writes it: each scan appended and flushed as it is recorded; the
+/// first write error is kept and reported by [`ScanLogWriter::finish`].
+#[derive(Debug)]
+pub struct ScanLogWriter {
+    path: std::path::PathBuf,
+    file: std::io::BufWriter<std::fs::File>,
+    error: Option<anyhow::Error>,
+}
+
+impl ScanLogWriter {
+    /// Creates (truncates) the log at `path`.
+    pub fn create(path: &std::path::Path) -> anyhow::Result<Self> {
+        let file =
+            std::fs::File::create(path).with_context(|| format!("creating {}", path.display()))?;
+        Ok(Self {
+            path: path.to_owned(),
+            file: std::io::BufWriter::new(file),
+            error: None,
+        })
+    }
+
+    /// Appends `scan` (after an error, nothing more is written).
+    pub fn record(&mut self, scan: &RecordedScan) {
+        if self.error.is_none()
+            && let Err(err) = append(&mut self.file, &ScanLine::new(scan))
+        {
+            self.error = Some(err.context(format!("writing {}", self.path.display())));
+        }
+    }
+
+    /// The first write error, if any.
+    pub fn finish(self) -> anyhow::Result<()> {
+        self.error.map_or(Ok(()), Err)
+    }
+}
+
+/// Rewrites the log at `path` with every scan and the ground truth the simulator recorded
+/// for it, and returns the lines.
+pub fn rewrite_with_truth(
+    path: &std::path::Path,
+    scans: &[RecordedScan],
+    truths: &[crawler_sim::ScanTruth],
+) -> anyhow::Result<Vec<ScanLine>> {
+    let lines: Vec<ScanLine> = scans
+        .iter()
+        .zip(truths)
+        .map(|(scan, truth)| ScanLine {
+            truth: Some(StoredTruth {
+                world_from_base: StoredPose::from_isometry(&truth.world_from_base),
+                world_from_laser: StoredPose::from_isometry(&truth.world_from_laser),
+            }),
+            ..ScanLine::new(scan)
+        })
+        .collect();
+    let file =
+        std::fs::File::create(path).with_context(|| format!("creating {}", path.display()))?;
+    let mut writer = std::io::BufWriter::new(file);
+    for line in &lines {
+        append(&mut writer, line).with_context(|| format!("writing {}", path.display()))?;
+    }
+    Ok(lines)
+}

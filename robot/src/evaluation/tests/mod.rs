@@ -12,50 +12,7 @@ use nalgebra::{Isometry3, Point3, Unit, Vector3};
 
 use super::Face;
 
-/// A small deterministic pseudo-random generator (xorshift64), so noisy tests are
-/// reproducible without a dependency.
-struct XorShift64(u64);
-
-impl XorShift64 {
-    /// A generator seeded with `seed` (0 is replaced, xorshift cannot leave 0).
-    fn new(seed: u64) -> Self {
-        Self(if seed == 0 {
-            0x9E37_79B9_7F4A_7C15
-        } else {
-            seed
-        })
-    }
-
-    fn next_u64(&mut self) -> u64 {
-        let mut x = self.0;
-        x ^= x << 13;
-        x ^= x >> 7;
-        x ^= x << 17;
-        self.0 = x;
-        x
-    }
-
-    /// Uniform in [0, 1).
-    fn uniform(&mut self) -> f64 {
-        (self.next_u64() >> 11) as f64 / (1_u64 << 53) as f64
-    }
-
-    /// Uniform in [low, high).
-    fn between(&mut self, low: f64, high: f64) -> f64 {
-        low + (high - low) * self.uniform()
-    }
-
-    /// Standard normal (Box-Muller).
-    fn gaussian(&mut self) -> f64 {
-        let radius = (-2.0 * (1.0 - self.uniform()).ln()).sqrt();
-        radius * (std::f64::consts::TAU * self.uniform()).cos()
-    }
-
-    /// An isotropic normal offset with standard deviation `sigma_m` per axis, m.
-    fn offset_m(&mut self, sigma_m: f64) -> Vector3<f64> {
-        Vector3::new(self.gaussian(), self.gaussian(), self.gaussian()) * sigma_m
-    }
-}
+use crate::test_rng::XorShift64;
 
 /// `points_m` each moved by isotropic normal noise of `sigma_m` per axis.
 fn noisy(points_m: &[Point3<f64>], sigma_m: f64, rng: &mut XorShift64) -> Vec<Point3<f64>> {
