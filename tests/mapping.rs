@@ -38,8 +38,9 @@ fn metric(report: &Value, method: &str, key: &str) -> f64 {
 }
 
 /// Bounds from the measured values (seed 0, default noise: ATE odometry 131 mm, nearest
-/// 33 mm, interpolated 105 mm; over seeds 1..3 nearest 28..42 mm, interpolated 179..246 mm)
-/// with room for the platform's floating point, tight enough that a broken mapper fails.
+/// 34 mm, interpolated 85 mm; over seeds 1..3 nearest 19..48 mm, interpolated 160..180 mm;
+/// map RMS nearest 19..42 mm) with room for seed and platform, tight enough that a broken
+/// mapper fails.
 #[test]
 fn the_corridor_run_measures_every_method_and_icp_with_the_nearest_scan_beats_the_others() {
     let dir = temp_files(&[]);

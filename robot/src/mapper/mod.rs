@@ -11,3 +11,6 @@ mod run;
 pub use config::MapperConfig;
 pub use method::MappingMethod;
 pub use run::{MapResult, MappedScan, ModelUsed, ScanOutcome, map_scans};
+
+#[cfg(test)]
+mod tests;

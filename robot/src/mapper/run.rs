@@ -7,7 +7,7 @@ use super::{MapperConfig, MappingMethod};
 use crate::cloud::{CloudPoint, PointCloud};
 use crate::devices::RangeReading;
 use crate::mapping::{
-    Bracket, ModelScan, PlacedScan, choose_bracket, nearest_height, register_icp,
+    Bracket, Dof, ModelScan, PlacedScan, choose_bracket, nearest_height, register_icp,
 };
 use crate::sensing::RecordedScan;
 
@@ -198,6 +198,11 @@ fn interpolated_model(
     }
 }
 
+/// `points` moved onto the plane z = 0.
+fn level(points: &[Point3<f64>]) -> Vec<Point3<f64>> {
+    points.iter().map(|p| Point3::new(p.x, p.y, 0.0)).collect()
+}
+
 /// Registers `source` (the scan at its prior, map frame) onto `model`; the correction to
 /// apply to the prior, identity if rejected.
 fn register(
@@ -207,7 +212,14 @@ fn register(
     config: &MapperConfig,
 ) -> (ScanOutcome, Isometry3<f64>) {
     let rejected = |reason: String| (ScanOutcome::Rejected { reason }, Isometry3::identity());
-    let result = match register_icp(source, model, &Isometry3::identity(), &config.icp) {
+    // A planar registration (x, y, yaw) matches the scans as 2-d shapes: both are levelled
+    // into the map's x-y plane, so a model taken at another height pairs with the scan by
+    // its outline, not by the height difference.
+    let (source, model) = match config.icp.dof {
+        Dof::Planar => (level(source), level(model)),
+        Dof::Full6 => (source.to_vec(), model.to_vec()),
+    };
+    let result = match register_icp(&source, &model, &Isometry3::identity(), &config.icp) {
         Ok(result) => result,
         Err(err) => return rejected(format!("registration failed: {err}")),
     };

@@ -1,0 +1,191 @@
+//! The mapper on synthetic scans of a closed room with a box in it: which model each
+//! method uses, that ICP removes an odometry error, and that a diverging registration is
+//! rejected with the odometry pose kept.
+
+use nalgebra::{Isometry3, Point2, Translation3, UnitQuaternion, Vector3};
+
+use super::*;
+use crate::devices::{LaserScan, ScanGeometry};
+use crate::kinematics::ArmJoints;
+use crate::sensing::{RecordedScan, ScanTarget, TiltEstimate};
+use crate::time::Timestamp;
+
+/// Wall segments of a 6 m x 3 m room with a 0.6 m x 0.4 m box against one wall, m.
+fn room() -> Vec<(Point2<f64>, Point2<f64>)> {
+    let corners = [(-2.0, -1.5), (4.0, -1.5), (4.0, 1.5), (-2.0, 1.5)];
+    let mut walls: Vec<(Point2<f64>, Point2<f64>)> = (0..4)
+        .map(|i| {
+            let (a, b) = (corners[i], corners[(i + 1) % 4]);
+            (Point2::new(a.0, a.1), Point2::new(b.0, b.1))
+        })
+        .collect();
+    let b = [(1.0, 1.5), (1.0, 1.1), (1.6, 1.1), (1.6, 1.5)];
+    for i in 0..3 {
+        walls.push((
+            Point2::new(b[i].0, b[i].1),
+            Point2::new(b[i + 1].0, b[i + 1].1),
+        ));
+    }
+    walls
+}
+
+/// A level scan from the laser at (x, y, yaw): ranges in mm by ray-segment intersection.
+fn scan_from(x_m: f64, y_m: f64, yaw_rad: f64) -> LaserScan {
+    let geometry = ScanGeometry::URG_04LX;
+    let walls = room();
+    let ranges_mm = (geometry.first_step..=geometry.last_step)
+        .map(|step| {
+            let angle = yaw_rad + geometry.angle_rad(step);
+            let (dx, dy) = (angle.cos(), angle.sin());
+            let nearest = walls
+                .iter()
+                .filter_map(|(a, b)| {
+                    let (ex, ey) = (b.x - a.x, b.y - a.y);
+                    let denominator = dx * ey - dy * ex;
+                    if denominator.abs() < 1e-12 {
+                        return None;
+                    }
+                    let (wx, wy) = (a.x - x_m, a.y - y_m);
+                    let t = (wx * ey - wy * ex) / denominator;
+                    let s = (wx * dy - wy * dx) / denominator;
+                    (t > 0.0 && (0.0..=1.0).contains(&s)).then_some(t)
+                })
+                .fold(f64::INFINITY, f64::min);
+            if nearest < 5.6 {
+                (nearest * 1000.0).round() as u16
+            } else {
+                0
+            }
+        })
+        .collect();
+    LaserScan {
+        stamp: Timestamp::ZERO,
+        geometry,
+        ranges_mm,
+    }
+}
+
+/// A scan taken with base_link truly at (x, y, yaw) and the laser `height_m` above it,
+/// recorded with its odometry pose off by `odometry_error` (x, y m, yaw deg).
+fn recorded(
+    index: u32,
+    truth: (f64, f64, f64),
+    height_m: f64,
+    odometry_error: (f64, f64, f64),
+) -> RecordedScan {
+    let (x, y, yaw_deg) = truth;
+    let (ex, ey, eyaw_deg) = odometry_error;
+    let yaw = yaw_deg.to_radians();
+    RecordedScan {
+        index,
+        sweep: 0,
+        target: ScanTarget::Height {
+            above_top_m: height_m,
+        },
+        scan: scan_from(x, y, yaw),
+        joints: ArmJoints::default(),
+        tilt: TiltEstimate::default(),
+        base_from_laser: Isometry3::translation(0.0, 0.0, height_m),
+        map_from_base: Isometry3::from_parts(
+            Translation3::new(x + ex, y + ey, 0.0),
+            UnitQuaternion::from_euler_angles(0.0, 0.0, (yaw_deg + eyaw_deg).to_radians()),
+        ),
+    }
+}
+
+fn position_error_m(scan: &MappedScan, truth: (f64, f64)) -> f64 {
+    (scan.map_from_base.translation.vector - Vector3::new(truth.0, truth.1, 0.0)).norm()
+}
+
+#[test]
+fn each_method_picks_its_model_and_icp_removes_the_odometry_error() {
+    // Heights 0.2, 0.4, then 0.3: the second has no earlier scan above it (no bracket:
+    // the nearest-height scan is the model), the third lies between them (interpolated).
+    let scans = [
+        recorded(0, (0.0, 0.0, 0.0), 0.2, (0.0, 0.0, 0.0)),
+        recorded(1, (0.4, 0.0, 0.0), 0.4, (0.03, -0.02, 1.0)),
+        recorded(2, (0.8, 0.0, 0.0), 0.3, (0.05, 0.03, -1.5)),
+    ];
+    let config = MapperConfig::default();
+    let odometry = map_scans(&scans, MappingMethod::Odometry, &config);
+    assert!(
+        odometry
+            .scans
+            .iter()
+            .all(|s| s.outcome == ScanOutcome::Odometry)
+    );
+    let odometry_error_m = position_error_m(&odometry.scans[2], (0.8, 0.0));
+
+    let nearest = map_scans(&scans, MappingMethod::IcpNearest, &config);
+    let interpolated = map_scans(&scans, MappingMethod::IcpInterpolated, &config);
+    let model = |map: &MapResult, i: usize| match &map.scans[i].outcome {
+        ScanOutcome::Registered { model, .. } => Some(*model),
+        other => panic!("scan {i} of {:?} not registered: {other:?}", map.method),
+    };
+    assert_eq!(model(&nearest, 1), Some(ModelUsed::Nearest { scan: 0 }));
+    assert_eq!(
+        model(&interpolated, 1),
+        Some(ModelUsed::NoBracket { scan: 0 })
+    );
+    match model(&interpolated, 2) {
+        Some(ModelUsed::Interpolated {
+            lower: 0,
+            upper: 1,
+            r,
+        }) => {
+            assert!((r - 0.5).abs() < 1e-3, "r = {r}");
+        }
+        other => panic!("scan 2 should be interpolated between 0 and 1: {other:?}"),
+    }
+    for map in [&nearest, &interpolated] {
+        assert_eq!((map.registered_scans(), map.rejected_scans()), (2, 0));
+        assert_eq!(
+            map.cloud.len(),
+            odometry.cloud.len(),
+            "every valid beam is in the map"
+        );
+    }
+    let nearest_error_m = position_error_m(&nearest.scans[2], (0.8, 0.0));
+    let interpolated_error_m = position_error_m(&interpolated.scans[2], (0.8, 0.0));
+    println!(
+        "scan 2 position error: odometry {:.1} mm, ICP nearest {:.2} mm, ICP interpolated {:.1} mm",
+        odometry_error_m * 1e3,
+        nearest_error_m * 1e3,
+        interpolated_error_m * 1e3
+    );
+    assert!(
+        nearest_error_m < 0.005 && nearest_error_m < odometry_error_m / 5.0,
+        "{nearest_error_m} m"
+    );
+    // Eq. 8 re-expresses scan 0's points from the pose halfway between scans 0 and 1 (r =
+    // 0.5), so the model is scan 0 moved 0.2 m along the travel; the room's end walls and
+    // box are displaced with it and the ICP places scan 2 that far off. The twin measures
+    // this in the corridor too (see the README).
+    assert!(
+        (interpolated_error_m - 0.2).abs() < 0.01,
+        "the interpolated model's shift: {interpolated_error_m} m"
+    );
+}
+
+#[test]
+fn a_registration_past_the_jump_bound_is_rejected_and_the_odometry_pose_kept() {
+    let scans = [
+        recorded(0, (0.0, 0.0, 0.0), 0.2, (0.0, 0.0, 0.0)),
+        // 0.2 m of odometry error: within the ICP's capture range, beyond a 0.1 m jump bound.
+        recorded(1, (0.4, 0.0, 0.0), 0.2, (0.2, 0.0, 0.0)),
+    ];
+    let config = MapperConfig {
+        max_jump_m: 0.1,
+        ..MapperConfig::default()
+    };
+    let map = map_scans(&scans, MappingMethod::IcpNearest, &config);
+    match &map.scans[1].outcome {
+        ScanOutcome::Rejected { reason } => assert!(reason.contains("exceeds"), "{reason}"),
+        other => panic!("expected a rejection: {other:?}"),
+    }
+    assert_eq!(map.rejected_scans(), 1);
+    assert_eq!(
+        map.scans[1].map_from_base, scans[1].map_from_base,
+        "the odometry pose is kept"
+    );
+}
