@@ -40,7 +40,8 @@ pub enum Bench {
         batch: u32,
     },
     /// One ICP registration of a 683-point level scan pair: two scans of the corridor
-    /// scenario taken 0.4 m apart at the same height, registered from the odometry guess.
+    /// scenario taken 0.4 m apart at the same height, registered from an odometry-like
+    /// guess with the mapper's default ICP settings.
     Icp {
         /// Number of timed batches.
         #[arg(long, default_value_t = 50)]
@@ -184,7 +185,7 @@ fn bench_laser_pose(loaded: &Loaded, world: &SimWorld) -> anyhow::Result<nalgebr
 }
 
 fn icp(runs: usize, batch: u32) -> anyhow::Result<()> {
-    use crawler_robot::mapping::{IcpConfig, register_icp};
+    use crawler_robot::mapping::register_icp;
     anyhow::ensure!(
         runs > 0 && batch > 0,
         "--runs and --batch must be at least 1"
@@ -219,7 +220,7 @@ fn icp(runs: usize, batch: u32) -> anyhow::Result<()> {
         nalgebra::Vector3::new(0.02, -0.01, 0.0),
         nalgebra::Vector3::z() * 0.5f64.to_radians(),
     );
-    let config = IcpConfig::default();
+    let config = crawler_robot::mapper::MapperConfig::default().icp;
     let result = register_icp(&source, &target, &guess, &config)?;
     let mut per_registration_us: Vec<f64> = (0..runs)
         .map(|_| {

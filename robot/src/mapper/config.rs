@@ -10,7 +10,11 @@ use crate::mapping::IcpConfig;
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct MapperConfig {
-    /// The ICP. Default [`IcpConfig::default`] (planar: x, y, yaw).
+    /// The ICP. Default [`IcpConfig::default`]: planar (x, y, yaw), point-to-plane. The
+    /// paper's conventional point-to-point ICP is `metric = { kind = "point_to_point" }`;
+    /// along the corridor's walls it converges slowly (30 iterations and not converged on a
+    /// scan pair, 3.9 ms) and more of its registrations are rejected, with similar drift
+    /// correction (see the README).
     pub icp: IcpConfig,
     /// A registration whose RMS residual exceeds this is rejected, m. Default 0.05.
     pub max_rms_m: f64,
