@@ -106,7 +106,7 @@ fn physics(path: &Path, sim_s: f64, runs: usize) -> anyhow::Result<()> {
         rtf.push(world.time().as_secs_f64() / wall.as_secs_f64());
     }
     let step = Stats::of(&mut step_us);
-    println!(
+    outln!(
         "physics step (robot driving on '{}', {runs} runs of {sim_s} s): median {:.1} us (min {:.1}, \
          max {:.1}); real-time factor median {:.1}x",
         loaded.scenario.name,
@@ -139,7 +139,7 @@ fn scan(path: &Path, runs: usize, batch: u32) -> anyhow::Result<()> {
         })
         .collect();
     let stats = Stats::of(&mut per_scan_us);
-    println!(
+    outln!(
         "one {}-beam scan ({hits} hits) in '{}' ({} boxes): median {:.1} us ({:.0} ns a beam), \
          min {:.1}, max {:.1} over {runs} x {batch} scans",
         readings.len(),
@@ -232,7 +232,7 @@ fn icp(runs: usize, batch: u32) -> anyhow::Result<()> {
         })
         .collect();
     let stats = Stats::of(&mut per_registration_us);
-    println!(
+    outln!(
         "one ICP registration ({} source, {} target points, {} iterations, RMS {:.1} mm): median \
          {:.0} us (min {:.0}, max {:.0}) over {runs} x {batch}",
         source.len(),
@@ -265,7 +265,7 @@ fn experiments(paths: &[PathBuf], runs: usize) -> anyhow::Result<()> {
             rtf.push(sim_s / elapsed);
         }
         let wall = Stats::of(&mut wall_s);
-        println!(
+        outln!(
             "twin run {}: median wall time {:.3} s (min {:.3}, max {:.3}), real-time factor median \
              {:.1}x, over {runs} runs",
             path.display(),

@@ -20,18 +20,18 @@ pub fn run(path: &Path, settle_s: f64) -> anyhow::Result<()> {
     let description = &loaded.description;
     let mut world = SimWorld::new(scenario, description)?;
 
-    println!("scenario   {} ({})", scenario.name, path.display());
+    outln!("scenario   {} ({})", scenario.name, path.display());
     if !scenario.description.is_empty() {
-        println!("           {}", scenario.description);
+        outln!("           {}", scenario.description);
     }
-    println!(
+    outln!(
         "robot      '{}' from {}: {} links, {} joints",
         description.name(),
         description.source_name(),
         description.links().len(),
         description.joints().len()
     );
-    println!(
+    outln!(
         "scene      ground {}, {} boxes",
         if scenario.scene.ground.enabled {
             "plane z = 0"
@@ -40,14 +40,14 @@ pub fn run(path: &Path, settle_s: f64) -> anyhow::Result<()> {
         },
         scenario.scene.boxes.len()
     );
-    println!(
+    outln!(
         "physics    {} rigid bodies, {} colliders, step {:.1} ms, total mass {:.3} kg",
         world.body_count(),
         world.collider_count(),
         world.time_step().as_secs_f64() * 1e3,
         world.robot_mass_kg()
     );
-    println!("links (mass kg, simulated on the body of)");
+    outln!("links (mass kg, simulated on the body of)");
     for placement in world.link_placements() {
         let mass = description
             .link(&placement.name)
@@ -57,12 +57,12 @@ pub fn run(path: &Path, settle_s: f64) -> anyhow::Result<()> {
             .iter()
             .find(|other| other.body == placement.body)
             .map_or("?", |other| other.name.as_str());
-        println!("  {:<12} {:>6.3}  {}", placement.name, mass, body_link);
+        outln!("  {:<12} {:>6.3}  {}", placement.name, mass, body_link);
     }
-    println!("joints");
+    outln!("joints");
     for joint in description.joints() {
         match joint.joint_type {
-            JointType::Revolute => println!(
+            JointType::Revolute => outln!(
                 "  {:<18} revolute {:>8.1}..{:<7.1} deg  {:.2} N m  {:.2} rad/s",
                 joint.name,
                 joint.limit.lower.to_degrees(),
@@ -70,13 +70,14 @@ pub fn run(path: &Path, settle_s: f64) -> anyhow::Result<()> {
                 joint.limit.effort,
                 joint.limit.velocity
             ),
-            _ => println!("  {:<18} fixed", joint.name),
+            _ => outln!("  {:<18} fixed", joint.name),
         }
     }
     let (low_m, high_m) = flat_sensor_height_range_m(&loaded);
-    println!(
+    outln!(
         "sensor     flat scan-origin height above the upper surface: {:.3}..{:.3} m",
-        low_m, high_m
+        low_m,
+        high_m
     );
 
     print_sensing_plan(&loaded)?;
@@ -85,7 +86,7 @@ pub fn run(path: &Path, settle_s: f64) -> anyhow::Result<()> {
     let world_from_base = world.world_from_base();
     let (roll, pitch, yaw) = world_from_base.rotation.euler_angles();
     let t = world_from_base.translation.vector;
-    println!(
+    outln!(
         "after {:.2} s  base_link at ({:.4}, {:.4}, {:.4}) m, roll {:.2} pitch {:.2} yaw {:.2} deg, \
          arm {:?} deg",
         world.time().as_secs_f64(),
@@ -108,7 +109,7 @@ pub fn run(path: &Path, settle_s: f64) -> anyhow::Result<()> {
 fn print_sensing_plan(loaded: &Loaded) -> anyhow::Result<()> {
     let plan = &loaded.scenario.sensing;
     if plan.sweeps.is_empty() {
-        println!("sensing    no sweeps");
+        outln!("sensing    no sweeps");
         return Ok(());
     }
     let [roll_deg, pitch_deg, _] = loaded.scenario.robot.rpy_deg;
@@ -134,13 +135,13 @@ fn print_sensing_plan(loaded: &Loaded) -> anyhow::Result<()> {
         let ranges: Vec<String> = (0..3)
             .map(|i| format!("{:.1}..{:.1}", low[i], high[i]))
             .collect();
-        println!(
+        outln!(
             "sensing    sweep {index}: {kind}, {} scans, joints (deg) {}",
             targets.len(),
             ranges.join(", ")
         );
     }
-    println!(
+    outln!(
         "           {} reference points{}",
         loaded.scenario.reference.len(),
         if loaded.scenario.stairs.is_some() {

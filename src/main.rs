@@ -1,5 +1,22 @@
 //! `twin`: the crawler digital twin's command-line program.
 
+/// Prints a line on stdout; a closed stdout (`twin run ... | head`) ends the output, not
+/// the program with a panic.
+macro_rules! outln {
+    ($($arg:tt)*) => {{
+        use std::io::Write as _;
+        let _ = writeln!(std::io::stdout(), $($arg)*);
+    }};
+}
+
+/// [`outln`] without the line end.
+macro_rules! out {
+    ($($arg:tt)*) => {{
+        use std::io::Write as _;
+        let _ = write!(std::io::stdout(), $($arg)*);
+    }};
+}
+
 mod bench;
 mod check;
 mod loaded;

@@ -63,8 +63,8 @@ pub fn run(dir: &Path) -> anyhow::Result<()> {
         )?;
         report.wall_time_s = wall.elapsed().as_secs_f64();
         crate::mapping_run::write_report(&report, &out)?;
-        print!("{}", crate::mapping_run::table(&report));
-        println!(
+        out!("{}", crate::mapping_run::table(&report));
+        outln!(
             "wrote {}/{{report.json, cloud.ply, trajectory_*.tum}}",
             out.display()
         );
@@ -74,7 +74,7 @@ pub fn run(dir: &Path) -> anyhow::Result<()> {
     let mut analysis = analysis;
     analysis.report.wall_time_s = wall.elapsed().as_secs_f64();
     analysis.write(&out)?;
-    print!("{}", analysis.report.table());
-    println!("wrote {}/{{report.json, cloud.ply}}", out.display());
+    out!("{}", analysis.report.table());
+    outln!("wrote {}/{{report.json, cloud.ply}}", out.display());
     Ok(())
 }

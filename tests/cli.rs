@@ -217,3 +217,20 @@ fn the_scenarios_folder_checks_clean() {
         }
     }
 }
+
+#[test]
+fn a_closed_stdout_ends_the_output_without_a_panic() {
+    // As `twin check ... | head -1` does: the reader goes away before the summary is out.
+    let mut child = Command::new(env!("CARGO_BIN_EXE_twin"))
+        .args(["check", "scenarios/flat.toml", "--settle-s", "0.2"])
+        .current_dir(root())
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .expect("spawn twin");
+    drop(child.stdout.take());
+    let output = child.wait_with_output().expect("wait");
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert!(!stderr.contains("panicked"), "{stderr}");
+    assert!(output.status.success(), "{stderr}");
+}

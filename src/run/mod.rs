@@ -67,8 +67,8 @@ fn execute(path: &Path, options: &RunOptions, verbosity: Verbosity) -> anyhow::R
         std::fs::create_dir_all(&out).with_context(|| format!("creating {}", out.display()))?;
         let report = crate::mapping_run::execute(&loaded, spec, path, &out, options)?;
         if verbosity == Verbosity::Table {
-            print!("{}", crate::mapping_run::table(&report));
-            println!(
+            out!("{}", crate::mapping_run::table(&report));
+            outln!(
                 "wrote {}/{{report.json, cloud.ply, scans.jsonl, trajectory_*.tum}}; {:.1} s simulated \
                  in {:.2} s (real-time factor {:.0}x)",
                 out.display(),
@@ -81,7 +81,7 @@ fn execute(path: &Path, options: &RunOptions, verbosity: Verbosity) -> anyhow::R
     }
     anyhow::ensure!(
         !scenario.sensing.sweeps.is_empty(),
-        "{}: the scenario has no [[sensing.sweep]]; `twin check` shows what it holds",
+        "{}: the scenario has neither [[sensing.sweep]] nor [mapping]: nothing to run; `twin check` shows what it holds",
         path.display()
     );
     let out = options
@@ -120,9 +120,9 @@ fn execute(path: &Path, options: &RunOptions, verbosity: Verbosity) -> anyhow::R
     analysis.write(&out)?;
     let sim_s = analysis.report.sim_time_s;
     if verbosity == Verbosity::Table {
-        print!("{}", analysis.report.table());
+        out!("{}", analysis.report.table());
         let wall_s = wall.elapsed().as_secs_f64();
-        println!(
+        outln!(
             "wrote {}/{{report.json, cloud.ply, scans.jsonl}}; {:.1} s simulated in {:.2} s \
              (real-time factor {:.0}x)",
             out.display(),
