@@ -6,35 +6,16 @@ mod common;
 use std::path::Path;
 use std::process::Command;
 
-use common::{root, temp_files};
+use common::{Outcome, root, temp_files, twin};
 
 const CRAWLER_URDF: &str = include_str!("../urdf/crawler.urdf");
-
-struct Outcome {
-    success: bool,
-    stdout: String,
-    stderr: String,
-}
-
-fn twin(args: &[&str]) -> Outcome {
-    let output = Command::new(env!("CARGO_BIN_EXE_twin"))
-        .args(args)
-        .current_dir(root())
-        .output()
-        .expect("run twin");
-    Outcome {
-        success: output.status.success(),
-        stdout: String::from_utf8_lossy(&output.stdout).into_owned(),
-        stderr: String::from_utf8_lossy(&output.stderr).into_owned(),
-    }
-}
 
 /// `twin check` on a scenario (and URDF) written to a temporary folder; returns stderr and
 /// asserts a clean failure.
 fn check_fails(scenario: &str, urdf: &str) -> String {
     let dir = temp_files(&[("scenario.toml", scenario), ("robot.urdf", urdf)]);
     let path = dir.path().join("scenario.toml");
-    let outcome = twin(&["check", path.to_str().expect("utf-8 path")]);
+    let outcome: Outcome = twin(["check", path.to_str().expect("utf-8 path")]);
     assert!(
         !outcome.success,
         "expected a failure, got:\n{}",
@@ -56,14 +37,14 @@ fn names(message: &str, parts: &[&str]) {
 
 #[test]
 fn help_lists_the_commands() {
-    let outcome = twin(&["--help"]);
+    let outcome = twin(["--help"]);
     assert!(outcome.success, "{}", outcome.stderr);
     names(&outcome.stdout, &["check", "bench"]);
 }
 
 #[test]
 fn check_summarises_the_flat_scenario() {
-    let outcome = twin(&["check", "scenarios/flat.toml", "--settle-s", "0.2"]);
+    let outcome = twin(["check", "scenarios/flat.toml", "--settle-s", "0.2"]);
     assert!(outcome.success, "{}", outcome.stderr);
     names(
         &outcome.stdout,
@@ -79,7 +60,7 @@ fn check_summarises_the_flat_scenario() {
 
 #[test]
 fn a_missing_scenario_file_is_named() {
-    let message = twin(&["check", "scenarios/no-such.toml"]).stderr;
+    let message = twin(["check", "scenarios/no-such.toml"]).stderr;
     names(&message, &["scenarios/no-such.toml", "cannot read"]);
 }
 
@@ -120,7 +101,7 @@ fn a_missing_urdf_is_reported_with_the_path_it_resolved_to() {
         "name = \"t\"\n[robot]\nurdf = \"gone.urdf\"\n",
     )]);
     let path = dir.path().join("scenario.toml");
-    let message = twin(&["check", path.to_str().expect("utf-8")]).stderr;
+    let message = twin(["check", path.to_str().expect("utf-8")]).stderr;
     names(
         &message,
         &[
@@ -202,7 +183,7 @@ fn the_scenarios_folder_checks_clean() {
         let path = entry.expect("entry").path();
         if path.extension().is_some_and(|ext| ext == "toml") {
             let relative = path.strip_prefix(root()).unwrap_or(Path::new(&path));
-            let outcome = twin(&[
+            let outcome = twin([
                 "check",
                 relative.to_str().expect("utf-8"),
                 "--settle-s",

@@ -4,26 +4,23 @@
 mod common;
 
 use std::path::Path;
-use std::process::Command;
 
-use common::{assert_within, root, temp_files};
+use common::{assert_within, temp_files, twin};
 use serde_json::Value;
 
 fn run(out: &Path, args: &[&str]) -> Value {
-    let output = Command::new(env!("CARGO_BIN_EXE_twin"))
-        .args(["run", "scenarios/corridor.toml", "--out"])
-        .arg(out)
-        .args(args)
-        .current_dir(root())
-        .output()
-        .expect("run twin");
-    let stdout = String::from_utf8_lossy(&output.stdout);
-    assert!(
-        output.status.success(),
-        "twin run corridor failed:\n{stdout}\n{}",
-        String::from_utf8_lossy(&output.stderr)
+    let out_arg = out.display().to_string();
+    let outcome = twin(
+        ["run", "scenarios/corridor.toml", "--out", &out_arg]
+            .iter()
+            .chain(args),
     );
-    println!("{stdout}");
+    assert!(
+        outcome.success,
+        "twin run corridor failed:\n{}\n{}",
+        outcome.stdout, outcome.stderr
+    );
+    println!("{}", outcome.stdout);
     serde_json::from_str(&std::fs::read_to_string(out.join("report.json")).expect("report"))
         .expect("json")
 }

@@ -5,29 +5,20 @@
 mod common;
 
 use std::path::Path;
-use std::process::Command;
 
-use common::{assert_within, root, temp_files};
+use common::{assert_within, temp_files, twin};
 use serde_json::Value;
 
 /// Runs `twin run SCENARIO --out DIR ARGS...` and returns the parsed report.json.
 fn run(scenario: &str, out: &Path, args: &[&str]) -> Value {
-    let output = Command::new(env!("CARGO_BIN_EXE_twin"))
-        .arg("run")
-        .arg(scenario)
-        .arg("--out")
-        .arg(out)
-        .args(args)
-        .current_dir(root())
-        .output()
-        .expect("run twin");
-    let stdout = String::from_utf8_lossy(&output.stdout);
-    let stderr = String::from_utf8_lossy(&output.stderr);
+    let out_arg = out.display().to_string();
+    let outcome = twin(["run", scenario, "--out", &out_arg].iter().chain(args));
     assert!(
-        output.status.success(),
-        "twin run {scenario} failed:\n{stdout}\n{stderr}"
+        outcome.success,
+        "twin run {scenario} failed:\n{}\n{}",
+        outcome.stdout, outcome.stderr
     );
-    println!("{stdout}");
+    println!("{}", outcome.stdout);
     report(out)
 }
 
@@ -185,17 +176,8 @@ fn the_same_seed_gives_a_byte_identical_report_and_replay_reproduces_it() {
         assert!(a == b, "{name} differs between runs with the same seed");
     }
 
-    let output = Command::new(env!("CARGO_BIN_EXE_twin"))
-        .arg("replay")
-        .arg(&first)
-        .current_dir(root())
-        .output()
-        .expect("run twin replay");
-    assert!(
-        output.status.success(),
-        "{}",
-        String::from_utf8_lossy(&output.stderr)
-    );
+    let replay = twin([std::ffi::OsStr::new("replay"), first.as_os_str()]);
+    assert!(replay.success, "{}", replay.stderr);
     assert_eq!(
         without_wall_time(&first),
         without_wall_time(&first.join("replay")),

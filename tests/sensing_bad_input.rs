@@ -5,30 +5,16 @@
 mod common;
 
 use std::path::Path;
-use std::process::Command;
 
-use common::{root, temp_files};
-
-struct Outcome {
-    success: bool,
-    stdout: String,
-    stderr: String,
-}
+use common::{Outcome, root, temp_files, twin};
 
 fn twin_run(scenario: &Path, out: &Path) -> Outcome {
-    let output = Command::new(env!("CARGO_BIN_EXE_twin"))
-        .arg("run")
-        .arg(scenario)
-        .arg("--out")
-        .arg(out)
-        .current_dir(root())
-        .output()
-        .expect("run twin");
-    Outcome {
-        success: output.status.success(),
-        stdout: String::from_utf8_lossy(&output.stdout).into_owned(),
-        stderr: String::from_utf8_lossy(&output.stderr).into_owned(),
-    }
+    twin([
+        std::ffi::OsStr::new("run"),
+        scenario.as_os_str(),
+        std::ffi::OsStr::new("--out"),
+        out.as_os_str(),
+    ])
 }
 
 /// The valley scenario with its URDF path made absolute and `edit` applied, written to a
