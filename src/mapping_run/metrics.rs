@@ -59,6 +59,11 @@ pub struct ScanDiagnostics {
 const FACE_BAND_M: f64 = 0.08;
 /// Margin from the face's edges, m.
 const FACE_MARGIN_M: f64 = 0.03;
+/// Smallest narrow-over-wide spread (eigenvalue ratio) of a face's points for its fitted
+/// normal to be reported: a single scan line across a face has none.
+const MIN_ORIENTED_ASPECT: f64 = 1e-3;
+/// Largest off-plane over narrow in-plane spread for the normal to be reported.
+const MAX_ORIENTED_THICKNESS: f64 = 0.05;
 
 /// Measures `map` against the truth: `true_base` (map frame, per scan), the scene
 /// `distance` (world) and `world_from_map`.
@@ -145,19 +150,30 @@ fn face_error(face: &Face, points: &[Point3<f64>]) -> FaceError {
         Ok(fit) => {
             let plane = fit.fit.plane.oriented_like(&face.normal());
             let offset_m = face.normal().dot(&(fit.fit.centroid_m - face.center_m()));
+            // Points along one or two scan lines place the face (their centroid) but do not
+            // orient it: its normal is reported only when the points spread over the face
+            // well beyond their scatter off it.
+            let oriented = fit.fit.aspect_ratio >= MIN_ORIENTED_ASPECT
+                && fit.fit.thickness_ratio <= MAX_ORIENTED_THICKNESS;
             FaceError {
                 face: face.name().to_owned(),
                 offset_mm: Some(offset_m * 1e3),
-                angle_deg: Some(
+                angle_deg: oriented.then(|| {
                     plane
                         .normal
                         .dot(&face.normal())
                         .clamp(-1.0, 1.0)
                         .acos()
-                        .to_degrees(),
-                ),
+                        .to_degrees()
+                }),
                 points: fit.fit.count,
-                missing: None,
+                missing: (!oriented).then(|| {
+                    format!(
+                        "its points do not spread over the face (spread ratio {:.1e}, thickness \
+                         ratio {:.2}): placed, not oriented",
+                        fit.fit.aspect_ratio, fit.fit.thickness_ratio
+                    )
+                }),
             }
         }
         Err(err) => missing(err.to_string()),

@@ -226,6 +226,13 @@ pub fn table(report: &MappingReport) -> String {
         );
         for face in &m.obstacle_faces {
             match (face.offset_mm, face.angle_deg) {
+                (Some(offset), None) => {
+                    let _ = writeln!(
+                        out,
+                        "  {:<12} {:7.1} / -      ({} points, too few lines across it to orient it)",
+                        face.face, offset, face.points
+                    );
+                }
                 (Some(offset), Some(angle)) => {
                     let _ = writeln!(
                         out,
