@@ -61,7 +61,7 @@ pub fn run(dir: &Path) -> anyhow::Result<()> {
             &meta,
             &out,
         )?;
-        report.wall_time_s = wall.elapsed().as_secs_f64();
+        report.header.wall_time_s = wall.elapsed().as_secs_f64();
         crate::mapping_run::write_report(&report, &out)?;
         out!("{}", crate::mapping_run::table(&report));
         outln!(
@@ -72,7 +72,7 @@ pub fn run(dir: &Path) -> anyhow::Result<()> {
     }
     let analysis = analyse(&scenario, &lines, &meta, 0.0)?;
     let mut analysis = analysis;
-    analysis.report.wall_time_s = wall.elapsed().as_secs_f64();
+    analysis.report.header.wall_time_s = wall.elapsed().as_secs_f64();
     analysis.write(&out)?;
     out!("{}", analysis.report.table());
     outln!("wrote {}/{{report.json, cloud.ply}}", out.display());

@@ -26,20 +26,14 @@ use serde::Serialize;
 
 use crate::loaded::Loaded;
 use crate::run::scan_log::{self, ScanLine, ScanLogWriter, StoredPose};
-use crate::run::{MapTruth, RunMeta, RunOptions};
+use crate::run::{MapTruth, RunHeader, RunMeta, RunOptions};
 pub use metrics::MethodMetrics;
 
 /// The report of a mapping run.
 #[derive(Debug, Clone, Serialize)]
 pub struct MappingReport {
-    pub scenario: String,
-    pub scenario_file: String,
-    pub seed: u64,
-    pub noise: &'static str,
-    pub sim_time_s: f64,
-    pub wall_time_s: f64,
-    pub scans: usize,
-    pub points: usize,
+    #[serde(flatten)]
+    pub header: RunHeader,
     /// The map frame (base_link at the start, levelled) in the world.
     pub map_origin_in_world: StoredPose,
     /// Each method's figures, keyed `odometry`, `icp_nearest`, `icp_interpolated`.
@@ -76,14 +70,7 @@ pub fn execute(
         &spec.drive,
         |scan, _| log.record(scan),
     );
-    log.finish()?;
-    let moving = outcome.with_context(|| {
-        format!(
-            "the run stopped at t = {:.3} s; the scans taken so far are in {}",
-            robot.now().as_secs_f64(),
-            scans_path.display()
-        )
-    })?;
+    let moving = log.finish(outcome, robot.now())?;
     let lines = scan_log::rewrite_with_truth(&scans_path, &moving.scans, robot.scan_truths())?;
     let meta = RunMeta {
         scenario_file: path.display().to_string(),
@@ -92,7 +79,7 @@ pub fn execute(
         sim_time_s: robot.now().as_secs_f64(),
     };
     let mut report = analyse(scenario, spec, &lines, &world_from_map, &meta, out)?;
-    report.wall_time_s = wall.elapsed().as_secs_f64();
+    report.header.wall_time_s = wall.elapsed().as_secs_f64();
     write_report(&report, out)?;
     Ok(report)
 }
@@ -160,14 +147,7 @@ pub fn analyse(
     let mut ate_order: Vec<&'static str> = mapping.keys().copied().collect();
     ate_order.sort_by(|a, b| mapping[a].ate_rms_mm.total_cmp(&mapping[b].ate_rms_mm));
     Ok(MappingReport {
-        scenario: scenario.name.clone(),
-        scenario_file: meta.scenario_file.clone(),
-        seed: meta.seed,
-        noise: meta.noise,
-        sim_time_s: meta.sim_time_s,
-        wall_time_s: 0.0,
-        scans: lines.len(),
-        points,
+        header: RunHeader::new(&scenario.name, meta, lines.len(), points),
         map_origin_in_world: StoredPose::from_isometry(world_from_map),
         mapping,
         ate_order,
@@ -202,7 +182,11 @@ pub fn table(report: &MappingReport) -> String {
     let mut out = format!(
         "{}: {} scans, {:.1} s simulated (seed {}, noise {})\n\
          method            ATE rms mm  final drift mm  map rms mm  map p95 mm  registered  rejected\n",
-        report.scenario, report.scans, report.sim_time_s, report.seed, report.noise
+        report.header.scenario,
+        report.header.scans,
+        report.header.sim_time_s,
+        report.header.seed,
+        report.header.noise
     );
     for method in MappingMethod::ALL {
         if let Some(m) = report.mapping.get(method.key()) {

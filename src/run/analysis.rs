@@ -12,7 +12,7 @@ use crawler_sim::scenario::Scenario;
 use nalgebra::{Point3, Vector3};
 
 use super::evaluate::evaluate_references;
-use super::report::{Report, Summary};
+use super::report::{Report, RunHeader, Summary};
 use super::scan_log::ScanLine;
 use super::stairs::evaluate_stairs;
 use super::truth::MapTruth;
@@ -78,15 +78,10 @@ pub fn analyse(
         .map(|spec| evaluate_stairs(scenario, spec, &truth, &cloud))
         .transpose()?;
     let summary = Summary::new(&references.rows, references.excluded.len());
+    let mut header = RunHeader::new(&scenario.name, meta, lines.len(), cloud.len());
+    header.wall_time_s = wall_time_s;
     let report = Report {
-        scenario: scenario.name.clone(),
-        scenario_file: meta.scenario_file.clone(),
-        seed: meta.seed,
-        noise: meta.noise,
-        sim_time_s: meta.sim_time_s,
-        wall_time_s,
-        scans: lines.len(),
-        points: cloud.len(),
+        header,
         error_beams,
         reference_points: references.rows,
         excluded_reference_points: references.excluded,

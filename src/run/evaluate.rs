@@ -11,20 +11,14 @@ use serde::Serialize;
 
 use super::truth::MapTruth;
 
-/// One reference point's row, with the twin's extras.
+/// One reference point's row (the paper's columns and the 3D error), with the twin's
+/// extras.
 #[derive(Debug, Clone, Serialize)]
 pub struct ReferenceResult {
-    pub name: String,
-    /// |true point - true sensor origin|, mm.
-    pub actual_mm: f64,
-    /// |measured point - measured sensor origin|, mm.
-    pub measured_mm: f64,
-    /// |actual - measured|, mm.
-    pub error_mm: f64,
-    /// error / actual, %; absent if the actual distance is zero.
-    pub error_ratio_pct: Option<f64>,
-    /// |measured point - true point| in the map frame, mm.
-    pub position_error_mm: f64,
+    /// The paper's columns: actual and measured distance from the sensor origin, their
+    /// difference and ratio, and the 3D error.
+    #[serde(flatten)]
+    pub row: ReferenceRow,
     /// "corner" or "edge".
     pub feature: &'static str,
     /// Points each face's plane was fitted to, in the scenario's face order.
@@ -87,16 +81,10 @@ pub fn evaluate_references(
                     &true_world,
                     measured_sensor_origin_map,
                     &measurement.measured_m,
+                    &truth.world_from_map,
                 )?;
                 evaluation.rows.push(ReferenceResult {
-                    name: spec.name.clone(),
-                    actual_mm: row.actual_mm,
-                    measured_mm: row.measured_mm,
-                    error_mm: row.error_mm,
-                    error_ratio_pct: row.error_ratio_pct,
-                    // In the map frame: the row's own 3D error compares frames that differ
-                    // here (the map starts at the robot, not at the world origin).
-                    position_error_mm: (measurement.measured_m - nominal_map).norm() * 1e3,
+                    row,
                     feature: if faces.len() == 3 { "corner" } else { "edge" },
                     points_per_face: measurement.faces.iter().map(|f| f.points_used()).collect(),
                     paper: spec.paper,

@@ -18,6 +18,7 @@ use crawler_robot::sensing::{SensingController, TiltEstimate};
 use crawler_sim::{NoiseMode, SimBackend, SimWorld};
 
 pub use analysis::{RunMeta, analyse};
+pub use report::RunHeader;
 use scan_log::ScanLogWriter;
 pub use truth::MapTruth;
 
@@ -72,12 +73,12 @@ fn execute(path: &Path, options: &RunOptions, verbosity: Verbosity) -> anyhow::R
                 "wrote {}/{{report.json, cloud.ply, scans.jsonl, trajectory_*.tum}}; {:.1} s simulated \
                  in {:.2} s (real-time factor {:.0}x)",
                 out.display(),
-                report.sim_time_s,
-                report.wall_time_s,
-                report.sim_time_s / report.wall_time_s
+                report.header.sim_time_s,
+                report.header.wall_time_s,
+                report.header.sim_time_s / report.header.wall_time_s
             );
         }
-        return Ok(report.sim_time_s);
+        return Ok(report.header.sim_time_s);
     }
     anyhow::ensure!(
         !scenario.sensing.sweeps.is_empty(),
@@ -100,14 +101,7 @@ fn execute(path: &Path, options: &RunOptions, verbosity: Verbosity) -> anyhow::R
     let scans_path = out.join("scans.jsonl");
     let mut log = ScanLogWriter::create(&scans_path)?;
     let outcome = controller.run(&mut robot, &scenario.sensing, |scan| log.record(scan));
-    log.finish()?;
-    let sensing = outcome.with_context(|| {
-        format!(
-            "the run stopped at t = {:.3} s; the scans taken so far are in {}",
-            robot.now().as_secs_f64(),
-            scans_path.display()
-        )
-    })?;
+    let sensing = log.finish(outcome, robot.now())?;
     let lines = scan_log::rewrite_with_truth(&scans_path, &sensing.scans, robot.scan_truths())?;
 
     let meta = RunMeta {
@@ -118,7 +112,7 @@ fn execute(path: &Path, options: &RunOptions, verbosity: Verbosity) -> anyhow::R
     };
     let analysis = analyse(scenario, &lines, &meta, wall.elapsed().as_secs_f64())?;
     analysis.write(&out)?;
-    let sim_s = analysis.report.sim_time_s;
+    let sim_s = analysis.report.header.sim_time_s;
     if verbosity == Verbosity::Table {
         out!("{}", analysis.report.table());
         let wall_s = wall.elapsed().as_secs_f64();

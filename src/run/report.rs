@@ -2,6 +2,7 @@
 
 use serde::Serialize;
 
+use super::analysis::RunMeta;
 use super::evaluate::{Excluded, ReferenceResult};
 use super::stairs::StairsResult;
 
@@ -17,17 +18,42 @@ pub struct Summary {
     pub paper_mean_error_ratio_pct: Option<f64>,
 }
 
-/// The run report (schema in the README).
+/// What every run report opens with: which scenario, how it was run, and its size.
 #[derive(Debug, Clone, Serialize)]
-pub struct Report {
+pub struct RunHeader {
     pub scenario: String,
     pub scenario_file: String,
     pub seed: u64,
     pub noise: &'static str,
     pub sim_time_s: f64,
+    /// The one field that depends on the machine.
     pub wall_time_s: f64,
     pub scans: usize,
     pub points: usize,
+}
+
+impl RunHeader {
+    /// The header of a run of `scenario` described by `meta`, with `scans` and `points`;
+    /// the wall time is set once the run's outputs are ready.
+    pub fn new(scenario: &str, meta: &RunMeta, scans: usize, points: usize) -> Self {
+        Self {
+            scenario: scenario.to_owned(),
+            scenario_file: meta.scenario_file.clone(),
+            seed: meta.seed,
+            noise: meta.noise,
+            sim_time_s: meta.sim_time_s,
+            wall_time_s: 0.0,
+            scans,
+            points,
+        }
+    }
+}
+
+/// The run report (schema in the README).
+#[derive(Debug, Clone, Serialize)]
+pub struct Report {
+    #[serde(flatten)]
+    pub header: RunHeader,
     pub error_beams: usize,
     pub reference_points: Vec<ReferenceResult>,
     pub excluded_reference_points: Vec<Excluded>,
@@ -37,7 +63,7 @@ pub struct Report {
 
 impl Summary {
     pub fn new(rows: &[ReferenceResult], excluded: usize) -> Self {
-        let ratios: Vec<f64> = rows.iter().filter_map(|r| r.error_ratio_pct).collect();
+        let ratios: Vec<f64> = rows.iter().filter_map(|r| r.row.error_ratio_pct).collect();
         let paper: Vec<f64> = rows
             .iter()
             .filter_map(|r| r.paper.map(|p| p.error_ratio_pct))
@@ -49,7 +75,7 @@ impl Summary {
             mean_error_ratio_pct: mean(&ratios),
             max_position_error_mm: max(&rows
                 .iter()
-                .map(|r| r.position_error_mm)
+                .map(|r| r.row.position_error_mm)
                 .collect::<Vec<_>>()),
             paper_max_error_ratio_pct: max(&paper),
             paper_mean_error_ratio_pct: mean(&paper),
@@ -73,13 +99,13 @@ impl Report {
         let _ = writeln!(
             out,
             "{}: {} scans, {} points, {} error-code beams, {:.1} s simulated (seed {}, noise {})",
-            self.scenario,
-            self.scans,
-            self.points,
+            self.header.scenario,
+            self.header.scans,
+            self.header.points,
             self.error_beams,
-            self.sim_time_s,
-            self.seed,
-            self.noise
+            self.header.sim_time_s,
+            self.header.seed,
+            self.header.noise
         );
         if !self.reference_points.is_empty() {
             let _ = writeln!(
@@ -99,14 +125,15 @@ impl Report {
                 let _ = writeln!(
                     out,
                     "{:<6} {:<7} {:9.1}  {:11.1}  {:8.1}  {:>7}  {:11.1} | {paper}",
-                    row.name,
+                    row.row.name,
                     row.feature,
-                    row.actual_mm,
-                    row.measured_mm,
-                    row.error_mm,
-                    row.error_ratio_pct
+                    row.row.actual_mm,
+                    row.row.measured_mm,
+                    row.row.error_mm,
+                    row.row
+                        .error_ratio_pct
                         .map_or("-".to_owned(), |r| format!("{r:.2}")),
-                    row.position_error_mm
+                    row.row.position_error_mm
                 );
             }
             let s = &self.summary;

@@ -176,9 +176,23 @@ impl ScanLogWriter {
         }
     }
 
-    /// The first write error, if any.
-    pub fn finish(self) -> anyhow::Result<()> {
-        self.error.map_or(Ok(()), Err)
+    /// Closes the log of a run that ended with `outcome` at `now`: the first write error,
+    /// else the run's own error told with where its scans were kept, else its result.
+    pub fn finish<T>(
+        self,
+        outcome: Result<T, crawler_robot::sensing::SensingError>,
+        now: Timestamp,
+    ) -> anyhow::Result<T> {
+        if let Some(err) = self.error {
+            return Err(err);
+        }
+        outcome.with_context(|| {
+            format!(
+                "the run stopped at t = {:.3} s; the scans taken so far are in {}",
+                now.as_secs_f64(),
+                self.path.display()
+            )
+        })
     }
 }
 

@@ -1,7 +1,7 @@
 //! One row of the paper's reference-point table: sensor-to-point distance, true and
 //! measured.
 
-use nalgebra::Point3;
+use nalgebra::{Isometry3, Point3};
 
 /// Smallest true distance for which an error ratio is given, mm (1 nm): below it the ratio
 /// is meaningless.
@@ -21,7 +21,7 @@ pub struct RowError {
 
 /// A row of the reference-point table, as the paper tabulates it: the distance from the
 /// sensor origin to the reference point, actual and measured, and their difference.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct ReferenceRow {
     /// The reference's name.
     pub name: String,
@@ -33,23 +33,26 @@ pub struct ReferenceRow {
     pub error_mm: f64,
     /// error / actual * 100, %; `None` when the actual distance is below 1 nm.
     pub error_ratio_pct: Option<f64>,
-    /// |measured point - true point|, mm: the twin's extra, the full 3D error, meaningful
-    /// because in the twin the map frame and the world frame coincide at the start.
+    /// |measured point - true point|, mm, with the measured point carried into the world
+    /// by the true `world_from_map`: the twin's extra, the full 3D error.
     pub position_error_mm: f64,
 }
 
 impl ReferenceRow {
     /// The row of reference `name` from the true sensor origin and point (world frame, m)
-    /// and the measured ones (map frame, m).
+    /// and the measured ones (map frame, m), with `world_from_map` the truth of where the
+    /// map frame lies.
     ///
     /// The distances are frame-independent, so the paper's columns need no common frame;
-    /// only `position_error_mm` compares across frames. Errors if an input is not finite.
+    /// `position_error_mm` compares the measured point, carried into the world by
+    /// `world_from_map`, with the true one. Errors if an input is not finite.
     pub fn from_positions(
         name: impl Into<String>,
         true_sensor_origin_m: &Point3<f64>,
         true_point_m: &Point3<f64>,
         measured_sensor_origin_m: &Point3<f64>,
         measured_point_m: &Point3<f64>,
+        world_from_map: &Isometry3<f64>,
     ) -> Result<Self, RowError> {
         let name = name.into();
         let inputs = [
@@ -70,7 +73,7 @@ impl ReferenceRow {
         let actual_mm = (true_point_m - true_sensor_origin_m).norm() * 1e3;
         let measured_mm = (measured_point_m - measured_sensor_origin_m).norm() * 1e3;
         let error_mm = (actual_mm - measured_mm).abs();
-        let position_error_mm = (measured_point_m - true_point_m).norm() * 1e3;
+        let position_error_mm = (world_from_map * measured_point_m - true_point_m).norm() * 1e3;
         if !(error_mm.is_finite() && position_error_mm.is_finite()) {
             return Err(RowError {
                 reference: name,

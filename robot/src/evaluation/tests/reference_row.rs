@@ -1,6 +1,6 @@
 //! Rows of the reference-point table.
 
-use nalgebra::Point3;
+use nalgebra::{Isometry3, Point3};
 
 use crate::evaluation::{ReferenceRow, RowError};
 
@@ -12,6 +12,7 @@ fn row_has_the_papers_columns_and_the_position_error() {
         &Point3::new(3.0, 4.0, 0.5),
         &Point3::new(0.01, 0.0, 0.5),
         &Point3::new(3.01, 4.003, 0.5),
+        &Isometry3::identity(),
     )
     .unwrap_or_else(|err| panic!("{err}"));
     // actual |(3, 4, 0)| = 5 m; measured |(3.0, 4.003, 0)| = sqrt(25.024009) m.
@@ -42,6 +43,7 @@ fn zero_actual_distance_has_no_ratio() {
         &origin,
         &origin,
         &Point3::new(1.0, 2.0, 3.001),
+        &Isometry3::identity(),
     )
     .unwrap_or_else(|err| panic!("{err}"));
     assert_eq!(row.actual_mm, 0.0);
@@ -54,13 +56,34 @@ fn non_finite_inputs_are_named() {
     let p = Point3::new(1.0, 0.0, 0.0);
     let bad = Point3::new(f64::NAN, 0.0, 0.0);
     assert_eq!(
-        ReferenceRow::from_positions("A", &p, &p, &bad, &p).err(),
+        ReferenceRow::from_positions("A", &p, &p, &bad, &p, &Isometry3::identity()).err(),
         Some(RowError {
             reference: "A".into(),
             input: "measured sensor origin"
         })
     );
     let huge = Point3::new(f64::MAX, 0.0, 0.0);
-    let err = ReferenceRow::from_positions("A", &-huge, &huge, &p, &p).err();
+    let err =
+        ReferenceRow::from_positions("A", &-huge, &huge, &p, &p, &Isometry3::identity()).err();
     assert!(err.is_some_and(|e| e.input.contains("overflows")));
+}
+
+#[test]
+fn the_position_error_carries_the_measured_point_through_the_map_frame() {
+    // The map frame starts 1 m along x and 0.61 m up in the world (a robot on a block):
+    // a point measured exactly is exact, though its map coordinates differ.
+    let world_from_map = Isometry3::translation(1.0, 0.0, 0.61);
+    let true_point = Point3::new(1.57, 0.3, 0.0);
+    let measured_point = world_from_map.inverse() * true_point;
+    let row = ReferenceRow::from_positions(
+        "a",
+        &Point3::new(1.36, 0.0, 0.97),
+        &true_point,
+        &(world_from_map.inverse() * Point3::new(1.36, 0.0, 0.97)),
+        &measured_point,
+        &world_from_map,
+    )
+    .unwrap_or_else(|err| panic!("{err}"));
+    assert!(row.position_error_mm < 1e-9, "{row:?}");
+    assert!(row.error_mm < 1e-9, "{row:?}");
 }
