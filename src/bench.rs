@@ -41,8 +41,12 @@ pub enum Bench {
     },
     /// One ICP registration of a 683-point level scan pair: two scans of the corridor
     /// scenario taken 0.4 m apart at the same height, registered from an odometry-like
-    /// guess with the mapper's default ICP settings.
+    /// guess with the mapper's default ICP settings (or with point-to-point).
     Icp {
+        /// Register point-to-point (closed-form steps) instead of the default
+        /// point-to-plane.
+        #[arg(long)]
+        point_to_point: bool,
         /// Number of timed batches.
         #[arg(long, default_value_t = 50)]
         runs: usize,
@@ -75,7 +79,11 @@ pub fn run(bench: &Bench) -> anyhow::Result<()> {
             runs,
             batch,
         } => scan(scenario, *runs, *batch),
-        Bench::Icp { runs, batch } => icp(*runs, *batch),
+        Bench::Icp {
+            point_to_point,
+            runs,
+            batch,
+        } => icp(*point_to_point, *runs, *batch),
         Bench::Run { scenarios, runs } => experiments(scenarios, *runs),
     }
 }
@@ -184,7 +192,7 @@ fn bench_laser_pose(loaded: &Loaded, world: &SimWorld) -> anyhow::Result<nalgebr
     Ok(world_from_base * loaded.arm.base_from_laser(joints))
 }
 
-fn icp(runs: usize, batch: u32) -> anyhow::Result<()> {
+fn icp(point_to_point: bool, runs: usize, batch: u32) -> anyhow::Result<()> {
     use crawler_robot::mapping::register_icp;
     anyhow::ensure!(
         runs > 0 && batch > 0,
@@ -220,7 +228,10 @@ fn icp(runs: usize, batch: u32) -> anyhow::Result<()> {
         nalgebra::Vector3::new(0.02, -0.01, 0.0),
         nalgebra::Vector3::z() * 0.5f64.to_radians(),
     );
-    let config = crawler_robot::mapper::MapperConfig::default().icp;
+    let mut config = crawler_robot::mapper::MapperConfig::default().icp;
+    if point_to_point {
+        config.metric = crawler_robot::mapping::Metric::PointToPoint;
+    }
     let result = register_icp(&source, &target, &guess, &config)?;
     let mut per_registration_us: Vec<f64> = (0..runs)
         .map(|_| {
@@ -233,11 +244,17 @@ fn icp(runs: usize, batch: u32) -> anyhow::Result<()> {
         .collect();
     let stats = Stats::of(&mut per_registration_us);
     outln!(
-        "one ICP registration ({} source, {} target points, {} iterations, RMS {:.1} mm): median \
-         {:.0} us (min {:.0}, max {:.0}) over {runs} x {batch}",
+        "one {} ICP registration ({} source, {} target points, {} iterations, converged {}, \
+         RMS {:.1} mm): median {:.0} us (min {:.0}, max {:.0}) over {runs} x {batch}",
+        if point_to_point {
+            "point-to-point"
+        } else {
+            "point-to-plane"
+        },
         source.len(),
         target.len(),
         result.iterations,
+        result.converged,
         result.rms_m * 1e3,
         stats.median,
         stats.min,

@@ -34,12 +34,12 @@ fn metric(report: &Value, method: &str, key: &str) -> f64 {
     })
 }
 
-/// Bounds from the measured values (seed 0, default noise: ATE odometry 131 mm, nearest
-/// 34 mm, interpolated 85 mm; over seeds 1..3 nearest 19..48 mm, interpolated 160..180 mm;
-/// map RMS nearest 19..42 mm) with room for seed and platform, tight enough that a broken
-/// mapper fails.
+/// Bounds from the measured values (seed 0, default noise: ATE odometry 131 mm, ICP nearest
+/// 9.7 mm, interpolated 10.6 mm; over seeds 0..7 nearest 9.7..23.8 mm, interpolated
+/// 9.3..31.0 mm; map RMS 14.7..24.4 mm for both) with room for seed and platform, tight
+/// enough that a broken mapper or model fails.
 #[test]
-fn the_corridor_run_measures_every_method_and_icp_with_the_nearest_scan_beats_the_others() {
+fn the_corridor_run_measures_every_method_and_both_icp_methods_remove_the_drift() {
     let dir = temp_files(&[]);
     let report = run(dir.path(), &[]);
     assert_eq!(
@@ -65,45 +65,59 @@ fn the_corridor_run_measures_every_method_and_icp_with_the_nearest_scan_beats_th
         150.0,
         450.0,
     );
-    assert_within(
-        "icp_nearest ATE, mm",
-        metric(&report, "icp_nearest", "ate_rms_mm"),
-        0.0,
-        70.0,
-    );
-    assert_within(
-        "icp_nearest map RMS, mm",
-        metric(&report, "icp_nearest", "map_rms_mm"),
-        0.0,
-        60.0,
-    );
-    assert_within(
-        "icp_interpolated ATE, mm",
-        metric(&report, "icp_interpolated", "ate_rms_mm"),
-        0.0,
-        350.0,
-    );
-    assert_within(
-        "icp_interpolated map RMS, mm",
-        metric(&report, "icp_interpolated", "map_rms_mm"),
-        0.0,
-        150.0,
-    );
-    // The order as measured: ICP against the nearest-height scan corrects the drift; the
-    // interpolated model (eq. 8 re-expresses an earlier scan from a pose between two
-    // earlier ones, which shifts its obstacles along the corridor) does not beat it.
+    for method in ["icp_nearest", "icp_interpolated"] {
+        assert_within(
+            &format!("{method} ATE, mm"),
+            metric(&report, method, "ate_rms_mm"),
+            0.0,
+            35.0,
+        );
+        assert_within(
+            &format!("{method} map RMS, mm"),
+            metric(&report, method, "map_rms_mm"),
+            0.0,
+            30.0,
+        );
+        assert_within(
+            &format!("{method} map p95, mm"),
+            metric(&report, method, "map_p95_mm"),
+            0.0,
+            60.0,
+        );
+    }
+    // The order as measured: both ICP methods remove most of the drift; between them the
+    // twin finds no consistent difference (the lead changes with the seed, by at most
+    // 14 mm over seeds 0..7), so only that they stay close is asserted.
+    let odometry = metric(&report, "odometry", "ate_rms_mm");
     let nearest = metric(&report, "icp_nearest", "ate_rms_mm");
+    let interpolated = metric(&report, "icp_interpolated", "ate_rms_mm");
     assert!(
-        nearest < metric(&report, "odometry", "ate_rms_mm"),
+        nearest < odometry / 4.0 && interpolated < odometry / 4.0,
         "{}",
         report["mapping"]
     );
-    assert!(
-        nearest < metric(&report, "icp_interpolated", "ate_rms_mm"),
-        "{}",
-        report["mapping"]
+    assert_within(
+        "ATE icp_interpolated - icp_nearest, mm",
+        interpolated - nearest,
+        -15.0,
+        15.0,
     );
-    assert_eq!(report["ate_order"][0], "icp_nearest");
+    assert_eq!(report["ate_order"][2], "odometry");
+
+    // Every obstacle face of the paper's method's map is found where it stands (measured:
+    // within 12 mm, the faces crossed by enough lines within 8 deg).
+    let faces = report["mapping"]["icp_interpolated"]["obstacle_faces"]
+        .as_array()
+        .expect("obstacle_faces");
+    assert_eq!(faces.len(), 8, "two faces of each of the four obstacles");
+    for face in faces {
+        let name = face["face"].as_str().unwrap_or("?");
+        let offset_mm = face["offset_mm"].as_f64().unwrap_or(f64::NAN);
+        assert_within(&format!("{name} offset, mm"), offset_mm, -30.0, 30.0);
+        if let Some(angle_deg) = face["angle_deg"].as_f64() {
+            assert_within(&format!("{name} angle, deg"), angle_deg, 0.0, 15.0);
+        }
+    }
 
     // The interpolated method's model per scan: the first scan starts the map; a scan with
     // no earlier scan on one side of its height falls back to the nearest-height one.

@@ -12,10 +12,12 @@ use crate::mapping::IcpConfig;
 pub struct MapperConfig {
     /// The ICP. Default [`IcpConfig::default`]: planar (x, y, yaw), point-to-plane. The
     /// paper's conventional point-to-point ICP is `metric = { kind = "point_to_point" }`;
-    /// along the corridor's walls it converges slowly (30 iterations and not converged on a
-    /// scan pair, 3.9 ms) and more of its registrations are rejected, with similar drift
-    /// correction (see the README).
+    /// along the corridor's walls it stalls short of the answer (see the README).
     pub icp: IcpConfig,
+    /// Planar ICP only: move the scan and its model onto the plane z = 0 before pairing
+    /// them, so they pair by their outline whatever their heights. Default true; false
+    /// pairs in 3-d, where a model from another height is "distant in a common surface".
+    pub level_scans: bool,
     /// A registration whose RMS residual exceeds this is rejected, m. Default 0.05.
     pub max_rms_m: f64,
     /// A registration that moves the odometry pose by more than this is rejected, m.
@@ -33,6 +35,7 @@ impl Default for MapperConfig {
     fn default() -> Self {
         Self {
             icp: IcpConfig::default(),
+            level_scans: true,
             max_rms_m: 0.05,
             max_jump_m: 0.25,
             max_jump_deg: 10.0,

@@ -135,7 +135,8 @@ pub fn map_scans(
                 .map(|(step, p)| CloudPoint::new(map_from_laser * p, scan.index, *step)),
         );
         placed.push(PlacedScan {
-            world_from_laser: map_from_laser,
+            world_from_base: map_from_base,
+            base_from_laser: scan.base_from_laser,
             height_m,
             points_in_laser_m: points_in_laser.into_iter().map(|(_, p)| p).collect(),
         });
@@ -212,12 +213,11 @@ fn register(
     config: &MapperConfig,
 ) -> (ScanOutcome, Isometry3<f64>) {
     let rejected = |reason: String| (ScanOutcome::Rejected { reason }, Isometry3::identity());
-    // A planar registration (x, y, yaw) matches the scans as 2-d shapes: both are levelled
-    // into the map's x-y plane, so a model taken at another height pairs with the scan by
-    // its outline, not by the height difference.
+    // A levelled planar registration (x, y, yaw) matches the scans as 2-d shapes: a model
+    // taken at another height pairs with the scan by its outline, not by the height gap.
     let (source, model) = match config.icp.dof {
-        Dof::Planar => (level(source), level(model)),
-        Dof::Full6 => (source.to_vec(), model.to_vec()),
+        Dof::Planar if config.level_scans => (level(source), level(model)),
+        Dof::Planar | Dof::Full6 => (source.to_vec(), model.to_vec()),
     };
     let result = match register_icp(&source, &model, &Isometry3::identity(), &config.icp) {
         Ok(result) => result,

@@ -153,18 +153,15 @@ fn each_method_picks_its_model_and_icp_removes_the_odometry_error() {
         nearest_error_m * 1e3,
         interpolated_error_m * 1e3
     );
-    assert!(
-        nearest_error_m < 0.005 && nearest_error_m < odometry_error_m / 5.0,
-        "{nearest_error_m} m"
-    );
-    // Eq. 8 re-expresses scan 0's points from the pose halfway between scans 0 and 1 (r =
-    // 0.5), so the model is scan 0 moved 0.2 m along the travel; the room's end walls and
-    // box are displaced with it and the ICP places scan 2 that far off. The twin measures
-    // this in the corridor too (see the README).
-    assert!(
-        (interpolated_error_m - 0.2).abs() < 0.01,
-        "the interpolated model's shift: {interpolated_error_m} m"
-    );
+    for (what, error_m) in [
+        ("nearest", nearest_error_m),
+        ("interpolated", interpolated_error_m),
+    ] {
+        assert!(
+            error_m < 0.005 && error_m < odometry_error_m / 5.0,
+            "ICP {what}: {error_m} m"
+        );
+    }
 }
 
 #[test]

@@ -31,10 +31,14 @@ pub struct IcpConfig {
     /// registration fails. Values below [`Dof::minimal_correspondences`] act as that.
     /// Default 20.
     pub min_correspondences: usize,
-    /// Converged when an iteration moves the estimate by less than this, m, ... Finite and
-    /// >= 0. Default 1e-5.
+    /// Converged when an iteration moves the estimate by less than this, m, ... Finite, not
+    /// negative. Default 1e-4: a tenth of a millimetre, far below the range noise. At 1e-5
+    /// noisy scans kept swapping a few correspondences near the gate, the steps hovered
+    /// above the tolerance, and the corridor's mapper rejected 2 more of 17 scans as not
+    /// converged (ICP nearest ATE 34 mm instead of 10 mm).
     pub translation_tolerance_m: f64,
-    /// ... and rotates it by less than this, rad. Finite and >= 0. Default 1e-5.
+    /// ... and rotates it by less than this, rad (1e-4 rad is 0.006 deg). Finite and >= 0.
+    /// Default 1e-4.
     pub rotation_tolerance_rad: f64,
     /// Smallest accepted ratio of the narrow to the wide spread of a point set (variance
     /// eigenvalues: in the x-y plane for [`Dof::Planar`], the middle over the largest in
@@ -63,8 +67,8 @@ impl Default for IcpConfig {
             distance_schedule: DistanceSchedule::default(),
             outlier_rejection: OutlierRejection::None,
             min_correspondences: 20,
-            translation_tolerance_m: 1e-5,
-            rotation_tolerance_rad: 1e-5,
+            translation_tolerance_m: 1e-4,
+            rotation_tolerance_rad: 1e-4,
             min_spread_ratio: 1e-3,
             min_constraint_ratio: 5e-3,
         }

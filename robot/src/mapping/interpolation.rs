@@ -17,7 +17,7 @@ const NEARLY_IDENTICAL_DOT: f64 = 1.0 - 1e-12;
 /// shorter arc (when `Q1 · Q2 < 0`, `-Q2` is used: the same rotation, the nearer
 /// quaternion).
 ///
-/// Both poses are in the same frame (e.g. `world_from_laser`). `r` is clamped to [0, 1];
+/// Both poses are in the same frame (the mapper: `base_from_laser`, the arm-borne sensor). `r` is clamped to [0, 1];
 /// a NaN `r` counts as 0. Use [`interpolation_ratio`] for a checked `r`. r = 0 and r = 1
 /// return the endpoints exactly; nearly identical rotations are interpolated linearly and
 /// normalised, so finite poses always give a finite pose.

@@ -30,11 +30,13 @@ pub enum InterpolationError {
         /// h2, m.
         upper_m: f64,
     },
-    /// A scan's sensor pose is not finite.
-    #[error("the {which} scan's world_from_laser {pose} is not finite")]
+    /// A scan's robot or sensor pose is not finite.
+    #[error("the {which} scan's {what} {pose} is not finite")]
     NonFinitePose {
         /// Which scan: "lower" or "upper".
         which: &'static str,
+        /// Which pose: "world_from_base" or "base_from_laser".
+        what: &'static str,
         /// The pose, formatted.
         pose: String,
     },

@@ -2,7 +2,8 @@
 //! robot drives, registered by ICP against a model interpolated to the current height.
 //!
 //! The pipeline for one scan at height h_i: choose the earlier scans that bracket h_i
-//! ([`choose_bracket`]), build the model at h_i from them ([`ModelScan::interpolate`],
+//! ([`choose_bracket`]), build the model at h_i from them ([`ModelScan::interpolate`]: the
+//! sensor pose on the robot interpolated, the nearer scan lifted to h_i;
 //! eq. 2-8), and register the scan onto it ([`register_icp`]: ICP, point-to-plane by
 //! default or the classic point-to-point, usually [`Dof::Planar`]). When no pair of earlier
 //! scans brackets h_i, the model is the nearest-height earlier scan

@@ -1,28 +1,34 @@
 //! The paper's interpolated model scan (eq. 8): the "plausible model" of Fig. 9 at the
 //! current sensor height, built from two earlier scans that bracket it.
 //!
-//! Reading of eq. (8): the interpolated sensor pose `T_i = interpolate_pose(T1, T2, r)` is
-//! where the sensor would have been at height h_i; `H_i1` re-expresses scan 1's laser-frame
-//! points from that pose, `p_i = T_i p1` (the same as `T_i T1⁻¹` applied to scan 1's points
-//! in the world). The profile scan 1 measured is thus moved to the current height (and to
-//! the interpolated position and heading): for surfaces that are vertical and run along the
-//! robot's travel, such as corridor walls, these are the points a scan at h_i would see.
-//! Scan 1 is used for r <= 0.5, scan 2 for r > 0.5: the nearer one in height.
+//! Reading of eq. (2)-(8): "the interpolation is applied to the sensor position and
+//! orientation", that is to the pose the arm gives the sensor on the robot,
+//! `base_from_laser`. `H_i = interpolate_pose(H_1, H_2, r)` is where the arm would have
+//! held the sensor at height h_i; the chosen scan's laser-frame points are re-expressed
+//! from it while the robot stays where it was for that scan:
+//! `p_i = world_from_base_c * H_i * p_c` (the same as `H_i H_c⁻¹` applied to scan c's
+//! points in the robot frame). The profile scan c measured is thus lifted (or lowered) to
+//! the current height, with the interpolated orientation: for vertical surfaces, such as
+//! corridor walls and the sides of obstacles, these are the points a scan at h_i would
+//! see, so a registration that pairs points in 3-d finds partners at its own height. Scan 1
+//! is used for r <= 0.5, scan 2 for r > 0.5: the nearer one in height.
 //!
-//! Note the model also moves horizontally, by the interpolated share of the travel between
-//! the two scans: features across the travel direction (a box against the wall) appear
-//! shifted in the model by up to half that travel.
+//! The world poses of the two scans are not interpolated: the robot travels 40 cm between
+//! them, and moving one scan's points by a share of that travel would displace every
+//! surface across the travel direction (a box face, the corridor's end) in the model.
 
 use nalgebra::{Isometry3, Point3};
 
 use super::{InterpolationError, interpolate_pose, interpolation_ratio};
 
-/// One earlier level scan as the mapper keeps it: where the sensor was, at what height, and
-/// what it saw.
+/// One earlier level scan as the mapper keeps it: where the robot was, where its arm held
+/// the sensor, at what height, and what it saw.
 #[derive(Debug, Clone, PartialEq)]
 pub struct PlacedScan {
-    /// The sensor (laser) pose in the world when the scan was taken.
-    pub world_from_laser: Isometry3<f64>,
+    /// The robot (base_link) pose in the world when the scan was taken, as placed.
+    pub world_from_base: Isometry3<f64>,
+    /// The sensor (laser) pose on the robot, from the arm's joint angles.
+    pub base_from_laser: Isometry3<f64>,
     /// The sensor height the scan was taken at, m (the quantity of eq. 3: the same height
     /// measure for every scan, e.g. the arm's height above the body's upper surface).
     pub height_m: f64,
@@ -31,13 +37,19 @@ pub struct PlacedScan {
 }
 
 impl PlacedScan {
+    /// The sensor pose in the world.
+    pub fn world_from_laser(&self) -> Isometry3<f64> {
+        self.world_from_base * self.base_from_laser
+    }
+
     /// The points in the world frame, m: `world_from_laser * p`. The model when no pair of
     /// earlier scans brackets the current height (see
     /// [`Bracket::NoBracket`](super::Bracket::NoBracket)).
     pub fn points_in_world_m(&self) -> Vec<Point3<f64>> {
+        let world_from_laser = self.world_from_laser();
         self.points_in_laser_m
             .iter()
-            .map(|p| self.world_from_laser * p)
+            .map(|p| world_from_laser * p)
             .collect()
     }
 }
@@ -51,11 +63,13 @@ pub enum ModelSide {
     Upper,
 }
 
-/// The model of eq. (8) for the current height: the interpolated sensor pose and the
-/// chosen scan's points re-expressed from it, in the world frame.
+/// The model of eq. (8) for the current height: the interpolated sensor pose on the robot
+/// and the chosen scan's points re-expressed from it, in the world frame.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ModelScan {
-    /// The interpolated sensor pose `T_i` at the current height (eq. 2, 4-7).
+    /// The interpolated sensor pose on the robot, `H_i` (eq. 2, 4-7).
+    pub base_from_laser: Isometry3<f64>,
+    /// Where the model is seen from: the chosen scan's robot pose with `H_i`.
     pub world_from_laser: Isometry3<f64>,
     /// The interpolation ratio r of eq. (3), in [0, 1].
     pub r: f64,
@@ -78,15 +92,17 @@ impl ModelScan {
         height_m: f64,
     ) -> Result<Self, InterpolationError> {
         let r = interpolation_ratio(height_m, lower.height_m, upper.height_m)?;
-        check_pose(&lower.world_from_laser, "lower")?;
-        check_pose(&upper.world_from_laser, "upper")?;
-        let world_from_laser =
-            interpolate_pose(&lower.world_from_laser, &upper.world_from_laser, r);
+        for (scan, which) in [(lower, "lower"), (upper, "upper")] {
+            check_pose(&scan.world_from_base, which, "world_from_base")?;
+            check_pose(&scan.base_from_laser, which, "base_from_laser")?;
+        }
+        let base_from_laser = interpolate_pose(&lower.base_from_laser, &upper.base_from_laser, r);
         let (side, chosen, which) = if r <= 0.5 {
             (ModelSide::Lower, lower, "lower")
         } else {
             (ModelSide::Upper, upper, "upper")
         };
+        let world_from_laser = chosen.world_from_base * base_from_laser;
         if let Some((index, p)) = chosen
             .points_in_laser_m
             .iter()
@@ -107,6 +123,7 @@ impl ModelScan {
             .map(|p| world_from_laser * p)
             .collect();
         Ok(Self {
+            base_from_laser,
             world_from_laser,
             r,
             side,
@@ -115,8 +132,12 @@ impl ModelScan {
     }
 }
 
-/// An error if `pose` is not finite.
-fn check_pose(pose: &Isometry3<f64>, which: &'static str) -> Result<(), InterpolationError> {
+/// An error if `pose` (the `what` of the `which` scan) is not finite.
+fn check_pose(
+    pose: &Isometry3<f64>,
+    which: &'static str,
+    what: &'static str,
+) -> Result<(), InterpolationError> {
     let finite = pose.translation.vector.iter().all(|c| c.is_finite())
         && pose.rotation.coords.iter().all(|c| c.is_finite());
     if finite {
@@ -124,6 +145,7 @@ fn check_pose(pose: &Isometry3<f64>, which: &'static str) -> Result<(), Interpol
     } else {
         Err(InterpolationError::NonFinitePose {
             which,
+            what,
             pose: format!("{pose:?}"),
         })
     }

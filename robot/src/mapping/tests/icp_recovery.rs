@@ -168,7 +168,7 @@ fn planar_icp_registers_two_ray_cast_corridor_scans() {
 fn planar_icp_registers_ray_cast_scans_with_one_centimetre_range_noise() {
     // The position along the corridor rests on the few dozen returns from box faces across
     // it: with 1 cm noise per return its spread is a few mm (measured over seeds 1-10:
-    // median 2.2 mm, worst 9 mm). Noise keeps the last steps above the 1e-5 tolerances in
+    // median 2.2 mm, worst 9 mm). Noise can keep the last steps above the tolerances in
     // some runs: `converged` may be false with a good pose, so it is not asserted.
     let (source_m, target_m, expected) = ray_cast_pair();
     let mut errors_m = Vec::new();
@@ -243,7 +243,9 @@ fn full6_icp_converges_with_thirty_percent_outliers_with_each_rejection() {
 #[test]
 fn point_to_point_stalls_along_the_corridor_where_point_to_plane_does_not() {
     // Why point-to-plane is the default: a wall point sliding along the wall keeps finding
-    // a near partner, so only the few points on box faces pull along the corridor.
+    // a near partner, so only the few points on box faces pull along the corridor, and a
+    // shift by a whole number of return spacings is a fixed point (a noise-free copy of
+    // the synthetic corridor, 25 mm spacing, 0.12 m shift, stops 74 mm short).
     let (source_m, target_m, expected) = ray_cast_pair();
     let point_to_point = IcpConfig {
         metric: Metric::PointToPoint,

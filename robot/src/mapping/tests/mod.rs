@@ -8,6 +8,7 @@ mod icp_failures;
 mod icp_recovery;
 mod interpolation;
 mod model_scan;
+mod nearest;
 mod scenes;
 
 use nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion, Vector3};

@@ -5,12 +5,14 @@ use nalgebra::{Isometry3, Point3};
 use super::{assert_pose_near, pose};
 use crate::mapping::{InterpolationError, ModelScan, ModelSide, PlacedScan, interpolate_pose};
 
-/// Two level scans 0.4 m apart in travel, at heights 0.125 m and 0.375 m (the sensor's z
-/// in the world; binary-exact, so r = 0.5 is exact), turned 6 deg from each other; 3 points
-/// in the lower, 4 in the upper.
+/// Two level scans from robot poses 0.4 m apart in travel and turned 6 deg from each
+/// other, the arm holding the sensor level at heights 0.125 m and 0.375 m (on a floor at
+/// z = 0; binary-exact, so r = 0.5 is exact) and 20 mm apart along the body; 3 points in
+/// the lower, 4 in the upper.
 fn scans() -> (PlacedScan, PlacedScan) {
     let lower = PlacedScan {
-        world_from_laser: pose(1.0, 0.1, 0.125, 0.0, 0.0, 2.0),
+        world_from_base: pose(1.0, 0.1, 0.0, 0.0, 0.0, 2.0),
+        base_from_laser: pose(0.12, 0.0, 0.125, 0.0, 0.0, 0.0),
         height_m: 0.125,
         points_in_laser_m: vec![
             Point3::new(1.0, 1.0, 0.0),
@@ -19,7 +21,8 @@ fn scans() -> (PlacedScan, PlacedScan) {
         ],
     };
     let upper = PlacedScan {
-        world_from_laser: pose(1.4, 0.05, 0.375, 0.0, 0.0, 8.0),
+        world_from_base: pose(1.4, 0.05, 0.0, 0.0, 0.0, 8.0),
+        base_from_laser: pose(0.14, 0.0, 0.375, 0.0, 0.0, 0.0),
         height_m: 0.375,
         points_in_laser_m: vec![
             Point3::new(1.1, 1.0, 0.0),
@@ -37,7 +40,7 @@ fn model(lower: &PlacedScan, upper: &PlacedScan, height_m: f64) -> ModelScan {
 }
 
 #[test]
-fn up_to_half_way_the_model_is_the_lower_scan_moved_to_the_interpolated_pose() {
+fn up_to_half_way_the_model_is_the_lower_scan_seen_from_the_interpolated_arm_pose() {
     let (lower, upper) = scans();
     for (height_m, expected_r) in [(0.125, 0.0), (0.1875, 0.25), (0.25, 0.5)] {
         let model = model(&lower, &upper, height_m);
@@ -47,12 +50,14 @@ fn up_to_half_way_the_model_is_the_lower_scan_moved_to_the_interpolated_pose() {
             "h_i = {height_m} m: r = {}",
             model.r
         );
-        let expected_pose =
-            interpolate_pose(&lower.world_from_laser, &upper.world_from_laser, model.r);
-        assert_pose_near(&model.world_from_laser, &expected_pose, 0.0, 0.0, "T_i");
+        let base_from_laser =
+            interpolate_pose(&lower.base_from_laser, &upper.base_from_laser, model.r);
+        assert_pose_near(&model.base_from_laser, &base_from_laser, 0.0, 0.0, "H_i");
+        let expected_pose = lower.world_from_base * base_from_laser;
+        assert_pose_near(&model.world_from_laser, &expected_pose, 1e-15, 0.0, "T_i");
         assert_eq!(model.points_in_world_m.len(), lower.points_in_laser_m.len());
         for (model_m, laser_m) in model.points_in_world_m.iter().zip(&lower.points_in_laser_m) {
-            assert_eq!(*model_m, expected_pose * laser_m);
+            assert!((model_m - expected_pose * laser_m).norm() < 1e-12);
         }
     }
 }
@@ -65,7 +70,7 @@ fn past_half_way_the_model_is_the_upper_scan() {
     assert!((model.r - 0.75).abs() < 1e-12, "r = {}", model.r);
     assert_eq!(model.points_in_world_m.len(), upper.points_in_laser_m.len());
     let model_top = self::model(&lower, &upper, 0.375);
-    assert_eq!(model_top.world_from_laser, upper.world_from_laser);
+    assert_eq!(model_top.world_from_laser, upper.world_from_laser());
     assert_eq!(model_top.points_in_world_m, upper.points_in_world_m());
 }
 
@@ -82,6 +87,25 @@ fn the_model_points_lie_at_the_current_height() {
             );
         }
     }
+}
+
+#[test]
+fn the_model_keeps_the_surfaces_where_the_scan_saw_them_and_only_lifts_them() {
+    // A wall across the travel at world x = 3 m, seen by the lower scan: the model point
+    // stays on it, raised to the current height, however far the robot travelled between
+    // the two scans (an arm that only changes the height).
+    let (mut lower, mut upper) = scans();
+    lower.base_from_laser = pose(0.14, 0.0, 0.125, 0.0, 0.0, 0.0);
+    upper.base_from_laser = pose(0.14, 0.0, 0.375, 0.0, 0.0, 0.0);
+    let wall_point_m = Point3::new(3.0, 0.4, 0.125);
+    lower.points_in_laser_m = vec![lower.world_from_laser().inverse() * wall_point_m];
+    let model = model(&lower, &upper, 0.2);
+    let lifted_m = Point3::new(3.0, 0.4, 0.2);
+    let offset_m = (model.points_in_world_m[0] - lifted_m).norm();
+    assert!(
+        offset_m < 1e-12,
+        "model point {offset_m:.3e} m off the wall"
+    );
 }
 
 #[test]
@@ -104,9 +128,13 @@ fn the_model_refuses_heights_outside_the_bracket_and_bad_scans() {
             ..
         })
     ));
-    upper.world_from_laser = Isometry3::translation(f64::NAN, 0.0, 0.0);
+    upper.world_from_base = Isometry3::translation(f64::NAN, 0.0, 0.0);
     assert!(matches!(
         ModelScan::interpolate(&lower, &upper, 0.2),
-        Err(InterpolationError::NonFinitePose { which: "upper", .. })
+        Err(InterpolationError::NonFinitePose {
+            which: "upper",
+            what: "world_from_base",
+            ..
+        })
     ));
 }
