@@ -63,6 +63,10 @@ pub enum Bench {
         /// Number of runs of each.
         #[arg(long, default_value_t = 5)]
         runs: usize,
+        /// Also write each run's rerun recording (out/bench/<name>/run.rrd), to measure
+        /// what recording costs.
+        #[arg(long)]
+        record: bool,
     },
 }
 
@@ -84,7 +88,11 @@ pub fn run(bench: &Bench) -> anyhow::Result<()> {
             runs,
             batch,
         } => icp(*point_to_point, *runs, *batch),
-        Bench::Run { scenarios, runs } => experiments(scenarios, *runs),
+        Bench::Run {
+            scenarios,
+            runs,
+            record,
+        } => experiments(scenarios, *runs, *record),
     }
 }
 
@@ -263,12 +271,17 @@ fn icp(point_to_point: bool, runs: usize, batch: u32) -> anyhow::Result<()> {
     Ok(())
 }
 
-fn experiments(paths: &[PathBuf], runs: usize) -> anyhow::Result<()> {
+fn experiments(paths: &[PathBuf], runs: usize, record: bool) -> anyhow::Result<()> {
     anyhow::ensure!(runs > 0, "--runs must be at least 1");
     for path in paths {
         let loaded = Loaded::read(path)?;
+        let out = Path::new("out").join("bench").join(&loaded.scenario.name);
         let options = RunOptions {
-            out: Some(Path::new("out").join("bench").join(&loaded.scenario.name)),
+            record: crate::recording::RecordOptions {
+                rrd: record.then(|| out.join("run.rrd")),
+                spawn: false,
+            },
+            out: Some(out),
             seed: 0,
             noise: NoiseMode::Default,
         };

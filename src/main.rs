@@ -21,6 +21,7 @@ mod bench;
 mod check;
 mod loaded;
 mod mapping_run;
+mod recording;
 mod replay;
 mod run;
 
@@ -63,6 +64,12 @@ enum Command {
         /// Sensor noise: `none` gives exact ranges (still integer mm, still error codes).
         #[arg(long, value_enum, default_value_t = Noise::Default)]
         noise: Noise,
+        /// Write a rerun recording of the run to FILE (.rrd), as the run goes.
+        #[arg(long, value_name = "FILE")]
+        rrd: Option<PathBuf>,
+        /// Start a rerun viewer (`rerun` on PATH, version 0.36.3) and stream the run to it.
+        #[arg(long)]
+        spawn: bool,
     },
     /// Recompute the cloud and the report of a run from its scans.jsonl, without
     /// simulating: writes DIR/replay/{report.json, cloud.ply}.
@@ -95,6 +102,8 @@ fn main() -> ExitCode {
             out,
             seed,
             noise,
+            rrd,
+            spawn,
         } => run::run(
             &scenario,
             &run::RunOptions {
@@ -104,6 +113,7 @@ fn main() -> ExitCode {
                     Noise::None => crawler_sim::NoiseMode::None,
                     Noise::Default => crawler_sim::NoiseMode::Default,
                 },
+                record: recording::RecordOptions { rrd, spawn },
             },
         ),
         Command::Replay { dir } => replay::run(&dir),

@@ -60,6 +60,7 @@ pub fn run(dir: &Path) -> anyhow::Result<()> {
             &origin.to_isometry(),
             &meta,
             &out,
+            &crate::recording::Recording::disabled(),
         )?;
         report.header.wall_time_s = wall.elapsed().as_secs_f64();
         crate::mapping_run::write_report(&report, &out)?;

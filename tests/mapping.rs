@@ -5,7 +5,7 @@ mod common;
 
 use std::path::Path;
 
-use common::{assert_within, temp_files, twin};
+use common::{assert_within, report_without_wall_time, temp_files, twin};
 use serde_json::Value;
 
 fn run(out: &Path, args: &[&str]) -> Value {
@@ -174,15 +174,10 @@ fn the_corridor_run_measures_every_method_and_both_icp_methods_remove_the_drift(
 #[test]
 fn the_same_seed_gives_the_same_mapping_report() {
     let dir = temp_files(&[]);
-    let strip = |path: &Path| -> String {
-        std::fs::read_to_string(path.join("report.json"))
-            .expect("report")
-            .lines()
-            .filter(|line| !line.trim_start().starts_with("\"wall_time_s\""))
-            .collect::<Vec<_>>()
-            .join("\n")
-    };
     run(&dir.path().join("a"), &["--seed", "5"]);
     run(&dir.path().join("b"), &["--seed", "5"]);
-    assert_eq!(strip(&dir.path().join("a")), strip(&dir.path().join("b")));
+    assert_eq!(
+        report_without_wall_time(&dir.path().join("a")),
+        report_without_wall_time(&dir.path().join("b"))
+    );
 }

@@ -6,7 +6,7 @@ mod common;
 
 use std::path::Path;
 
-use common::{assert_within, temp_files, twin};
+use common::{assert_within, report_without_wall_time, temp_files, twin};
 use serde_json::Value;
 
 /// Runs `twin run SCENARIO --out DIR ARGS...` and returns the parsed report.json.
@@ -146,15 +146,6 @@ fn with_the_default_noise_every_error_ratio_is_at_most_5_percent() {
     );
 }
 
-/// report.json without the one field that depends on the machine.
-fn without_wall_time(out: &Path) -> String {
-    let text = std::fs::read_to_string(out.join("report.json")).expect("report.json");
-    text.lines()
-        .filter(|line| !line.trim_start().starts_with("\"wall_time_s\""))
-        .collect::<Vec<_>>()
-        .join("\n")
-}
-
 #[test]
 fn the_same_seed_gives_a_byte_identical_report_and_replay_reproduces_it() {
     let dir = temp_files(&[]);
@@ -164,10 +155,13 @@ fn the_same_seed_gives_a_byte_identical_report_and_replay_reproduces_it() {
     run("scenarios/valley.toml", &first, &["--seed", "3"]);
     run("scenarios/valley.toml", &second, &["--seed", "3"]);
     run("scenarios/valley.toml", &other, &["--seed", "4"]);
-    assert_eq!(without_wall_time(&first), without_wall_time(&second));
+    assert_eq!(
+        report_without_wall_time(&first),
+        report_without_wall_time(&second)
+    );
     assert_ne!(
-        without_wall_time(&first),
-        without_wall_time(&other),
+        report_without_wall_time(&first),
+        report_without_wall_time(&other),
         "the seed matters"
     );
     for name in ["cloud.ply", "scans.jsonl"] {
@@ -179,8 +173,8 @@ fn the_same_seed_gives_a_byte_identical_report_and_replay_reproduces_it() {
     let replay = twin([std::ffi::OsStr::new("replay"), first.as_os_str()]);
     assert!(replay.success, "{}", replay.stderr);
     assert_eq!(
-        without_wall_time(&first),
-        without_wall_time(&first.join("replay")),
+        report_without_wall_time(&first),
+        report_without_wall_time(&first.join("replay")),
         "replaying the scans gives the run's report"
     );
     let cloud = std::fs::read(first.join("cloud.ply")).expect("cloud");

@@ -25,6 +25,7 @@ use nalgebra::Isometry3;
 use serde::Serialize;
 
 use crate::loaded::Loaded;
+use crate::recording::{RecordedRobot, Recording, ScanRecorder, colors};
 use crate::run::scan_log::{self, ScanLine, ScanLogWriter, StoredPose};
 use crate::run::{MapTruth, RunHeader, RunMeta, RunOptions};
 pub use metrics::MethodMetrics;
@@ -50,26 +51,39 @@ pub fn execute(
     path: &Path,
     out: &Path,
     options: &RunOptions,
+    recording: &Recording,
 ) -> anyhow::Result<MappingReport> {
     let wall = Instant::now();
     let scenario = &loaded.scenario;
     let world = SimWorld::new(scenario, &loaded.description)?;
     let mut robot = SimBackend::new(world, scenario, options.seed, options.noise)?;
-    robot.wait(Duration::from_secs_f64(crate::run::LANDING_S))?;
-    let world_from_map = MapTruth::from_start(&robot.world().world_from_base()).world_from_map;
-
     let base_from_imu = crate::run::base_from_imu(loaded)?;
+    let mut recorded = RecordedRobot::new(&mut robot, recording, base_from_imu);
+    recorded.wait(Duration::from_secs_f64(crate::run::LANDING_S))?;
+    let world_from_map =
+        MapTruth::from_start(&recorded.inner().world().world_from_base()).world_from_map;
+
     let track_separation_m = track_separation_m(loaded)?;
     let scans_path = out.join("scans.jsonl");
     let mut log = ScanLogWriter::create(&scans_path)?;
+    let mut scan_recorder = ScanRecorder::new(recording, scenario, world_from_map);
     let outcome = run_moving(
-        &mut robot,
+        &mut recorded,
         &loaded.arm,
         &base_from_imu,
         track_separation_m,
         &spec.drive,
-        |scan, _| log.record(scan),
+        |scan, _| {
+            scan_recorder.record(scan);
+            log.record(scan);
+        },
     );
+    let truth_path: Vec<Isometry3<f64>> = recorded
+        .ground_truth()
+        .iter()
+        .map(|(_, pose)| *pose)
+        .collect();
+    recording.log_trajectory("ground_truth", &truth_path, colors::TRUTH);
     let moving = log.finish(outcome, robot.now())?;
     let lines = scan_log::rewrite_with_truth(&scans_path, &moving.scans, robot.scan_truths())?;
     let meta = RunMeta {
@@ -78,7 +92,15 @@ pub fn execute(
         noise: crate::run::noise_name(options.noise),
         sim_time_s: robot.now().as_secs_f64(),
     };
-    let mut report = analyse(scenario, spec, &lines, &world_from_map, &meta, out)?;
+    let mut report = analyse(
+        scenario,
+        spec,
+        &lines,
+        &world_from_map,
+        &meta,
+        out,
+        recording,
+    )?;
     report.header.wall_time_s = wall.elapsed().as_secs_f64();
     write_report(&report, out)?;
     Ok(report)
@@ -93,6 +115,7 @@ pub fn analyse(
     world_from_map: &Isometry3<f64>,
     meta: &RunMeta,
     out: &Path,
+    recording: &Recording,
 ) -> anyhow::Result<MappingReport> {
     let scans = lines
         .iter()
@@ -139,10 +162,17 @@ pub fn analyse(
                 .with_context(|| format!("writing {}", cloud_path.display()))?;
             points = map.cloud.len();
         }
-        mapping.insert(
+        let measured =
+            metrics::measure(&map, &true_map_from_base, world_from_map, &distance, &faces);
+        recording.log_method(
             method.key(),
-            metrics::measure(&map, &true_map_from_base, world_from_map, &distance, &faces),
+            &map,
+            &stamps,
+            world_from_map,
+            &measured,
+            method_colour(method),
         );
+        mapping.insert(method.key(), measured);
     }
     let mut ate_order: Vec<&'static str> = mapping.keys().copied().collect();
     ate_order.sort_by(|a, b| mapping[a].ate_rms_mm.total_cmp(&mapping[b].ate_rms_mm));
@@ -237,6 +267,15 @@ pub fn table(report: &MappingReport) -> String {
     }
     let _ = writeln!(out, "by ATE, best first: {}", report.ate_order.join(", "));
     out
+}
+
+/// The colour of a method's map and trajectory in the recording.
+fn method_colour(method: MappingMethod) -> rerun::datatypes::Rgba32 {
+    match method {
+        MappingMethod::Odometry => colors::ODOMETRY,
+        MappingMethod::IcpNearest => rerun::datatypes::Rgba32::from_rgb(60, 140, 250),
+        MappingMethod::IcpInterpolated => rerun::datatypes::Rgba32::from_rgb(250, 90, 200),
+    }
 }
 
 /// Distance between the track centre planes, from the URDF's track mounts, m.

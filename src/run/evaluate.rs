@@ -23,6 +23,10 @@ pub struct ReferenceResult {
     pub feature: &'static str,
     /// Points each face's plane was fitted to, in the scenario's face order.
     pub points_per_face: Vec<usize>,
+    /// The true point in the world, m.
+    pub true_in_world_m: [f64; 3],
+    /// The measured point carried into the world by the true map frame, m.
+    pub measured_in_world_m: [f64; 3],
     /// The paper's values for the point of the same letter.
     pub paper: Option<PaperRow>,
 }
@@ -87,6 +91,10 @@ pub fn evaluate_references(
                     row,
                     feature: if faces.len() == 3 { "corner" } else { "edge" },
                     points_per_face: measurement.faces.iter().map(|f| f.points_used()).collect(),
+                    true_in_world_m: true_world.coords.into(),
+                    measured_in_world_m: (truth.world_from_map * measurement.measured_m)
+                        .coords
+                        .into(),
                     paper: spec.paper,
                 });
             }

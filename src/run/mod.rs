@@ -18,11 +18,13 @@ use crawler_robot::sensing::{SensingController, TiltEstimate};
 use crawler_sim::{NoiseMode, SimBackend, SimWorld};
 
 pub use analysis::{RunMeta, analyse};
+pub use evaluate::ReferenceResult;
 pub use report::RunHeader;
 use scan_log::ScanLogWriter;
 pub use truth::MapTruth;
 
 use crate::loaded::Loaded;
+use crate::recording::{RecordOptions, RecordedRobot, Recording, ScanRecorder};
 
 /// How long the robot is left to settle on the ground before sensing starts, s.
 pub const LANDING_S: f64 = 0.5;
@@ -36,6 +38,8 @@ pub struct RunOptions {
     pub seed: u64,
     /// Sensor noise on or off.
     pub noise: NoiseMode,
+    /// The rerun recording: a file, a viewer, both or none.
+    pub record: RecordOptions,
 }
 
 /// Runs the scenario at `path`, writes its outputs and prints the table.
@@ -59,48 +63,109 @@ enum Verbosity {
 fn execute(path: &Path, options: &RunOptions, verbosity: Verbosity) -> anyhow::Result<f64> {
     let wall = Instant::now();
     let loaded = Loaded::read(path)?;
-    let scenario = &loaded.scenario;
-    if let Some(spec) = &scenario.mapping {
-        let out = options
-            .out
-            .clone()
-            .unwrap_or_else(|| Path::new("out").join(&scenario.name));
-        std::fs::create_dir_all(&out).with_context(|| format!("creating {}", out.display()))?;
-        let report = crate::mapping_run::execute(&loaded, spec, path, &out, options)?;
-        if verbosity == Verbosity::Table {
-            out!("{}", crate::mapping_run::table(&report));
-            outln!(
-                "wrote {}/{{report.json, cloud.ply, scans.jsonl, trajectory_*.tum}}; {:.1} s simulated \
-                 in {:.2} s (real-time factor {:.0}x)",
-                out.display(),
-                report.header.sim_time_s,
-                report.header.wall_time_s,
-                report.header.sim_time_s / report.header.wall_time_s
-            );
-        }
-        return Ok(report.header.sim_time_s);
+    let recording = Recording::open(&options.record, &loaded.scenario.name)?;
+    recording.log_scene(&loaded.scenario);
+    for note in recording.log_robot_model(&loaded.description) {
+        eprintln!("note: {note}");
     }
+    recording.send_layout(loaded.scenario.mapping.is_some());
+    let outcome = if let Some(spec) = &loaded.scenario.mapping {
+        execute_mapping(&loaded, spec, path, options, verbosity, &recording)
+    } else {
+        execute_sensing(&loaded, path, options, verbosity, &recording, wall)
+    };
+    match outcome {
+        Ok(sim_s) => {
+            recording.finish()?;
+            Ok(sim_s)
+        }
+        Err(err) => {
+            // The recording keeps what the run did, and says how it ended.
+            recording.log_report_text(&loaded.scenario.name, &format!("the run failed: {err:#}\n"));
+            if let Err(recording_err) = recording.finish() {
+                eprintln!("error: {recording_err:#}");
+            }
+            Err(err)
+        }
+    }
+}
+
+/// The output folder of a run.
+fn out_dir(loaded: &Loaded, options: &RunOptions) -> anyhow::Result<PathBuf> {
+    let out = options
+        .out
+        .clone()
+        .unwrap_or_else(|| Path::new("out").join(&loaded.scenario.name));
+    std::fs::create_dir_all(&out).with_context(|| format!("creating {}", out.display()))?;
+    Ok(out)
+}
+
+fn execute_mapping(
+    loaded: &Loaded,
+    spec: &crawler_sim::scenario::MappingSpec,
+    path: &Path,
+    options: &RunOptions,
+    verbosity: Verbosity,
+    recording: &Recording,
+) -> anyhow::Result<f64> {
+    let out = out_dir(loaded, options)?;
+    let report = crate::mapping_run::execute(loaded, spec, path, &out, options, recording)?;
+    let table = crate::mapping_run::table(&report);
+    recording.log_report_text(&loaded.scenario.name, &table);
+    if verbosity == Verbosity::Table {
+        out!("{table}");
+        outln!(
+            "wrote {}/{{report.json, cloud.ply, scans.jsonl, trajectory_*.tum}}{}; {:.1} s \
+             simulated in {:.2} s (real-time factor {:.0}x)",
+            out.display(),
+            recorded_to(options),
+            report.header.sim_time_s,
+            report.header.wall_time_s,
+            report.header.sim_time_s / report.header.wall_time_s
+        );
+    }
+    Ok(report.header.sim_time_s)
+}
+
+fn execute_sensing(
+    loaded: &Loaded,
+    path: &Path,
+    options: &RunOptions,
+    verbosity: Verbosity,
+    recording: &Recording,
+    wall: Instant,
+) -> anyhow::Result<f64> {
+    let scenario = &loaded.scenario;
     anyhow::ensure!(
         !scenario.sensing.sweeps.is_empty(),
         "{}: the scenario has neither [[sensing.sweep]] nor [mapping]: nothing to run; `twin check` shows what it holds",
         path.display()
     );
-    let out = options
-        .out
-        .clone()
-        .unwrap_or_else(|| Path::new("out").join(&scenario.name));
-    std::fs::create_dir_all(&out).with_context(|| format!("creating {}", out.display()))?;
+    let out = out_dir(loaded, options)?;
 
     let world = SimWorld::new(scenario, &loaded.description)?;
     let mut robot = SimBackend::new(world, scenario, options.seed, options.noise)?;
-    robot.wait(Duration::from_secs_f64(LANDING_S))?;
+    let base_from_imu = base_from_imu(loaded)?;
+    let mut recorded = RecordedRobot::new(&mut robot, recording, base_from_imu);
+    recorded.wait(Duration::from_secs_f64(LANDING_S))?;
 
-    let base_from_imu = base_from_imu(&loaded)?;
     let controller = SensingController::new(&loaded.arm, base_from_imu);
-    check_clearance(&loaded, &controller, robot.world())?;
+    check_clearance(loaded, &controller, recorded.inner().world())?;
+    let world_from_map =
+        MapTruth::from_start(&recorded.inner().world().world_from_base()).world_from_map;
+    let mut scan_recorder = ScanRecorder::new(recording, scenario, world_from_map);
     let scans_path = out.join("scans.jsonl");
     let mut log = ScanLogWriter::create(&scans_path)?;
-    let outcome = controller.run(&mut robot, &scenario.sensing, |scan| log.record(scan));
+    let outcome = controller.run(&mut recorded, &scenario.sensing, |scan| {
+        scan_recorder.record(scan);
+        log.record(scan);
+    });
+    let truth_path: Vec<_> = recorded
+        .ground_truth()
+        .iter()
+        .map(|(_, pose)| *pose)
+        .collect();
+    recording.log_trajectory("ground_truth", &truth_path, crate::recording::colors::TRUTH);
     let sensing = log.finish(outcome, robot.now())?;
     let lines = scan_log::rewrite_with_truth(&scans_path, &sensing.scans, robot.scan_truths())?;
 
@@ -112,20 +177,34 @@ fn execute(path: &Path, options: &RunOptions, verbosity: Verbosity) -> anyhow::R
     };
     let analysis = analyse(scenario, &lines, &meta, wall.elapsed().as_secs_f64())?;
     analysis.write(&out)?;
+    recording.log_references(robot.now(), &analysis.report.reference_points);
+    let table = analysis.report.table();
+    recording.log_report_text(&scenario.name, &table);
     let sim_s = analysis.report.header.sim_time_s;
     if verbosity == Verbosity::Table {
-        out!("{}", analysis.report.table());
+        out!("{table}");
         let wall_s = wall.elapsed().as_secs_f64();
         outln!(
-            "wrote {}/{{report.json, cloud.ply, scans.jsonl}}; {:.1} s simulated in {:.2} s \
+            "wrote {}/{{report.json, cloud.ply, scans.jsonl}}{}; {:.1} s simulated in {:.2} s \
              (real-time factor {:.0}x)",
             out.display(),
+            recorded_to(options),
             sim_s,
             wall_s,
             sim_s / wall_s
         );
     }
     Ok(sim_s)
+}
+
+/// ", and the recording FILE" (and/or the viewer) for the closing line.
+fn recorded_to(options: &RunOptions) -> String {
+    match (&options.record.rrd, options.record.spawn) {
+        (Some(rrd), true) => format!(" and {} (also streamed to the viewer)", rrd.display()),
+        (Some(rrd), false) => format!(" and {}", rrd.display()),
+        (None, true) => " (recording streamed to the viewer)".to_owned(),
+        (None, false) => String::new(),
+    }
 }
 
 /// The accelerometer's mounting rotation in base_link.

@@ -121,3 +121,13 @@ where
         stderr: String::from_utf8_lossy(&output.stderr).into_owned(),
     }
 }
+
+/// `dir/report.json` without its `wall_time_s` line: what the same seed must reproduce.
+pub fn report_without_wall_time(dir: &Path) -> String {
+    std::fs::read_to_string(dir.join("report.json"))
+        .unwrap_or_else(|err| panic!("{}: {err}", dir.join("report.json").display()))
+        .lines()
+        .filter(|line| !line.trim_start().starts_with("\"wall_time_s\""))
+        .collect::<Vec<_>>()
+        .join("\n")
+}

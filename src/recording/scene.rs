@@ -1,0 +1,85 @@
+//! The scene as the viewer shows it: the world frame (z up), the scenario's boxes by name
+//! and the ground as a grid, all static.
+
+use crawler_sim::scenario::Scenario;
+use nalgebra::UnitQuaternion;
+
+use super::{Recording, colors};
+
+/// The root of everything placed in the world.
+pub const WORLD: &str = "world";
+
+/// Grid spacing of the drawn ground, m.
+const GROUND_GRID_M: f64 = 0.5;
+
+impl Recording {
+    /// Logs the world frame and `scenario`'s scene.
+    pub fn log_scene(&self, scenario: &Scenario) {
+        self.log_static(WORLD, &rerun::ViewCoordinates::RIGHT_HAND_Z_UP());
+        let (mut low, mut high) = (scenario.robot.position_m, scenario.robot.position_m);
+        for obstacle in &scenario.scene.boxes {
+            let half: [f64; 3] = std::array::from_fn(|i| obstacle.size_m[i] / 2.0);
+            let [roll, pitch, yaw] = obstacle.rpy_deg.map(f64::to_radians);
+            let rotation = UnitQuaternion::from_euler_angles(roll, pitch, yaw);
+            let q = rotation.quaternion();
+            let colour = if obstacle.dark {
+                colors::SCENE_DARK
+            } else {
+                colors::SCENE
+            };
+            // The box's bounding sphere is enough to frame the scene.
+            let radius = half.iter().map(|h| h * h).sum::<f64>().sqrt();
+            for i in 0..3 {
+                low[i] = low[i].min(obstacle.center_m[i] - radius);
+                high[i] = high[i].max(obstacle.center_m[i] + radius);
+            }
+            self.log_static(
+                format!("{WORLD}/scene/{}", obstacle.name),
+                &rerun::Boxes3D::from_centers_and_half_sizes(
+                    [obstacle.center_m.map(|c| c as f32)],
+                    [half.map(|h| h as f32)],
+                )
+                .with_quaternions([rerun::Quaternion::from_xyzw([
+                    q.i as f32, q.j as f32, q.k as f32, q.w as f32,
+                ])])
+                .with_colors([colour])
+                .with_labels([obstacle.name.as_str()]),
+            );
+        }
+        if scenario.scene.ground.enabled {
+            self.log_ground(low, high, scenario.scene.ground.dark);
+        }
+    }
+
+    /// The ground plane z = 0 as a grid over the scene's extent and a metre around it.
+    fn log_ground(&self, low: [f64; 3], high: [f64; 3], dark: bool) {
+        let snap = |v: f64, up: bool| {
+            let cells = v / GROUND_GRID_M;
+            (if up { cells.ceil() } else { cells.floor() }) * GROUND_GRID_M
+        };
+        let (x0, x1) = (snap(low[0] - 1.0, false), snap(high[0] + 1.0, true));
+        let (y0, y1) = (snap(low[1] - 1.0, false), snap(high[1] + 1.0, true));
+        let mut strips: Vec<[[f32; 3]; 2]> = Vec::new();
+        let mut x = x0;
+        while x <= x1 + 1e-9 {
+            strips.push([[x as f32, y0 as f32, 0.0], [x as f32, y1 as f32, 0.0]]);
+            x += GROUND_GRID_M;
+        }
+        let mut y = y0;
+        while y <= y1 + 1e-9 {
+            strips.push([[x0 as f32, y as f32, 0.0], [x1 as f32, y as f32, 0.0]]);
+            y += GROUND_GRID_M;
+        }
+        let colour = if dark {
+            colors::SCENE_DARK
+        } else {
+            colors::SCENE
+        };
+        self.log_static(
+            format!("{WORLD}/scene/ground"),
+            &rerun::LineStrips3D::new(strips)
+                .with_colors([colour])
+                .with_radii([rerun::Radius::new_ui_points(0.5)]),
+        );
+    }
+}

@@ -1,0 +1,324 @@
+//! `twin run --rrd`: every paper scenario writes a rerun recording, read back here with
+//! rerun's own decoder, holding what the report says the run did: every scan, every
+//! reference point, every link of the URDF moving, the scene, the plots and the report.
+
+mod common;
+
+use std::collections::{BTreeMap, BTreeSet};
+use std::path::Path;
+
+use common::{Outcome, report_without_wall_time, root, temp_files, twin};
+use re_log_encoding::DecoderApp;
+use re_log_types::{LogMsg, StoreKind};
+use serde_json::Value;
+
+/// What a recording holds for one entity.
+#[derive(Debug, Default)]
+struct Entity {
+    /// Rows logged on the timelines.
+    rows: usize,
+    /// Rows logged for all times.
+    static_rows: usize,
+    /// The timelines its rows are on.
+    timelines: BTreeSet<String>,
+    /// Instances in the last row of each component, by component identifier.
+    last_instances: BTreeMap<String, usize>,
+}
+
+/// Decodes the recording at `path` (its data store; the layout is a separate store).
+fn read_recording(path: &Path) -> (BTreeMap<String, Entity>, bool) {
+    let file = std::fs::File::open(path).unwrap_or_else(|err| panic!("{}: {err}", path.display()));
+    let mut entities: BTreeMap<String, Entity> = BTreeMap::new();
+    let mut has_layout = false;
+    for message in DecoderApp::decode_lazy(std::io::BufReader::new(file)) {
+        let message = message.unwrap_or_else(|err| panic!("{}: {err}", path.display()));
+        let LogMsg::ArrowMsg(store, arrow) = message else {
+            continue;
+        };
+        if store.kind() == StoreKind::Blueprint {
+            has_layout = true;
+            continue;
+        }
+        let chunk = re_chunk::Chunk::from_arrow_msg(&arrow).expect("a chunk");
+        let path = chunk.entity_path().to_string();
+        let entity = entities
+            .entry(path.trim_start_matches('/').to_owned())
+            .or_default();
+        if chunk.is_static() {
+            entity.static_rows += chunk.num_rows();
+        } else {
+            entity.rows += chunk.num_rows();
+            entity
+                .timelines
+                .extend(chunk.timelines().keys().map(ToString::to_string));
+        }
+        for descriptor in chunk.component_descriptors() {
+            let component = descriptor.component;
+            if let Some(last) = chunk.iter_component_offsets(component).last() {
+                entity
+                    .last_instances
+                    .insert(component.to_string(), last.len);
+            }
+        }
+    }
+    (entities, has_layout)
+}
+
+fn entity<'a>(entities: &'a BTreeMap<String, Entity>, path: &str) -> &'a Entity {
+    entities.get(path).unwrap_or_else(|| {
+        panic!(
+            "no entity {path} in the recording; it holds {:?}",
+            entities.keys().collect::<Vec<_>>()
+        )
+    })
+}
+
+fn instances(entity: &Entity, component: &str) -> usize {
+    entity
+        .last_instances
+        .get(component)
+        .copied()
+        .unwrap_or_else(|| panic!("no {component} in {:?}", entity.last_instances))
+}
+
+/// Runs `scenario` with a recording; the report and the decoded recording.
+fn run_recorded(scenario: &str, out: &Path) -> (Value, BTreeMap<String, Entity>, bool) {
+    let rrd = out.join("run.rrd");
+    let outcome = twin([
+        "run".as_ref(),
+        scenario.as_ref(),
+        "--out".as_ref(),
+        out.as_os_str(),
+        "--rrd".as_ref(),
+        rrd.as_os_str(),
+    ]);
+    assert!(
+        outcome.success,
+        "twin run {scenario} --rrd failed:\n{}\n{}",
+        outcome.stdout, outcome.stderr
+    );
+    assert!(outcome.stdout.contains("run.rrd"), "{}", outcome.stdout);
+    let report: Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("report.json")).expect("report"))
+            .expect("json");
+    let (entities, has_layout) = read_recording(&rrd);
+    println!(
+        "{scenario}: {} entities, recording {} bytes",
+        entities.len(),
+        std::fs::metadata(&rrd).map(|m| m.len()).unwrap_or(0)
+    );
+    (report, entities, has_layout)
+}
+
+/// The link names of the crawler's URDF.
+fn urdf_links() -> Vec<String> {
+    let text = std::fs::read_to_string(root().join("urdf/crawler.urdf")).expect("urdf");
+    text.split("<link name=\"")
+        .skip(1)
+        .filter_map(|rest| rest.split('"').next().map(str::to_owned))
+        .collect()
+}
+
+/// What every recorded run holds: the scene boxes, every link moving over sim_time with its
+/// visuals, each scan and the growing cloud (as many as the report's scans, on both
+/// timelines), the plots, the report and the layout.
+fn assert_common(
+    name: &str,
+    report: &Value,
+    entities: &BTreeMap<String, Entity>,
+    has_layout: bool,
+) {
+    assert!(has_layout, "{name}: no default layout");
+    let scenario = common::scenario(name);
+    for obstacle in &scenario.scene.boxes {
+        let scene_box = entity(entities, &format!("world/scene/{}", obstacle.name));
+        assert_eq!(scene_box.static_rows, 1, "{name}: box {}", obstacle.name);
+    }
+    let links = urdf_links();
+    assert!(links.len() >= 8, "the crawler has 8 links: {links:?}");
+    for link in &links {
+        let moving = entity(entities, &format!("world/robot/{link}"));
+        assert!(
+            moving.rows >= 20
+                && moving.timelines.contains("sim_time")
+                && moving.timelines.contains("scan"),
+            "{name}: link {link} logged {} times on {:?}",
+            moving.rows,
+            moving.timelines
+        );
+    }
+    entity(entities, "world/robot/base_link/visual_0");
+    entity(entities, "world/robot/laser");
+    let scans = report["scans"].as_u64().expect("scans") as usize;
+    for path in ["world/scan", "world/scan/error_beams", "world/cloud"] {
+        let logged = entity(entities, path);
+        assert_eq!(logged.rows, scans, "{name}: {path} once per scan");
+        assert!(
+            logged.timelines.contains("sim_time") && logged.timelines.contains("scan"),
+            "{name}: {path} on {:?}",
+            logged.timelines
+        );
+    }
+    let cloud_points = instances(entity(entities, "world/cloud"), "Points3D:positions");
+    println!("{name}: {scans} scans, last cloud {cloud_points} points");
+    for plot in [
+        "plots/joints/shoulder_pitch/measured_deg",
+        "plots/joints/wrist_pitch/target_deg",
+        "plots/tilt/accelerometer_pitch_deg",
+        "plots/tilt/true_pitch_deg",
+    ] {
+        assert!(entity(entities, plot).rows > 0, "{name}: {plot}");
+    }
+    assert_eq!(entity(entities, "report").static_rows, 1, "{name}: report");
+    assert_eq!(
+        instances(
+            entity(entities, "world/trajectory/ground_truth"),
+            "LineStrips3D:strips"
+        ),
+        1
+    );
+}
+
+#[test]
+fn each_static_experiment_records_its_scans_links_and_reference_points() {
+    for name in ["stairs", "valley", "cave"] {
+        let dir = temp_files(&[]);
+        let (report, entities, has_layout) =
+            run_recorded(&format!("scenarios/{name}.toml"), dir.path());
+        assert_common(name, &report, &entities, has_layout);
+        let references = report["reference_points"].as_array().expect("references");
+        let points = report["points"].as_u64().expect("points") as usize;
+        let cloud = instances(entity(&entities, "world/cloud"), "Points3D:positions");
+        assert_eq!(cloud, points, "{name}: the last cloud is the report's");
+        if references.is_empty() {
+            assert!(!entities.contains_key("world/reference/true"), "{name}");
+            continue;
+        }
+        for kind in ["true", "measured"] {
+            let logged = entity(&entities, &format!("world/reference/{kind}"));
+            assert_eq!(
+                instances(logged, "Points3D:positions"),
+                references.len(),
+                "{name}: every reference point, {kind}"
+            );
+            assert_eq!(instances(logged, "Points3D:labels"), references.len());
+        }
+    }
+}
+
+#[test]
+fn the_corridor_records_each_method_growing_map_and_icp_diagnostics() {
+    let dir = temp_files(&[]);
+    let (report, entities, has_layout) = run_recorded("scenarios/corridor.toml", dir.path());
+    assert_common("corridor", &report, &entities, has_layout);
+    let scans = report["scans"].as_u64().expect("scans") as usize;
+    for method in ["odometry", "icp_nearest", "icp_interpolated"] {
+        let map = entity(&entities, &format!("world/map/{method}"));
+        assert_eq!(map.rows, scans, "{method}: the map at each scan");
+        let error = entity(
+            &entities,
+            &format!("plots/mapping/{method}/position_error_mm"),
+        );
+        assert_eq!(error.rows, scans, "{method}: the error at each scan");
+        entity(&entities, &format!("world/trajectory/{method}"));
+        let registered = report["mapping"][method]["registered_scans"]
+            .as_u64()
+            .expect("registered") as usize;
+        if registered > 0 {
+            for plot in ["rms_mm", "iterations"] {
+                let logged = entity(&entities, &format!("plots/icp/{method}/{plot}"));
+                assert_eq!(logged.rows, registered, "{method}: {plot} per registration");
+            }
+        }
+    }
+    let link = entity(&entities, "world/robot/base_link");
+    assert!(
+        link.rows > 500,
+        "the drive is recorded: {} poses",
+        link.rows
+    );
+}
+
+#[test]
+fn recording_does_not_change_the_run() {
+    let dir = temp_files(&[]);
+    let plain = dir.path().join("plain");
+    let outcome = twin([
+        "run".as_ref(),
+        "scenarios/valley.toml".as_ref(),
+        "--out".as_ref(),
+        plain.as_os_str(),
+    ]);
+    assert!(outcome.success, "{}", outcome.stderr);
+    let recorded = dir.path().join("recorded");
+    run_recorded("scenarios/valley.toml", &recorded);
+    assert_eq!(
+        report_without_wall_time(&plain),
+        report_without_wall_time(&recorded)
+    );
+    let scans = |path: &Path| std::fs::read(path.join("scans.jsonl")).expect("scans");
+    assert_eq!(
+        scans(&plain),
+        scans(&recorded),
+        "the same scans, byte for byte"
+    );
+}
+
+#[test]
+fn a_run_that_fails_half_way_leaves_its_recording_with_the_reason() {
+    // The valley with a beam across the arm's path: the servos stall and the run stops.
+    let text = std::fs::read_to_string(root().join("scenarios/valley.toml")).expect("valley");
+    let urdf = root().join("urdf/crawler.urdf");
+    let text = text.replace(
+        "\"../urdf/crawler.urdf\"",
+        &format!("{:?}", urdf.display().to_string()),
+    ) + "\n[[scene.box]]\nname = \"beam\"\nsize_m = [0.1, 2.0, 0.05]\ncenter_m = [0.36, 0.0, 1.03]\n";
+    let dir = temp_files(&[("valley.toml", &text)]);
+    let rrd = dir.path().join("failed.rrd");
+    let outcome: Outcome = twin([
+        "run".as_ref(),
+        dir.path().join("valley.toml").as_os_str(),
+        "--out".as_ref(),
+        dir.path().join("out").as_os_str(),
+        "--rrd".as_ref(),
+        rrd.as_os_str(),
+    ]);
+    assert!(
+        !outcome.success && outcome.stderr.contains("did not settle"),
+        "{}",
+        outcome.stderr
+    );
+    assert!(!outcome.stderr.contains("panicked"), "{}", outcome.stderr);
+    let (entities, _) = read_recording(&rrd);
+    entity(&entities, "world/scene/beam");
+    let arm = entity(&entities, "world/robot/laser");
+    assert!(
+        arm.rows > 10,
+        "the arm's motion up to the stall: {} poses",
+        arm.rows
+    );
+    assert_eq!(
+        entity(&entities, "report").static_rows,
+        1,
+        "the reason is recorded"
+    );
+}
+
+#[test]
+fn spawn_without_a_viewer_says_what_to_install() {
+    let dir = temp_files(&[]);
+    let output = std::process::Command::new(env!("CARGO_BIN_EXE_twin"))
+        .args(["run", "scenarios/cave.toml", "--spawn", "--out"])
+        .arg(dir.path())
+        .current_dir(root())
+        .env("PATH", dir.path())
+        .output()
+        .expect("run twin");
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert!(!output.status.success(), "{stderr}");
+    assert!(
+        stderr.contains("no `rerun` on PATH") && stderr.contains("pip install rerun-sdk==0.36.3"),
+        "{stderr}"
+    );
+    println!("{stderr}");
+}
