@@ -8,11 +8,14 @@
 pub mod cloud;
 pub mod description;
 pub mod devices;
+pub mod drivers;
 pub mod evaluation;
 pub mod kinematics;
+pub mod link;
 pub mod mapper;
 pub mod mapping;
 pub mod odometry;
+pub mod scip;
 pub mod sensing;
 pub mod time;
 

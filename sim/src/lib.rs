@@ -2,6 +2,7 @@
 //! with conveyor-belt tracks, force-limited servo joints and a simulated clock, behind the
 //! device traits of `crawler-robot`, with an emulated URG-04LX ([`lrf`]) and accelerometer.
 
+pub mod hw;
 pub mod lrf;
 pub mod scenario;
 

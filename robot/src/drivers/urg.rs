@@ -1,0 +1,352 @@
+//! The URG-04LX over SCIP 2.0: the connect sequence (also from SCIP 1.1), the geometry from
+//! `PP`, `BM`, single scans by `GD`, continuous ones by `MD`, and `QT`; with timeouts,
+//! resynchronisation after garbage, retries of corrupted scans, and reconnecting a dropped
+//! link. A scan that fails its checks is never returned.
+
+use std::collections::BTreeMap;
+use std::time::{Duration, Instant};
+
+use super::UrgError;
+use crate::devices::{DeviceError, LaserScan, RangeFinder, ScanGeometry};
+use crate::link::Transport;
+use crate::scip::{
+    Reply, ReplyReader, Request, ScanRequest, ScipError, decode_scan, parse_info, sensor_geometry,
+};
+use crate::time::Timestamp;
+
+/// Settings of the driver.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct UrgConfig {
+    /// How long a reply may take, from the request. Default 1 s (a scan takes 100 ms).
+    pub reply_timeout: Duration,
+    /// Further attempts after a timeout or a corrupted reply. Default 2.
+    pub retries: u32,
+    /// How long the connect sequence drains stale bytes. Default 140 ms (as urg_library).
+    pub drain: Duration,
+}
+
+impl Default for UrgConfig {
+    fn default() -> Self {
+        Self {
+            reply_timeout: Duration::from_secs(1),
+            retries: 2,
+            drain: Duration::from_millis(140),
+        }
+    }
+}
+
+/// What the driver has had to put up with.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct UrgStats {
+    /// Scans returned.
+    pub scans: u64,
+    /// Replies dropped for a checksum or length failure (the request was retried).
+    pub corrupted_replies: u64,
+    /// Replies not answering the pending request (garbage, late replies), dropped.
+    pub stray_replies: u64,
+    /// Requests that timed out (and were retried).
+    pub timeouts: u64,
+    /// Times the link was opened again.
+    pub reconnects: u64,
+}
+
+/// A URG connected over `T`.
+pub struct UrgDriver<T: Transport> {
+    transport: T,
+    reader: ReplyReader,
+    config: UrgConfig,
+    geometry: ScanGeometry,
+    info: BTreeMap<String, String>,
+    stats: UrgStats,
+    clock: Box<dyn Fn() -> Timestamp + Send>,
+}
+
+impl<T: Transport> std::fmt::Debug for UrgDriver<T> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("UrgDriver")
+            .field("link", &self.transport.describe())
+            .field("geometry", &self.geometry)
+            .field("stats", &self.stats)
+            .finish_non_exhaustive()
+    }
+}
+
+impl<T: Transport> UrgDriver<T> {
+    /// Connects over `transport`: drains stale bytes, stops any scanning (`QT`), switches
+    /// a SCIP 1.1 sensor to 2.0, reads the geometry (`PP`) and turns the laser on (`BM`).
+    /// `clock` stamps the scans on the host's time.
+    pub fn connect(
+        transport: T,
+        config: UrgConfig,
+        clock: Box<dyn Fn() -> Timestamp + Send>,
+    ) -> Result<Self, UrgError> {
+        let mut driver = Self {
+            transport,
+            reader: ReplyReader::new(),
+            config,
+            geometry: ScanGeometry::URG_04LX,
+            info: BTreeMap::new(),
+            stats: UrgStats::default(),
+            clock,
+        };
+        driver.handshake()?;
+        Ok(driver)
+    }
+
+    /// The geometry the sensor reported.
+    pub fn geometry(&self) -> ScanGeometry {
+        self.geometry
+    }
+
+    /// The sensor's `PP` lines.
+    pub fn parameters(&self) -> &BTreeMap<String, String> {
+        &self.info
+    }
+
+    /// What the driver has had to put up with so far.
+    pub fn stats(&self) -> UrgStats {
+        self.stats
+    }
+
+    /// Turns the laser off (`QT`).
+    pub fn laser_off(&mut self) -> Result<(), UrgError> {
+        let reply = self.transact(&Request::new("QT"))?;
+        self.check(&reply, &["00"])
+    }
+
+    /// One scan of every measurable step by `GD`; corrupted replies are retried, never
+    /// returned.
+    pub fn scan_once(&mut self) -> Result<LaserScan, UrgError> {
+        let request = ScanRequest::single(self.geometry.first_step, self.geometry.last_step);
+        let line = request
+            .to_request()
+            .map_err(|source| self.protocol(source))?;
+        let mut last = None;
+        for _ in 0..=self.config.retries {
+            let stamp = (self.clock)();
+            let reply = self.transact(&line)?;
+            match reply
+                .expect_status(&["00"])
+                .and_then(|_| decode_scan(&reply, &request))
+            {
+                Ok(data) => return Ok(self.make_scan(stamp, &data.values)),
+                Err(err @ ScipError::Status { .. }) => return Err(self.protocol(err)),
+                Err(err) => {
+                    self.stats.corrupted_replies += 1;
+                    last = Some(err);
+                }
+            }
+        }
+        Err(UrgError::Corrupted {
+            link: self.transport.describe(),
+            request: line.echo(),
+            attempts: self.config.retries + 1,
+            last: last.unwrap_or(ScipError::Malformed {
+                what: "no attempt".into(),
+            }),
+        })
+    }
+
+    /// `count` consecutive scans by `MD` (1..=99); a corrupted scan in the stream is
+    /// skipped and counted, so fewer may come back.
+    pub fn scan_stream(&mut self, count: u8) -> Result<Vec<LaserScan>, UrgError> {
+        let request = ScanRequest {
+            continuous: Some((0, count.clamp(1, 99))),
+            ..ScanRequest::single(self.geometry.first_step, self.geometry.last_step)
+        };
+        let line = request
+            .to_request()
+            .map_err(|source| self.protocol(source))?;
+        let ack = self.transact(&line)?;
+        self.check(&ack, &["00"])?;
+        let base = &line.command[..line.command.len() - 2];
+        let mut scans = Vec::new();
+        for remaining in (0..count.clamp(1, 99)).rev() {
+            let echo = format!("{base}{remaining:02}");
+            let stamp = (self.clock)();
+            let reply = match self.read_reply(&echo) {
+                Ok(reply) => reply,
+                Err(UrgError::Timeout { .. }) => {
+                    self.stats.timeouts += 1;
+                    break;
+                }
+                Err(err) => return Err(err),
+            };
+            match reply
+                .expect_status(&["99"])
+                .and_then(|_| decode_scan(&reply, &request))
+            {
+                Ok(data) => scans.push(self.make_scan(stamp, &data.values)),
+                Err(_) => self.stats.corrupted_replies += 1,
+            }
+        }
+        Ok(scans)
+    }
+
+    fn make_scan(&mut self, stamp: Timestamp, values: &[u32]) -> LaserScan {
+        self.stats.scans += 1;
+        LaserScan {
+            stamp,
+            geometry: self.geometry,
+            ranges_mm: values
+                .iter()
+                .map(|&v| u16::try_from(v).unwrap_or(u16::MAX))
+                .collect(),
+        }
+    }
+
+    fn handshake(&mut self) -> Result<(), UrgError> {
+        // Stale bytes (a scan stream still running, a half line) go first.
+        self.write(b"\n")?;
+        self.drain(self.config.drain)?;
+        let qt = self.transact(&Request::new("QT"))?;
+        if qt.status().ok().as_deref() != Some("00") {
+            // A SCIP 1.1 sensor answers QT with an error; switch it to SCIP 2.0.
+            let switch = self.transact(&Request::new("SCIP2.0"))?;
+            self.check(&switch, &["0", "00", "0E"])?;
+            let qt = self.transact(&Request::new("QT"))?;
+            self.check(&qt, &["00"])?;
+        }
+        let pp = self.transact(&Request::new("PP"))?;
+        self.check(&pp, &["00"])?;
+        self.info = parse_info(&pp).map_err(|source| self.protocol(source))?;
+        self.geometry = sensor_geometry(&self.info).map_err(|source| self.protocol(source))?;
+        let bm = self.transact(&Request::new("BM"))?;
+        self.check(&bm, &["00", "02"])
+    }
+
+    /// Sends `request` and returns the reply that echoes it, retrying on timeouts and
+    /// reconnecting (with the handshake) once if the link drops.
+    fn transact(&mut self, request: &Request) -> Result<Reply, UrgError> {
+        let echo = request.echo();
+        let mut reconnected = false;
+        let mut attempts = 0;
+        loop {
+            attempts += 1;
+            let sent = self.write(&request.to_bytes());
+            let outcome = sent.and_then(|()| self.read_reply(&echo));
+            match outcome {
+                Ok(reply) => return Ok(reply),
+                Err(UrgError::Timeout { .. }) if attempts <= self.config.retries => {
+                    self.stats.timeouts += 1;
+                    self.reader.clear();
+                }
+                Err(UrgError::Io { .. }) if !reconnected => {
+                    reconnected = true;
+                    self.reconnect()?;
+                }
+                Err(UrgError::Timeout { link, timeout, .. }) => {
+                    self.stats.timeouts += 1;
+                    return Err(UrgError::Timeout {
+                        link,
+                        request: echo,
+                        timeout,
+                        attempts,
+                    });
+                }
+                Err(err) => return Err(err),
+            }
+        }
+    }
+
+    fn reconnect(&mut self) -> Result<(), UrgError> {
+        self.stats.reconnects += 1;
+        self.reader.clear();
+        let link = self.transport.describe();
+        self.transport
+            .reconnect()
+            .map_err(|source| UrgError::Io { link, source })?;
+        self.handshake()
+    }
+
+    /// Reads until a reply echoing `echo` completes; other replies are dropped and counted.
+    /// Garbage just before the echo on the same line is tolerated.
+    fn read_reply(&mut self, echo: &str) -> Result<Reply, UrgError> {
+        let deadline = Instant::now() + self.config.reply_timeout;
+        let mut buf = [0_u8; 4096];
+        loop {
+            while let Some(lines) = self.reader.next_block() {
+                match Reply::from_lines(lines) {
+                    Ok(mut reply) if reply.echo == echo || reply.echo.ends_with(echo) => {
+                        reply.echo = echo.to_owned();
+                        return Ok(reply);
+                    }
+                    _ => self.stats.stray_replies += 1,
+                }
+            }
+            let now = Instant::now();
+            if now >= deadline {
+                return Err(UrgError::Timeout {
+                    link: self.transport.describe(),
+                    request: echo.to_owned(),
+                    timeout: self.config.reply_timeout,
+                    attempts: 1,
+                });
+            }
+            let n = self
+                .transport
+                .read_timeout(&mut buf, deadline - now)
+                .map_err(|source| UrgError::Io {
+                    link: self.transport.describe(),
+                    source,
+                })?;
+            self.reader.push(&buf[..n]);
+        }
+    }
+
+    fn drain(&mut self, span: Duration) -> Result<(), UrgError> {
+        let deadline = Instant::now() + span;
+        let mut buf = [0_u8; 4096];
+        while let Some(left) = deadline.checked_duration_since(Instant::now()) {
+            if left.is_zero() {
+                break;
+            }
+            self.transport
+                .read_timeout(&mut buf, left)
+                .map_err(|source| UrgError::Io {
+                    link: self.transport.describe(),
+                    source,
+                })?;
+        }
+        self.reader.clear();
+        Ok(())
+    }
+
+    fn write(&mut self, bytes: &[u8]) -> Result<(), UrgError> {
+        self.transport
+            .write_all(bytes)
+            .map_err(|source| UrgError::Io {
+                link: self.transport.describe(),
+                source,
+            })
+    }
+
+    fn check(&self, reply: &Reply, accepted: &[&str]) -> Result<(), UrgError> {
+        reply
+            .expect_status(accepted)
+            .map(|_| ())
+            .map_err(|source| self.protocol(source))
+    }
+
+    fn protocol(&self, source: ScipError) -> UrgError {
+        UrgError::Protocol {
+            link: self.transport.describe(),
+            source,
+        }
+    }
+}
+
+impl<T: Transport> RangeFinder for UrgDriver<T> {
+    fn scan(&mut self) -> Result<LaserScan, DeviceError> {
+        self.scan_once().map_err(|err| match err {
+            UrgError::Timeout { timeout, .. } => DeviceError::Timeout {
+                device: "range finder",
+                after: timeout,
+            },
+            other => DeviceError::Backend {
+                device: "range finder",
+                source: Box::new(other),
+            },
+        })
+    }
+}

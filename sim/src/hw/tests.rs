@@ -1,0 +1,273 @@
+//! The URG driver of `crawler-robot` against the emulated device, over an in-memory link
+//! that can corrupt, drop and delay bytes: the connect sequence (also from SCIP 1.1),
+//! scans, streams, and recovery from each fault.
+
+use std::collections::VecDeque;
+use std::io;
+use std::time::Duration;
+
+use crawler_robot::devices::ScanGeometry;
+use crawler_robot::drivers::{UrgConfig, UrgDriver, UrgError};
+use crawler_robot::link::Transport;
+use crawler_robot::time::Timestamp;
+
+use super::{ScanSource, UrgDevice};
+
+/// Ranges that encode their step, so a shifted or corrupted value shows.
+struct StepRanges {
+    time_ms: u32,
+}
+
+impl ScanSource for StepRanges {
+    fn time_ms(&mut self) -> u32 {
+        self.time_ms
+    }
+
+    fn scan(&mut self) -> Result<(u32, Vec<u16>), String> {
+        self.time_ms += 100;
+        let g = ScanGeometry::URG_04LX;
+        Ok((
+            self.time_ms,
+            (g.first_step..=g.last_step).map(|s| 1000 + s).collect(),
+        ))
+    }
+}
+
+/// What the link does to the device's replies.
+#[derive(Default)]
+struct Faults {
+    /// Flip a bit of the n-th reply (0-based) at this byte.
+    flip: Option<(usize, usize)>,
+    /// Garbage bytes before the n-th reply.
+    garbage_before: Option<usize>,
+    /// Drop the n-th reply entirely.
+    drop: Option<usize>,
+    /// Fail every read once, as a dropped link.
+    break_link_at: Option<usize>,
+}
+
+struct Link {
+    device: UrgDevice,
+    source: StepRanges,
+    received: Vec<u8>,
+    replies: VecDeque<u8>,
+    faults: Faults,
+    reply_count: usize,
+    broken: bool,
+}
+
+impl Link {
+    fn new(device: UrgDevice, faults: Faults) -> Self {
+        Self {
+            device,
+            source: StepRanges { time_ms: 5000 },
+            received: Vec::new(),
+            replies: VecDeque::new(),
+            faults,
+            reply_count: 0,
+            broken: false,
+        }
+    }
+}
+
+impl Transport for Link {
+    fn write_all(&mut self, bytes: &[u8]) -> io::Result<()> {
+        if self.broken {
+            return Err(io::Error::new(io::ErrorKind::BrokenPipe, "link down"));
+        }
+        self.received.extend_from_slice(bytes);
+        while let Some(end) = self.received.iter().position(|&b| b == b'\n') {
+            let line: Vec<u8> = self.received.drain(..=end).take(end).collect();
+            let mut reply = self.device.handle_line(&line, &mut self.source);
+            while let Some(frame) = self.device.stream_frame(&mut self.source) {
+                reply.extend(frame);
+            }
+            if reply.is_empty() {
+                continue;
+            }
+            let n = self.reply_count;
+            self.reply_count += 1;
+            if self.faults.break_link_at == Some(n) {
+                self.broken = true;
+                continue;
+            }
+            if self.faults.drop == Some(n) {
+                continue;
+            }
+            if let Some((at, byte)) = self.faults.flip
+                && at == n
+                && let Some(b) = reply.get_mut(byte)
+            {
+                *b ^= 0x04;
+            }
+            if self.faults.garbage_before == Some(n) {
+                self.replies.extend(b"\x13\xfe#garbage");
+            }
+            self.replies.extend(reply);
+        }
+        Ok(())
+    }
+
+    fn read_timeout(&mut self, buf: &mut [u8], _timeout: Duration) -> io::Result<usize> {
+        if self.broken {
+            return Err(io::Error::new(io::ErrorKind::ConnectionReset, "link down"));
+        }
+        let n = buf.len().min(self.replies.len());
+        for (slot, byte) in buf.iter_mut().zip(self.replies.drain(..n)) {
+            *slot = byte;
+        }
+        Ok(n)
+    }
+
+    fn describe(&self) -> String {
+        "test link".into()
+    }
+
+    fn reconnect(&mut self) -> io::Result<()> {
+        self.broken = false;
+        self.replies.clear();
+        self.received.clear();
+        Ok(())
+    }
+}
+
+fn config() -> UrgConfig {
+    UrgConfig {
+        reply_timeout: Duration::from_millis(50),
+        retries: 2,
+        drain: Duration::from_millis(1),
+    }
+}
+
+fn connect(device: UrgDevice, faults: Faults) -> Result<UrgDriver<Link>, UrgError> {
+    UrgDriver::connect(
+        Link::new(device, faults),
+        config(),
+        Box::new(|| Timestamp::ZERO),
+    )
+}
+
+fn assert_step_ranges(ranges: &[u16]) {
+    let g = ScanGeometry::URG_04LX;
+    assert_eq!(ranges.len(), g.beam_count());
+    for (step, range) in (g.first_step..).zip(ranges) {
+        assert_eq!(*range, 1000 + step, "step {step}");
+    }
+}
+
+#[test]
+fn the_driver_connects_reads_the_geometry_and_scans() {
+    let mut driver =
+        connect(UrgDevice::new(ScanGeometry::URG_04LX), Faults::default()).expect("valid");
+    assert_eq!(driver.geometry(), ScanGeometry::URG_04LX);
+    assert_eq!(
+        driver.parameters()["MODL"],
+        "URG-04LX(Hokuyo Automatic Co.,Ltd.)"
+    );
+    let scan = driver.scan_once().expect("valid");
+    assert_step_ranges(&scan.ranges_mm);
+    let stream = driver.scan_stream(3).expect("valid");
+    assert_eq!(stream.len(), 3);
+    for scan in &stream {
+        assert_step_ranges(&scan.ranges_mm);
+    }
+    driver.laser_off().expect("valid");
+    assert_eq!(driver.stats().scans, 4);
+}
+
+#[test]
+fn a_sensor_in_scip_1_1_is_switched_to_scip_2_0() {
+    let mut driver = connect(
+        UrgDevice::in_scip_1_1(ScanGeometry::URG_04LX),
+        Faults::default(),
+    )
+    .expect("valid");
+    assert_step_ranges(&driver.scan_once().expect("valid").ranges_mm);
+}
+
+#[test]
+fn a_flipped_bit_is_caught_by_the_checksum_and_the_scan_retried() {
+    // Replies 0..3 are the handshake (QT, PP, BM); reply 3 is the first scan. Byte 200
+    // lies in its data lines.
+    let faults = Faults {
+        flip: Some((3, 200)),
+        ..Faults::default()
+    };
+    let mut driver = connect(UrgDevice::new(ScanGeometry::URG_04LX), faults).expect("valid");
+    assert_step_ranges(&driver.scan_once().expect("valid").ranges_mm);
+    assert_eq!(driver.stats().corrupted_replies, 1, "{:?}", driver.stats());
+}
+
+#[test]
+fn garbage_before_a_reply_is_skipped() {
+    let faults = Faults {
+        garbage_before: Some(3),
+        ..Faults::default()
+    };
+    let mut driver = connect(UrgDevice::new(ScanGeometry::URG_04LX), faults).expect("valid");
+    assert_step_ranges(&driver.scan_once().expect("valid").ranges_mm);
+}
+
+#[test]
+fn a_lost_reply_times_out_and_is_asked_again() {
+    let faults = Faults {
+        drop: Some(3),
+        ..Faults::default()
+    };
+    let mut driver = connect(UrgDevice::new(ScanGeometry::URG_04LX), faults).expect("valid");
+    assert_step_ranges(&driver.scan_once().expect("valid").ranges_mm);
+    assert_eq!(driver.stats().timeouts, 1, "{:?}", driver.stats());
+}
+
+#[test]
+fn a_dropped_link_is_reconnected_with_the_handshake() {
+    let faults = Faults {
+        break_link_at: Some(3),
+        ..Faults::default()
+    };
+    let mut driver = connect(UrgDevice::new(ScanGeometry::URG_04LX), faults).expect("valid");
+    assert_step_ranges(&driver.scan_once().expect("valid").ranges_mm);
+    assert_eq!(driver.stats().reconnects, 1, "{:?}", driver.stats());
+}
+
+#[test]
+fn the_device_answers_every_request_and_never_stays_silent() {
+    let mut device = UrgDevice::new(ScanGeometry::URG_04LX);
+    let mut source = StepRanges { time_ms: 0 };
+    let mut ask = |line: &str| {
+        String::from_utf8(device.handle_line(line.as_bytes(), &mut source)).expect("valid")
+    };
+    assert_eq!(ask("GD0044072501"), "GD0044072501\n10Q\n\n", "laser off");
+    assert_eq!(ask("XX"), "XX\n0Ee\n\n", "unknown command");
+    assert_eq!(
+        ask("ME0044072501000"),
+        "ME0044072501000\n0Ee\n\n",
+        "multi-echo: not supported"
+    );
+    assert_eq!(ask("BM;x#y"), "BM;x#y\n0Hh\n\n", "bad tag characters");
+    assert_eq!(
+        ask("BM;abcdefghijklmnopq"),
+        "BM;abcdefghijklmnopq\n0Gg\n\n",
+        "tag too long"
+    );
+    assert_eq!(ask("BM"), "BM\n00P\n\n");
+    assert_eq!(ask("BM"), "BM\n02R\n\n", "already on");
+    assert_eq!(
+        ask("GD0725004401"),
+        "GD0725004401\n05U\n\n",
+        "end before start"
+    );
+    assert_eq!(ask("TM1"), "TM1\n04T\n\n");
+    assert_eq!(ask("TM0"), "TM0\n00P\n\n");
+    assert_eq!(
+        ask("BM"),
+        "BM\n0Ee\n\n",
+        "other commands in time-adjust mode"
+    );
+    let tm1 = ask("TM1");
+    assert!(
+        tm1.starts_with("TM1\n00P\n") && tm1.ends_with("\n\n"),
+        "{tm1:?}"
+    );
+    assert_eq!(ask("TM2"), "TM2\n00P\n\n");
+}
