@@ -14,6 +14,7 @@ pub mod kinematics;
 pub mod link;
 pub mod mapper;
 pub mod mapping;
+pub mod mcu;
 pub mod odometry;
 pub mod scip;
 pub mod sensing;

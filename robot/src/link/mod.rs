@@ -33,3 +33,21 @@ pub(crate) fn is_timeout(err: &io::Error) -> bool {
         io::ErrorKind::TimedOut | io::ErrorKind::WouldBlock | io::ErrorKind::Interrupted
     )
 }
+
+impl Transport for Box<dyn Transport> {
+    fn write_all(&mut self, bytes: &[u8]) -> io::Result<()> {
+        (**self).write_all(bytes)
+    }
+
+    fn read_timeout(&mut self, buf: &mut [u8], timeout: Duration) -> io::Result<usize> {
+        (**self).read_timeout(buf, timeout)
+    }
+
+    fn describe(&self) -> String {
+        (**self).describe()
+    }
+
+    fn reconnect(&mut self) -> io::Result<()> {
+        (**self).reconnect()
+    }
+}

@@ -1,10 +1,15 @@
 //! The twin's devices as the real robot's hardware presents them: the URG-04LX answering
-//! SCIP 2.0 as a real one does. Pure protocol state machines over bytes; the server that
-//! puts them on pseudo-terminals or TCP lives in the `twin` program.
+//! SCIP 2.0 as a real one does, and the base and arm MCUs speaking the MCU protocol
+//! (`docs/mcu-protocol.md`), with the base's watchdog. Pure protocol state machines over
+//! bytes; the server that puts them on pseudo-terminals or TCP lives in the `twin` program.
 
+mod mcu_device;
 mod urg_device;
 
+pub use mcu_device::{ArmHardware, ArmMcuDevice, BaseHardware, BaseMcuDevice};
 pub use urg_device::{ScanSource, UrgDevice};
 
 #[cfg(test)]
-mod tests;
+mod mcu_tests;
+#[cfg(test)]
+mod urg_tests;
