@@ -284,6 +284,7 @@ fn experiments(paths: &[PathBuf], runs: usize, record: bool) -> anyhow::Result<(
             out: Some(out),
             seed: 0,
             noise: NoiseMode::Default,
+            hardware: None,
         };
         let mut wall_s = Vec::with_capacity(runs);
         let mut rtf = Vec::with_capacity(runs);

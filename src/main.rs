@@ -19,11 +19,13 @@ macro_rules! out {
 
 mod bench;
 mod check;
+mod hw_backend;
 mod loaded;
 mod mapping_run;
 mod recording;
 mod replay;
 mod run;
+mod serve;
 
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -70,6 +72,41 @@ enum Command {
         /// Start a rerun viewer (`rerun` on PATH, version 0.36.3) and stream the run to it.
         #[arg(long)]
         spawn: bool,
+        /// Which robot: the twin, in process (`sim`), or devices through the real drivers
+        /// (`hw`: the robot, or `twin serve`), as `--hw DEVICES.toml` says.
+        #[arg(long, value_enum, default_value_t = BackendKind::Sim)]
+        backend: BackendKind,
+        /// How to reach the devices, for `--backend hw`.
+        #[arg(long, value_name = "DEVICES.toml", required_if_eq("backend", "hw"))]
+        hw: Option<PathBuf>,
+    },
+    /// Run the twin as the robot's hardware: its URG-04LX (SCIP 2.0), base MCU and arm MCU
+    /// on loopback TCP, the simulation in real time (or --speed times faster).
+    Serve {
+        /// The scenario file.
+        scenario: PathBuf,
+        /// The URG-04LX's address.
+        #[arg(long, default_value = "127.0.0.1:10940")]
+        urg_tcp: std::net::SocketAddr,
+        /// The base MCU's address.
+        #[arg(long, default_value = "127.0.0.1:10941")]
+        base_tcp: std::net::SocketAddr,
+        /// The arm MCU's address.
+        #[arg(long, default_value = "127.0.0.1:10942")]
+        arm_tcp: std::net::SocketAddr,
+        /// Simulated seconds per wall-clock second (set time_scale in DEVICES.toml to the
+        /// same).
+        #[arg(long, default_value_t = 1.0)]
+        speed: f64,
+        /// Seed of the sensor noise.
+        #[arg(long, default_value_t = 0)]
+        seed: u64,
+        /// Sensor noise.
+        #[arg(long, value_enum, default_value_t = Noise::Default)]
+        noise: Noise,
+        /// Stop after this many wall-clock seconds (default: run until killed).
+        #[arg(long)]
+        duration_s: Option<f64>,
     },
     /// Recompute the cloud and the report of a run from its scans.jsonl, without
     /// simulating: writes DIR/replay/{report.json, cloud.ply}.
@@ -84,6 +121,15 @@ enum Command {
     },
 }
 
+/// The robot a run drives.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+enum BackendKind {
+    /// The twin, in this process.
+    Sim,
+    /// Devices through the real drivers.
+    Hw,
+}
+
 /// Sensor noise on the command line.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
 enum Noise {
@@ -91,6 +137,15 @@ enum Noise {
     None,
     /// The scenario's (or the default) noise models.
     Default,
+}
+
+impl Noise {
+    fn mode(self) -> crawler_sim::NoiseMode {
+        match self {
+            Self::None => crawler_sim::NoiseMode::None,
+            Self::Default => crawler_sim::NoiseMode::Default,
+        }
+    }
 }
 
 fn main() -> ExitCode {
@@ -104,19 +159,43 @@ fn main() -> ExitCode {
             noise,
             rrd,
             spawn,
+            backend,
+            hw,
         } => run::run(
             &scenario,
             &run::RunOptions {
                 out,
                 seed,
-                noise: match noise {
-                    Noise::None => crawler_sim::NoiseMode::None,
-                    Noise::Default => crawler_sim::NoiseMode::Default,
-                },
+                noise: noise.mode(),
                 record: recording::RecordOptions { rrd, spawn },
+                hardware: match backend {
+                    BackendKind::Sim => None,
+                    BackendKind::Hw => hw,
+                },
             },
         ),
         Command::Replay { dir } => replay::run(&dir),
+        Command::Serve {
+            scenario,
+            urg_tcp,
+            base_tcp,
+            arm_tcp,
+            speed,
+            seed,
+            noise,
+            duration_s,
+        } => serve::run(
+            &scenario,
+            &serve::ServeOptions {
+                urg: urg_tcp,
+                base: base_tcp,
+                arm: arm_tcp,
+                speed,
+                seed,
+                noise: noise.mode(),
+                duration: duration_s.map(std::time::Duration::from_secs_f64),
+            },
+        ),
         Command::Bench { what } => bench::run(&what),
     };
     match outcome {

@@ -34,7 +34,9 @@ pub struct Analysis {
 }
 
 /// Builds the cloud from `lines` by eq. (1) and evaluates it against the ground truth the
-/// lines carry.
+/// lines carry. Lines without truth (a run on the real robot, or through the virtual
+/// hardware) are evaluated as if the robot stood where the scenario places it: its
+/// nominal start pose stands in for the true one.
 pub fn analyse(
     scenario: &Scenario,
     lines: &[ScanLine],
@@ -57,14 +59,17 @@ pub fn analyse(
         cloud.extend(points);
         error_beams += stats.error_codes;
         measured_origins += scan.map_from_laser().translation.vector;
-        let truth = line.truth.with_context(|| {
-            format!(
-                "scan {} has no ground truth to evaluate against",
-                line.index
-            )
-        })?;
-        truth_start.get_or_insert(truth.world_from_base.to_isometry());
-        true_origins += truth.world_from_laser.to_isometry().translation.vector;
+        match line.truth {
+            Some(truth) => {
+                truth_start.get_or_insert(truth.world_from_base.to_isometry());
+                true_origins += truth.world_from_laser.to_isometry().translation.vector;
+            }
+            None => {
+                let nominal = MapTruth::from_start(&nominal_start(scenario)).world_from_map;
+                truth_start.get_or_insert(nominal_start(scenario));
+                true_origins += (nominal * scan.map_from_laser()).translation.vector;
+            }
+        }
     }
     let count = lines.len().max(1) as f64;
     let measured_origin = Point3::from(measured_origins / count);
@@ -89,6 +94,16 @@ pub fn analyse(
         stairs,
     };
     Ok(Analysis { cloud, report })
+}
+
+/// base_link where the scenario places the robot (before it settles).
+pub fn nominal_start(scenario: &Scenario) -> nalgebra::Isometry3<f64> {
+    let [x, y, z] = scenario.robot.position_m;
+    let [roll, pitch, yaw] = scenario.robot.rpy_deg.map(f64::to_radians);
+    nalgebra::Isometry3::from_parts(
+        nalgebra::Translation3::new(x, y, z),
+        nalgebra::UnitQuaternion::from_euler_angles(roll, pitch, yaw),
+    )
 }
 
 impl Analysis {

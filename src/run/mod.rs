@@ -40,6 +40,9 @@ pub struct RunOptions {
     pub noise: NoiseMode,
     /// The rerun recording: a file, a viewer, both or none.
     pub record: RecordOptions,
+    /// Drive the devices of this `DEVICES.toml` through the real drivers instead of the
+    /// in-process twin.
+    pub hardware: Option<PathBuf>,
 }
 
 /// Runs the scenario at `path`, writes its outputs and prints the table.
@@ -108,6 +111,12 @@ fn execute_mapping(
     verbosity: Verbosity,
     recording: &Recording,
 ) -> anyhow::Result<f64> {
+    anyhow::ensure!(
+        options.hardware.is_none(),
+        "{}: --backend hw runs the sensing experiments (stairs, valley, cave); the moving \
+         mapping run through the drivers is not supported yet",
+        path.display()
+    );
     let out = out_dir(loaded, options)?;
     let report = crate::mapping_run::execute(loaded, spec, path, &out, options, recording)?;
     let table = crate::mapping_run::table(&report);
@@ -142,6 +151,11 @@ fn execute_sensing(
         path.display()
     );
     let out = out_dir(loaded, options)?;
+    if let Some(devices) = &options.hardware {
+        return execute_sensing_hw(
+            loaded, path, options, verbosity, recording, wall, &out, devices,
+        );
+    }
 
     let world = SimWorld::new(scenario, &loaded.description)?;
     let mut robot = SimBackend::new(world, scenario, options.seed, options.noise)?;
@@ -195,6 +209,74 @@ fn execute_sensing(
         );
     }
     Ok(sim_s)
+}
+
+/// The sensing run through the real drivers: no ground truth on this side, so the report
+/// takes the scenario's nominal start pose for the true one.
+#[allow(clippy::too_many_arguments)]
+fn execute_sensing_hw(
+    loaded: &Loaded,
+    path: &Path,
+    options: &RunOptions,
+    verbosity: Verbosity,
+    recording: &Recording,
+    wall: Instant,
+    out: &Path,
+    devices: &Path,
+) -> anyhow::Result<f64> {
+    let scenario = &loaded.scenario;
+    let file = crate::hw_backend::DevicesFile::read(devices)?;
+    let mut robot = crate::hw_backend::connect(&file)
+        .with_context(|| format!("the devices of {}", devices.display()))?;
+    let base_from_imu = base_from_imu(loaded)?;
+    let controller = SensingController::new(&loaded.arm, base_from_imu);
+    let world_from_map = MapTruth::from_start(&analysis::nominal_start(scenario)).world_from_map;
+    let mut scan_recorder = ScanRecorder::new(recording, scenario, world_from_map);
+    let scans_path = out.join("scans.jsonl");
+    let mut log = ScanLogWriter::create(&scans_path)?;
+    let outcome = controller.run(&mut robot, &scenario.sensing, |scan| {
+        scan_recorder.record(scan);
+        log.record(scan);
+    });
+    let laser_off = robot.urg.laser_off();
+    let sensing = log.finish(outcome, robot.now())?;
+    if let Err(err) = laser_off {
+        eprintln!("warning: turning the laser off: {err}");
+    }
+    let lines: Vec<scan_log::ScanLine> =
+        sensing.scans.iter().map(scan_log::ScanLine::new).collect();
+    let meta = RunMeta {
+        scenario_file: path.display().to_string(),
+        seed: options.seed,
+        noise: "device",
+        sim_time_s: robot.now().as_secs_f64(),
+    };
+    let analysis = analyse(scenario, &lines, &meta, wall.elapsed().as_secs_f64())?;
+    analysis.write(out)?;
+    let table = analysis.report.table();
+    recording.log_references(robot.now(), &analysis.report.reference_points);
+    recording.log_report_text(&scenario.name, &table);
+    let stats = robot.urg.stats();
+    if verbosity == Verbosity::Table {
+        out!("{table}");
+        outln!(
+            "devices: urg {} scans, {} corrupted replies retried, {} timeouts, {} reconnects; \
+             base MCU {:?}; arm MCU {:?}",
+            stats.scans,
+            stats.corrupted_replies,
+            stats.timeouts,
+            stats.reconnects,
+            robot.base.link().stats(),
+            robot.arm.link().stats()
+        );
+        outln!(
+            "wrote {}/{{report.json, cloud.ply, scans.jsonl}}{}; {:.1} s of robot time",
+            out.display(),
+            recorded_to(options),
+            robot.now().as_secs_f64()
+        );
+    }
+    Ok(analysis.report.header.sim_time_s)
 }
 
 /// ", and the recording FILE" (and/or the viewer) for the closing line.

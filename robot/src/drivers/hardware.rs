@@ -15,7 +15,39 @@ use crate::time::Timestamp;
 /// Longest sleep between two keep-alive checks.
 const WAIT_SLICE: Duration = Duration::from_millis(50);
 
-/// The robot's devices over their links; time is the host's monotonic clock since `start`.
+/// The robot's clock on the host: monotonic time since a start, times a scale (1 on the
+/// real robot; the twin's server's `--speed` when it runs faster than real time).
+#[derive(Debug, Clone, Copy)]
+pub struct HostClock {
+    start: Instant,
+    scale: f64,
+}
+
+impl HostClock {
+    /// A clock counting from `start`, `scale` robot seconds per host second (> 0).
+    pub fn new(start: Instant, scale: f64) -> Self {
+        Self {
+            start,
+            scale: if scale.is_finite() && scale > 0.0 {
+                scale
+            } else {
+                1.0
+            },
+        }
+    }
+
+    /// The robot's time now.
+    pub fn now(&self) -> Timestamp {
+        Timestamp::from_duration(self.start.elapsed().mul_f64(self.scale))
+    }
+
+    /// The host time a span of robot time takes.
+    pub fn host_span(&self, span: Duration) -> Duration {
+        span.div_f64(self.scale)
+    }
+}
+
+/// The robot's devices over their links, on a [`HostClock`].
 #[derive(Debug)]
 pub struct HardwareRobot<U: Transport, B: Transport, A: Transport> {
     /// The range finder.
@@ -24,29 +56,28 @@ pub struct HardwareRobot<U: Transport, B: Transport, A: Transport> {
     pub base: BaseMcu<B>,
     /// The arm MCU.
     pub arm: ArmMcu<A>,
-    start: Instant,
+    clock: HostClock,
 }
 
 impl<U: Transport, B: Transport, A: Transport> HardwareRobot<U, B, A> {
-    /// The robot of these drivers, its clock started at `start` (the instant the drivers'
-    /// clocks count from).
-    pub fn new(urg: UrgDriver<U>, base: BaseMcu<B>, arm: ArmMcu<A>, start: Instant) -> Self {
+    /// The robot of these drivers on `clock` (the clock the drivers stamp with).
+    pub fn new(urg: UrgDriver<U>, base: BaseMcu<B>, arm: ArmMcu<A>, clock: HostClock) -> Self {
         Self {
             urg,
             base,
             arm,
-            start,
+            clock,
         }
     }
 }
 
 impl<U: Transport, B: Transport, A: Transport> Clock for HardwareRobot<U, B, A> {
     fn now(&self) -> Timestamp {
-        Timestamp::from_duration(self.start.elapsed())
+        self.clock.now()
     }
 
     fn wait(&mut self, span: Duration) -> Result<(), DeviceError> {
-        let end = Instant::now() + span;
+        let end = Instant::now() + self.clock.host_span(span);
         while let Some(left) = end.checked_duration_since(Instant::now()) {
             if left.is_zero() {
                 break;

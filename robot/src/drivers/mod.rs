@@ -12,7 +12,7 @@ mod urg_error;
 
 pub use arm_mcu::ArmMcu;
 pub use base_mcu::{BaseMcu, MAX_TRACK_SPEED_MPS};
-pub use hardware::HardwareRobot;
+pub use hardware::{HardwareRobot, HostClock};
 pub use mcu_link::{McuConfig, McuLink, McuLinkError, McuStats};
 pub use urg::{UrgConfig, UrgDriver, UrgStats};
 pub use urg_error::UrgError;

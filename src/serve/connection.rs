@@ -1,0 +1,114 @@
+//! One device on one TCP listener: a client at a time, bytes in, the device's replies out;
+//! a client that goes away is replaced by the next.
+
+use std::io::{ErrorKind, Read, Write};
+use std::net::{TcpListener, TcpStream};
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::time::{Duration, Instant};
+
+use crawler_robot::devices::ScanGeometry;
+use crawler_sim::hw::{ArmMcuDevice, UrgDevice};
+
+use super::twin_devices::{SharedTwin, TwinArm, TwinBase, TwinUrg};
+
+/// Which device a listener serves.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Device {
+    Urg,
+    Base,
+    Arm,
+}
+
+impl std::fmt::Display for Device {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self {
+            Self::Urg => "urg",
+            Self::Base => "base",
+            Self::Arm => "arm",
+        })
+    }
+}
+
+/// Serves `device` on `listener` until `stop`.
+pub fn serve(device: Device, listener: &TcpListener, twin: &SharedTwin, stop: &AtomicBool) {
+    while !stop.load(Ordering::SeqCst) {
+        match listener.accept() {
+            Ok((stream, _)) => {
+                if let Err(err) = session(device, stream, twin, stop) {
+                    eprintln!("{device}: client dropped: {err}");
+                }
+            }
+            Err(err) if err.kind() == ErrorKind::WouldBlock => {
+                std::thread::sleep(Duration::from_millis(5));
+            }
+            Err(err) => {
+                eprintln!("{device}: accept failed: {err}");
+                std::thread::sleep(Duration::from_millis(50));
+            }
+        }
+    }
+}
+
+/// One client's session; the device state starts fresh for each client, as a device that
+/// was unplugged would (the base MCU's watchdog state lives with the twin).
+fn session(
+    device: Device,
+    mut stream: TcpStream,
+    twin: &SharedTwin,
+    stop: &AtomicBool,
+) -> std::io::Result<()> {
+    stream.set_nodelay(true)?;
+    stream.set_read_timeout(Some(Duration::from_millis(5)))?;
+    let mut urg = UrgDevice::new(ScanGeometry::URG_04LX);
+    let mut arm = ArmMcuDevice::new();
+    let mut pending: Vec<u8> = Vec::new();
+    let mut buf = [0_u8; 4096];
+    let mut next_frame = Instant::now();
+    while !stop.load(Ordering::SeqCst) {
+        let n = match stream.read(&mut buf) {
+            Ok(0) => return Ok(()),
+            Ok(n) => n,
+            Err(err) if matches!(err.kind(), ErrorKind::WouldBlock | ErrorKind::TimedOut) => 0,
+            Err(err) => return Err(err),
+        };
+        let reply = match device {
+            Device::Urg => {
+                pending.extend_from_slice(&buf[..n]);
+                let mut reply = Vec::new();
+                while let Some(end) = pending.iter().position(|&b| b == b'\n' || b == b'\r') {
+                    let line: Vec<u8> = pending.drain(..=end).take(end).collect();
+                    let mut locked = twin.lock();
+                    reply.extend(urg.handle_line(&line, &mut TwinUrg(&mut locked.backend)));
+                }
+                if urg.streaming() && Instant::now() >= next_frame {
+                    let mut locked = twin.lock();
+                    if let Some(frame) = urg.stream_frame(&mut TwinUrg(&mut locked.backend)) {
+                        reply.extend(frame);
+                    }
+                    next_frame = Instant::now() + Duration::from_millis(100);
+                }
+                if !reply.is_empty() {
+                    // A scan replies once the sweep is over in real time.
+                    twin.wait_for_wall_clock();
+                }
+                reply
+            }
+            Device::Base if n > 0 => {
+                let mut locked = twin.lock();
+                let inner = &mut *locked;
+                inner
+                    .base
+                    .receive(&buf[..n], &mut TwinBase(&mut inner.backend))
+            }
+            Device::Arm if n > 0 => {
+                let mut locked = twin.lock();
+                arm.receive(&buf[..n], &mut TwinArm(&mut locked.backend))
+            }
+            Device::Base | Device::Arm => Vec::new(),
+        };
+        if !reply.is_empty() {
+            stream.write_all(&reply)?;
+        }
+    }
+    Ok(())
+}

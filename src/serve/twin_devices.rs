@@ -1,0 +1,164 @@
+//! The twin behind the virtual devices: the simulation paced to the wall clock, and the
+//! twin's sensors and actuators as the device state machines see them.
+
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::{Mutex, MutexGuard};
+use std::time::{Duration, Instant};
+
+use crawler_robot::devices::{
+    Accelerometer, ArmServos, Clock, RangeFinder, TrackDrive, TrackSpeeds,
+};
+use crawler_robot::kinematics::ArmJoints;
+use crawler_sim::SimBackend;
+use crawler_sim::hw::{ArmHardware, BaseHardware, BaseMcuDevice, ScanSource};
+
+/// Encoder counts per metre of belt of the twin's base MCU.
+pub const COUNTS_PER_M: f64 = 2000.0;
+
+/// The twin and what the devices keep between requests.
+#[derive(Debug)]
+pub struct SharedTwin {
+    inner: Mutex<Inner>,
+    speed: f64,
+    started: Instant,
+}
+
+#[derive(Debug)]
+pub struct Inner {
+    pub backend: SimBackend,
+    pub base: BaseMcuDevice,
+    /// Simulated time at the start, s.
+    sim_start_s: f64,
+}
+
+impl SharedTwin {
+    /// `backend` served at `speed` times real time from now.
+    pub fn new(backend: SimBackend, speed: f64) -> Self {
+        let sim_start_s = backend.now().as_secs_f64();
+        Self {
+            inner: Mutex::new(Inner {
+                backend,
+                base: BaseMcuDevice::new(COUNTS_PER_M),
+                sim_start_s,
+            }),
+            speed,
+            started: Instant::now(),
+        }
+    }
+
+    /// The twin, locked.
+    pub fn lock(&self) -> MutexGuard<'_, Inner> {
+        self.inner
+            .lock()
+            .unwrap_or_else(std::sync::PoisonError::into_inner)
+    }
+
+    /// Sleeps until the wall clock has caught up with the simulation (after a scan, which
+    /// steps the simulation through the 100 ms sweep at once).
+    pub fn wait_for_wall_clock(&self) {
+        let ahead_s = {
+            let twin = self.lock();
+            let sim_s = twin.backend.now().as_secs_f64() - twin.sim_start_s;
+            sim_s / self.speed - self.started.elapsed().as_secs_f64()
+        };
+        if ahead_s > 0.0 {
+            std::thread::sleep(Duration::from_secs_f64(ahead_s));
+        }
+    }
+
+    /// Steps the simulation to follow the wall clock until `stop` is set or `done` says so;
+    /// runs the base MCU's watchdog every millisecond. An error if the simulation fails.
+    pub fn run_clock(
+        &self,
+        stop: &AtomicBool,
+        done: impl Fn(Duration) -> bool,
+        started: Instant,
+    ) -> anyhow::Result<()> {
+        while !stop.load(Ordering::SeqCst) && !done(started.elapsed()) {
+            {
+                let mut twin = self.lock();
+                let target_s = twin.sim_start_s + self.started.elapsed().as_secs_f64() * self.speed;
+                let behind_s = target_s - twin.backend.now().as_secs_f64();
+                if behind_s > 0.0
+                    && let Err(err) = twin.backend.wait(Duration::from_secs_f64(behind_s))
+                {
+                    // The devices go away with the server: the drivers see the link drop.
+                    anyhow::bail!("the twin stopped: {err:#}");
+                }
+                let Inner { backend, base, .. } = &mut *twin;
+                base.tick(&mut TwinBase(backend));
+            }
+            std::thread::sleep(Duration::from_millis(1));
+        }
+        Ok(())
+    }
+}
+
+fn time_ms(backend: &SimBackend) -> u32 {
+    (backend.now().as_nanos() / 1_000_000) as u32
+}
+
+/// The twin's range finder as the URG device reads it.
+pub struct TwinUrg<'a>(pub &'a mut SimBackend);
+
+impl ScanSource for TwinUrg<'_> {
+    fn time_ms(&mut self) -> u32 {
+        time_ms(self.0)
+    }
+
+    fn scan(&mut self) -> Result<(u32, Vec<u16>), String> {
+        let scan = self.0.scan().map_err(|err| err.to_string())?;
+        Ok(((scan.stamp.as_nanos() / 1_000_000) as u32, scan.ranges_mm))
+    }
+}
+
+/// The twin's tracks, encoders and accelerometer as the base MCU reads them.
+pub struct TwinBase<'a>(pub &'a mut SimBackend);
+
+impl BaseHardware for TwinBase<'_> {
+    fn set_tracks_mps(&mut self, left_mps: f64, right_mps: f64) {
+        let _ = self.0.set_track_speeds(TrackSpeeds {
+            left_mps,
+            right_mps,
+        });
+    }
+
+    fn travel_m(&mut self) -> (f64, f64) {
+        self.0
+            .track_travel()
+            .map_or((0.0, 0.0), |t| (t.left_m, t.right_m))
+    }
+
+    fn specific_force_mps2(&mut self) -> Result<[f64; 3], String> {
+        let sample = self.0.read_acceleration().map_err(|err| err.to_string())?;
+        Ok(sample.specific_force_mps2.into())
+    }
+
+    fn time_ms(&mut self) -> u32 {
+        time_ms(self.0)
+    }
+}
+
+/// The twin's servos as the arm MCU drives them.
+pub struct TwinArm<'a>(pub &'a mut SimBackend);
+
+impl ArmHardware for TwinArm<'_> {
+    fn set_targets_rad(&mut self, targets: [f64; 3]) -> Result<(), String> {
+        let [shoulder_rad, elbow_rad, wrist_rad] = targets;
+        self.0
+            .set_joint_targets(ArmJoints {
+                shoulder_rad,
+                elbow_rad,
+                wrist_rad,
+            })
+            .map_err(|err| err.to_string())
+    }
+
+    fn angles_rad(&mut self) -> [f64; 3] {
+        self.0.joint_angles().map_or([0.0; 3], |a| a.to_array())
+    }
+
+    fn time_ms(&mut self) -> u32 {
+        time_ms(self.0)
+    }
+}

@@ -1,0 +1,258 @@
+//! The hardware-in-the-loop swap: `twin serve` exposes the twin's URG-04LX (SCIP 2.0) and
+//! its MCUs on loopback TCP, and `twin run --backend hw` drives them through the real
+//! drivers with the very same controller. Each paper sensing experiment's report through
+//! the hardware path matches the direct run on the twin.
+
+mod common;
+
+use std::io::{BufRead, BufReader};
+use std::path::Path;
+use std::process::{Child, Command, Stdio};
+
+use common::{root, temp_files, twin};
+use serde_json::Value;
+
+/// Simulated seconds per wall second on the server (and the drivers' time scale).
+const SPEED: f64 = 4.0;
+
+/// A running `twin serve`, killed when dropped.
+struct Server {
+    child: Child,
+    devices_toml: String,
+}
+
+impl Drop for Server {
+    fn drop(&mut self) {
+        let _ = self.child.kill();
+        let _ = self.child.wait();
+    }
+}
+
+/// Starts `twin serve scenario` on free loopback ports (`extra` appended to its
+/// arguments) and returns it with the DEVICES.toml that reaches it.
+fn serve(scenario: &str, extra: &[&str]) -> Server {
+    let mut child = Command::new(env!("CARGO_BIN_EXE_twin"))
+        .args(["serve", scenario, "--speed", &SPEED.to_string()])
+        .args([
+            "--urg-tcp",
+            "127.0.0.1:0",
+            "--base-tcp",
+            "127.0.0.1:0",
+            "--arm-tcp",
+            "127.0.0.1:0",
+        ])
+        .args(["--duration-s", "120"])
+        .args(extra)
+        .current_dir(root())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::inherit())
+        .spawn()
+        .expect("start twin serve");
+    let stdout = child.stdout.take().expect("stdout");
+    let mut lines = BufReader::new(stdout).lines();
+    let mut address = |device: &str| -> String {
+        let line = lines
+            .next()
+            .and_then(Result::ok)
+            .unwrap_or_else(|| panic!("twin serve printed no address for the {device}"));
+        line.strip_prefix(&format!("{device}: tcp "))
+            .unwrap_or_else(|| panic!("unexpected line {line:?}"))
+            .to_owned()
+    };
+    let (urg, base, arm) = (address("urg"), address("base"), address("arm"));
+    // Keep reading the server's output so it never blocks on a full pipe.
+    std::thread::spawn(move || for _ in lines {});
+    let devices_toml = format!(
+        "time_scale = {SPEED}\n[urg]\ntcp = \"{urg}\"\n[base]\ntcp = \"{base}\"\ncounts_per_m = 2000\n\
+         [arm]\ntcp = \"{arm}\"\n"
+    );
+    Server {
+        child,
+        devices_toml,
+    }
+}
+
+fn report(out: &Path) -> Value {
+    serde_json::from_str(&std::fs::read_to_string(out.join("report.json")).expect("report"))
+        .expect("json")
+}
+
+/// Runs `scenario` through the hardware backend against `server`; its report.
+fn run_hw(scenario: &str, server: &Server, dir: &Path) -> (Value, String) {
+    let devices = dir.join("devices.toml");
+    std::fs::write(&devices, &server.devices_toml).expect("devices.toml");
+    let out = dir.join("hw");
+    let outcome = twin([
+        "run".as_ref(),
+        scenario.as_ref(),
+        "--backend".as_ref(),
+        "hw".as_ref(),
+        "--hw".as_ref(),
+        devices.as_os_str(),
+        "--out".as_ref(),
+        out.as_os_str(),
+    ]);
+    assert!(
+        outcome.success,
+        "twin run {scenario} --backend hw failed:\n{}\n{}",
+        outcome.stdout, outcome.stderr
+    );
+    println!("{}", outcome.stdout);
+    (report(&out), outcome.stdout)
+}
+
+fn run_sim(scenario: &str, dir: &Path) -> Value {
+    let out = dir.join("sim");
+    let outcome = twin([
+        "run".as_ref(),
+        scenario.as_ref(),
+        "--out".as_ref(),
+        out.as_os_str(),
+    ]);
+    assert!(outcome.success, "{}", outcome.stderr);
+    report(&out)
+}
+
+fn number(value: &Value, what: &str) -> f64 {
+    value
+        .as_f64()
+        .unwrap_or_else(|| panic!("{what} is not a number: {value}"))
+}
+
+/// Tolerances, from the measured differences (valley, cave: every reference point's 3D
+/// error within 0.04 mm of the direct run's and its distance error within 1.1 mm; stairs:
+/// the largest step error within 0.1 mm). The 3D errors agree because the server draws
+/// the same noise from the same seed; the distance errors differ because the hardware
+/// path cannot see the truth and takes the scenario's nominal start pose for it (the
+/// robot settles a little), and the timing differs (the server paces the twin to the
+/// wall clock, the controller waits on the host clock).
+const DISTANCE_TOLERANCE_MM: f64 = 3.0;
+const POSITION_TOLERANCE_MM: f64 = 1.0;
+const STEP_TOLERANCE_MM: f64 = 1.0;
+
+#[test]
+fn each_sensing_experiment_through_the_drivers_matches_the_direct_run() {
+    for name in ["valley", "cave", "stairs"] {
+        let scenario = format!("scenarios/{name}.toml");
+        let dir = temp_files(&[]);
+        let server = serve(&scenario, &[]);
+        let (hw, stdout) = run_hw(&scenario, &server, dir.path());
+        drop(server);
+        let sim = run_sim(&scenario, dir.path());
+        assert_eq!(hw["scans"], sim["scans"], "{name}: every scan of the plan");
+        let (hw_points, sim_points) = (
+            number(&hw["points"], "points"),
+            number(&sim["points"], "points"),
+        );
+        assert!(
+            (hw_points - sim_points).abs() <= 0.01 * sim_points,
+            "{name}: {hw_points} points through the drivers, {sim_points} direct"
+        );
+        assert!(
+            stdout.contains("0 corrupted replies"),
+            "{name}: a clean link: {stdout}"
+        );
+        let rows = |report: &Value| {
+            report["reference_points"]
+                .as_array()
+                .cloned()
+                .unwrap_or_default()
+        };
+        let (hw_rows, sim_rows) = (rows(&hw), rows(&sim));
+        assert_eq!(
+            hw_rows.len(),
+            sim_rows.len(),
+            "{name}: every reference point"
+        );
+        for (h, s) in hw_rows.iter().zip(&sim_rows) {
+            let point = h["name"].as_str().unwrap_or("?");
+            for (key, tolerance) in [
+                ("error_mm", DISTANCE_TOLERANCE_MM),
+                ("position_error_mm", POSITION_TOLERANCE_MM),
+            ] {
+                let (a, b) = (number(&h[key], key), number(&s[key], key));
+                println!("{name} {point} {key}: hw {a:.2}, sim {b:.2}");
+                assert!(
+                    (a - b).abs() <= tolerance,
+                    "{name} {point} {key}: hw {a:.2} mm, sim {b:.2} mm"
+                );
+            }
+        }
+        if !sim["stairs"].is_null() {
+            let (a, b) = (
+                number(&hw["stairs"]["max_abs_error_mm"], "stairs"),
+                number(&sim["stairs"]["max_abs_error_mm"], "stairs"),
+            );
+            println!("{name}: largest step error hw {a:.2} mm, sim {b:.2} mm");
+            assert!(
+                a <= b + STEP_TOLERANCE_MM,
+                "{name}: steps hw {a:.2} mm, sim {b:.2} mm"
+            );
+        }
+    }
+}
+
+#[test]
+fn the_moving_mapping_run_is_refused_on_hardware_with_a_clear_error() {
+    let dir = temp_files(&[(
+        "devices.toml",
+        "[urg]\ntcp = \"127.0.0.1:9\"\n[base]\ntcp = \"127.0.0.1:9\"\ncounts_per_m = 2000\n[arm]\ntcp = \"127.0.0.1:9\"\n",
+    )]);
+    let devices = dir.path().join("devices.toml");
+    let outcome = twin([
+        "run".as_ref(),
+        "scenarios/corridor.toml".as_ref(),
+        "--backend".as_ref(),
+        "hw".as_ref(),
+        "--hw".as_ref(),
+        devices.as_os_str(),
+        "--out".as_ref(),
+        dir.path().as_os_str(),
+    ]);
+    assert!(
+        !outcome.success && outcome.stderr.contains("not supported yet"),
+        "{}",
+        outcome.stderr
+    );
+}
+
+#[test]
+fn a_device_that_is_not_there_is_named() {
+    let dir = temp_files(&[(
+        "devices.toml",
+        "[urg]\ntcp = \"127.0.0.1:9\"\n[base]\ntcp = \"127.0.0.1:9\"\ncounts_per_m = 2000\n[arm]\ntcp = \"127.0.0.1:9\"\n",
+    )]);
+    let devices = dir.path().join("devices.toml");
+    let outcome = twin([
+        "run".as_ref(),
+        "scenarios/valley.toml".as_ref(),
+        "--backend".as_ref(),
+        "hw".as_ref(),
+        "--hw".as_ref(),
+        devices.as_os_str(),
+        "--out".as_ref(),
+        dir.path().as_os_str(),
+    ]);
+    assert!(!outcome.success, "{}", outcome.stdout);
+    assert!(
+        outcome.stderr.contains("the urg at tcp 127.0.0.1:9")
+            && !outcome.stderr.contains("panicked"),
+        "{}",
+        outcome.stderr
+    );
+}
+
+#[test]
+fn the_server_binds_loopback_only() {
+    let outcome = twin([
+        "serve",
+        "scenarios/valley.toml",
+        "--urg-tcp",
+        "0.0.0.0:10940",
+    ]);
+    assert!(
+        !outcome.success && outcome.stderr.contains("loopback"),
+        "{}",
+        outcome.stderr
+    );
+}
