@@ -107,6 +107,19 @@ enum Command {
         /// Stop after this many wall-clock seconds (default: run until killed).
         #[arg(long)]
         duration_s: Option<f64>,
+        /// Fault: probability that a reply byte is lost.
+        #[arg(long, default_value_t = 0.0)]
+        drop_byte: f64,
+        /// Fault: probability that a reply byte has a bit flipped.
+        #[arg(long, default_value_t = 0.0)]
+        flip_bit: f64,
+        /// Fault: delay before every reply, ms.
+        #[arg(long, default_value_t = 0)]
+        delay_ms: u64,
+        /// Fault: drop every device's link once, this many wall-clock seconds in (the
+        /// drivers reconnect).
+        #[arg(long)]
+        drop_link_after_s: Option<f64>,
     },
     /// Recompute the cloud and the report of a run from its scans.jsonl, without
     /// simulating: writes DIR/replay/{report.json, cloud.ply}.
@@ -137,6 +150,16 @@ enum Noise {
     None,
     /// The scenario's (or the default) noise models.
     Default,
+}
+
+/// `value` seconds as a duration; an error naming `flag` for a negative or non-finite one.
+fn seconds(flag: &str, value: Option<f64>) -> anyhow::Result<Option<std::time::Duration>> {
+    value
+        .map(|s| {
+            std::time::Duration::try_from_secs_f64(s)
+                .map_err(|_| anyhow::anyhow!("{flag} {s}: a non-negative number of seconds"))
+        })
+        .transpose()
 }
 
 impl Noise {
@@ -184,18 +207,33 @@ fn main() -> ExitCode {
             seed,
             noise,
             duration_s,
-        } => serve::run(
-            &scenario,
-            &serve::ServeOptions {
-                urg: urg_tcp,
-                base: base_tcp,
-                arm: arm_tcp,
-                speed,
-                seed,
-                noise: noise.mode(),
-                duration: duration_s.map(std::time::Duration::from_secs_f64),
-            },
-        ),
+            drop_byte,
+            flip_bit,
+            delay_ms,
+            drop_link_after_s,
+        } => seconds("--duration-s", duration_s)
+            .and_then(|duration| Ok((duration, seconds("--drop-link-after-s", drop_link_after_s)?)))
+            .and_then(|(duration, drop_link_after)| {
+                serve::run(
+                    &scenario,
+                    &serve::ServeOptions {
+                        urg: urg_tcp,
+                        base: base_tcp,
+                        arm: arm_tcp,
+                        speed,
+                        seed,
+                        noise: noise.mode(),
+                        duration,
+                        faults: serve::FaultSpec {
+                            drop_byte,
+                            flip_bit,
+                            delay: std::time::Duration::from_millis(delay_ms),
+                            drop_link_after,
+                            seed,
+                        },
+                    },
+                )
+            }),
         Command::Bench { what } => bench::run(&what),
     };
     match outcome {

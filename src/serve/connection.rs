@@ -9,6 +9,7 @@ use std::time::{Duration, Instant};
 use crawler_robot::devices::ScanGeometry;
 use crawler_sim::hw::{ArmMcuDevice, UrgDevice};
 
+use super::faults::Faults;
 use super::twin_devices::{SharedTwin, TwinArm, TwinBase, TwinUrg};
 
 /// Which device a listener serves.
@@ -29,12 +30,29 @@ impl std::fmt::Display for Device {
     }
 }
 
-/// Serves `device` on `listener` until `stop`.
-pub fn serve(device: Device, listener: &TcpListener, twin: &SharedTwin, stop: &AtomicBool) {
+impl Device {
+    fn index(self) -> usize {
+        match self {
+            Self::Urg => 0,
+            Self::Base => 1,
+            Self::Arm => 2,
+        }
+    }
+}
+
+/// Serves `device` on `listener` until `stop`, its replies through `faults`.
+pub fn serve(
+    device: Device,
+    listener: &TcpListener,
+    twin: &SharedTwin,
+    faults: &Faults,
+    stop: &AtomicBool,
+) {
+    let started = Instant::now();
     while !stop.load(Ordering::SeqCst) {
         match listener.accept() {
             Ok((stream, _)) => {
-                if let Err(err) = session(device, stream, twin, stop) {
+                if let Err(err) = session(device, stream, twin, faults, started, stop) {
                     eprintln!("{device}: client dropped: {err}");
                 }
             }
@@ -55,6 +73,8 @@ fn session(
     device: Device,
     mut stream: TcpStream,
     twin: &SharedTwin,
+    faults: &Faults,
+    started: Instant,
     stop: &AtomicBool,
 ) -> std::io::Result<()> {
     stream.set_nodelay(true)?;
@@ -65,6 +85,10 @@ fn session(
     let mut buf = [0_u8; 4096];
     let mut next_frame = Instant::now();
     while !stop.load(Ordering::SeqCst) {
+        if faults.drop_link_now(device.index(), started.elapsed()) {
+            eprintln!("{device}: dropping the link (injected fault)");
+            return Ok(());
+        }
         let n = match stream.read(&mut buf) {
             Ok(0) => return Ok(()),
             Ok(n) => n,
@@ -107,7 +131,7 @@ fn session(
             Device::Base | Device::Arm => Vec::new(),
         };
         if !reply.is_empty() {
-            stream.write_all(&reply)?;
+            stream.write_all(&faults.deliver(reply))?;
         }
     }
     Ok(())

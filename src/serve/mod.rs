@@ -4,6 +4,7 @@
 //! and mapper run against it unchanged (`twin run --backend hw`).
 
 mod connection;
+mod faults;
 mod twin_devices;
 
 use std::net::{SocketAddr, TcpListener};
@@ -15,6 +16,7 @@ use anyhow::Context;
 use crawler_robot::devices::Clock;
 use crawler_sim::{NoiseMode, SimBackend, SimWorld};
 
+pub use faults::FaultSpec;
 pub use twin_devices::SharedTwin;
 
 use crate::loaded::Loaded;
@@ -36,6 +38,8 @@ pub struct ServeOptions {
     pub noise: NoiseMode,
     /// Stop after this much wall time (default: run until killed).
     pub duration: Option<Duration>,
+    /// Faults injected into the replies.
+    pub faults: FaultSpec,
 }
 
 /// Runs the server for the scenario at `path`.
@@ -55,12 +59,14 @@ pub fn run(path: &std::path::Path, options: &ServeOptions) -> anyhow::Result<()>
             "--{device}-tcp {address}: the virtual hardware binds loopback addresses only"
         );
     }
+    options.faults.validate()?;
     let loaded = Loaded::read(path)?;
     let world = SimWorld::new(&loaded.scenario, &loaded.description)?;
     let mut backend = SimBackend::new(world, &loaded.scenario, options.seed, options.noise)?;
     backend.wait(Duration::from_secs_f64(crate::run::LANDING_S))?;
     let twin = Arc::new(SharedTwin::new(backend, options.speed));
     let stop = Arc::new(AtomicBool::new(false));
+    let faults = Arc::new(faults::Faults::new(options.faults));
     let mut threads = Vec::new();
     for (device, address) in [
         (connection::Device::Urg, options.urg),
@@ -71,9 +77,9 @@ pub fn run(path: &std::path::Path, options: &ServeOptions) -> anyhow::Result<()>
             .with_context(|| format!("binding {address} for the {device}"))?;
         listener.set_nonblocking(true)?;
         outln!("{device}: tcp {}", listener.local_addr()?);
-        let (twin, stop) = (Arc::clone(&twin), Arc::clone(&stop));
+        let (twin, stop, faults) = (Arc::clone(&twin), Arc::clone(&stop), Arc::clone(&faults));
         threads.push(std::thread::spawn(move || {
-            connection::serve(device, &listener, &twin, &stop);
+            connection::serve(device, &listener, &twin, &faults, &stop);
         }));
     }
     outln!(

@@ -3,6 +3,8 @@
 
 #![allow(dead_code)]
 
+pub mod hardware;
+
 use std::path::{Path, PathBuf};
 use std::time::Duration;
 

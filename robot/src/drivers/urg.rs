@@ -110,8 +110,9 @@ impl<T: Transport> UrgDriver<T> {
 
     /// Turns the laser off (`QT`).
     pub fn laser_off(&mut self) -> Result<(), UrgError> {
-        let reply = self.transact(&Request::new("QT"))?;
-        self.check(&reply, &["00"])
+        self.checked(&Request::new("QT"), |reply| {
+            reply.expect_status(&["00"]).map(drop)
+        })
     }
 
     /// One scan of every measurable step by `GD`; corrupted replies are retried, never
@@ -121,30 +122,13 @@ impl<T: Transport> UrgDriver<T> {
         let line = request
             .to_request()
             .map_err(|source| self.protocol(source))?;
-        let mut last = None;
-        for _ in 0..=self.config.retries {
-            let stamp = (self.clock)();
-            let reply = self.transact(&line)?;
-            match reply
-                .expect_status(&["00"])
-                .and_then(|_| decode_scan(&reply, &request))
-            {
-                Ok(data) => return Ok(self.make_scan(stamp, &data.values)),
-                Err(err @ ScipError::Status { .. }) => return Err(self.protocol(err)),
-                Err(err) => {
-                    self.stats.corrupted_replies += 1;
-                    last = Some(err);
-                }
-            }
-        }
-        Err(UrgError::Corrupted {
-            link: self.transport.describe(),
-            request: line.echo(),
-            attempts: self.config.retries + 1,
-            last: last.unwrap_or(ScipError::Malformed {
-                what: "no attempt".into(),
-            }),
-        })
+        let data = self.checked(&line, |reply| {
+            reply.expect_status(&["00"])?;
+            decode_scan(reply, &request)
+        })?;
+        // The reply follows the sweep: step 0 passed about one scan period ago.
+        let stamp = self.sweep_start();
+        Ok(self.make_scan(stamp, &data.values))
     }
 
     /// `count` consecutive scans by `MD` (1..=99); a corrupted scan in the stream is
@@ -163,7 +147,6 @@ impl<T: Transport> UrgDriver<T> {
         let mut scans = Vec::new();
         for remaining in (0..count.clamp(1, 99)).rev() {
             let echo = format!("{base}{remaining:02}");
-            let stamp = (self.clock)();
             let reply = match self.read_reply(&echo) {
                 Ok(reply) => reply,
                 Err(UrgError::Timeout { .. }) => {
@@ -176,11 +159,23 @@ impl<T: Transport> UrgDriver<T> {
                 .expect_status(&["99"])
                 .and_then(|_| decode_scan(&reply, &request))
             {
-                Ok(data) => scans.push(self.make_scan(stamp, &data.values)),
+                Ok(data) => {
+                    let stamp = self.sweep_start();
+                    scans.push(self.make_scan(stamp, &data.values));
+                }
                 Err(_) => self.stats.corrupted_replies += 1,
             }
         }
         Ok(scans)
+    }
+
+    /// The host time step 0 of the sweep just replied passed: one scan period ago.
+    fn sweep_start(&self) -> Timestamp {
+        let now = (self.clock)();
+        Timestamp::from_nanos(
+            now.as_nanos()
+                .saturating_sub(self.geometry.scan_period.as_nanos() as u64),
+        )
     }
 
     fn make_scan(&mut self, stamp: Timestamp, values: &[u32]) -> LaserScan {
@@ -202,17 +197,51 @@ impl<T: Transport> UrgDriver<T> {
         let qt = self.transact(&Request::new("QT"))?;
         if qt.status().ok().as_deref() != Some("00") {
             // A SCIP 1.1 sensor answers QT with an error; switch it to SCIP 2.0.
-            let switch = self.transact(&Request::new("SCIP2.0"))?;
-            self.check(&switch, &["0", "00", "0E"])?;
-            let qt = self.transact(&Request::new("QT"))?;
-            self.check(&qt, &["00"])?;
+            self.checked(&Request::new("SCIP2.0"), |reply| {
+                reply.expect_status(&["0", "00", "0E"]).map(drop)
+            })?;
+            self.checked(&Request::new("QT"), |reply| {
+                reply.expect_status(&["00"]).map(drop)
+            })?;
         }
-        let pp = self.transact(&Request::new("PP"))?;
-        self.check(&pp, &["00"])?;
-        self.info = parse_info(&pp).map_err(|source| self.protocol(source))?;
-        self.geometry = sensor_geometry(&self.info).map_err(|source| self.protocol(source))?;
-        let bm = self.transact(&Request::new("BM"))?;
-        self.check(&bm, &["00", "02"])
+        let info = self.checked(&Request::new("PP"), |reply| {
+            reply.expect_status(&["00"])?;
+            parse_info(reply)
+        })?;
+        self.geometry = sensor_geometry(&info).map_err(|source| self.protocol(source))?;
+        self.info = info;
+        self.checked(&Request::new("BM"), |reply| {
+            reply.expect_status(&["00", "02"]).map(drop)
+        })
+    }
+
+    /// Sends `request` until `accept` takes its reply: a reply failing its checksums or
+    /// shape is asked again (and counted), an error status is final.
+    fn checked<R>(
+        &mut self,
+        request: &Request,
+        accept: impl Fn(&Reply) -> Result<R, ScipError>,
+    ) -> Result<R, UrgError> {
+        let mut last = None;
+        for _ in 0..=self.config.retries {
+            let reply = self.transact(request)?;
+            match accept(&reply) {
+                Ok(value) => return Ok(value),
+                Err(err @ ScipError::Status { .. }) => return Err(self.protocol(err)),
+                Err(err) => {
+                    self.stats.corrupted_replies += 1;
+                    last = Some(err);
+                }
+            }
+        }
+        Err(UrgError::Corrupted {
+            link: self.transport.describe(),
+            request: request.echo(),
+            attempts: self.config.retries + 1,
+            last: last.unwrap_or(ScipError::Malformed {
+                what: "no attempt".into(),
+            }),
+        })
     }
 
     /// Sends `request` and returns the reply that echoes it, retrying on timeouts and

@@ -23,7 +23,7 @@ pub enum UrgError {
         attempts: u32,
     },
     /// Every attempt at `request` gave a reply that failed its checks.
-    #[error("{link}: {request}: no valid reply in {attempts} attempts; last: {last}")]
+    #[error("{link}: {request}: no valid reply in {attempts} attempts")]
     Corrupted {
         link: String,
         request: String,

@@ -1,0 +1,108 @@
+//! The virtual hardware in tests: `twin serve` on free loopback ports, and `twin run
+//! --backend hw` against it.
+
+use std::io::{BufRead, BufReader};
+use std::path::Path;
+use std::process::{Child, Command, Stdio};
+
+use serde_json::Value;
+
+use super::{root, twin};
+
+/// Simulated seconds per wall second on the server (and the drivers' time scale).
+pub const SPEED: f64 = 4.0;
+
+/// A running `twin serve`, killed when dropped.
+pub struct Server {
+    child: Child,
+    /// The DEVICES.toml that reaches it.
+    pub devices_toml: String,
+    /// The ports it serves: urg, base, arm.
+    pub addresses: [String; 3],
+}
+
+impl Drop for Server {
+    fn drop(&mut self) {
+        let _ = self.child.kill();
+        let _ = self.child.wait();
+    }
+}
+
+/// Starts `twin serve scenario` on free loopback ports (`extra` appended to its
+/// arguments) and returns it with the DEVICES.toml that reaches it.
+pub fn serve(scenario: &str, extra: &[&str]) -> Server {
+    let mut child = Command::new(env!("CARGO_BIN_EXE_twin"))
+        .args(["serve", scenario, "--speed", &SPEED.to_string()])
+        .args([
+            "--urg-tcp",
+            "127.0.0.1:0",
+            "--base-tcp",
+            "127.0.0.1:0",
+            "--arm-tcp",
+            "127.0.0.1:0",
+        ])
+        .args(["--duration-s", "120"])
+        .args(extra)
+        .current_dir(root())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::inherit())
+        .spawn()
+        .expect("start twin serve");
+    let stdout = child.stdout.take().expect("stdout");
+    let mut lines = BufReader::new(stdout).lines();
+    let mut address = |device: &str| -> String {
+        let line = lines
+            .next()
+            .and_then(Result::ok)
+            .unwrap_or_else(|| panic!("twin serve printed no address for the {device}"));
+        line.strip_prefix(&format!("{device}: tcp "))
+            .unwrap_or_else(|| panic!("unexpected line {line:?}"))
+            .to_owned()
+    };
+    let (urg, base, arm) = (address("urg"), address("base"), address("arm"));
+    // Keep reading the server's output so it never blocks on a full pipe.
+    std::thread::spawn(move || for _ in lines {});
+    let devices_toml = format!(
+        "time_scale = {SPEED}\n[urg]\ntcp = \"{urg}\"\n[base]\ntcp = \"{base}\"\ncounts_per_m = 2000\n\
+         [arm]\ntcp = \"{arm}\"\n"
+    );
+    Server {
+        child,
+        devices_toml,
+        addresses: [urg, base, arm],
+    }
+}
+
+pub fn report(out: &Path) -> Value {
+    serde_json::from_str(&std::fs::read_to_string(out.join("report.json")).expect("report"))
+        .expect("json")
+}
+
+/// Runs `scenario` through the hardware backend against `server`; its report and output.
+pub fn run_hw(scenario: &str, server: &Server, dir: &Path) -> (Value, String) {
+    let outcome = try_run_hw(scenario, server, dir);
+    assert!(
+        outcome.success,
+        "twin run {scenario} --backend hw failed:\n{}\n{}",
+        outcome.stdout, outcome.stderr
+    );
+    println!("{}", outcome.stdout);
+    (report(&dir.join("hw")), outcome.stdout)
+}
+
+/// Runs `scenario` through the hardware backend against `server`, as it goes.
+pub fn try_run_hw(scenario: &str, server: &Server, dir: &Path) -> super::Outcome {
+    let devices = dir.join("devices.toml");
+    std::fs::write(&devices, &server.devices_toml).expect("devices.toml");
+    let out = dir.join("hw");
+    twin([
+        "run".as_ref(),
+        scenario.as_ref(),
+        "--backend".as_ref(),
+        "hw".as_ref(),
+        "--hw".as_ref(),
+        devices.as_os_str(),
+        "--out".as_ref(),
+        out.as_os_str(),
+    ])
+}
