@@ -85,6 +85,9 @@ enum Command {
     Serve {
         /// The scenario file.
         scenario: PathBuf,
+        /// Serve the devices on pseudo-terminals (their paths are printed) instead of TCP.
+        #[arg(long)]
+        pty: bool,
         /// The URG-04LX's address.
         #[arg(long, default_value = "127.0.0.1:10940")]
         urg_tcp: std::net::SocketAddr,
@@ -200,6 +203,7 @@ fn main() -> ExitCode {
         Command::Replay { dir } => replay::run(&dir),
         Command::Serve {
             scenario,
+            pty,
             urg_tcp,
             base_tcp,
             arm_tcp,
@@ -231,6 +235,7 @@ fn main() -> ExitCode {
                             drop_link_after,
                             seed,
                         },
+                        pty,
                     },
                 )
             }),

@@ -7,7 +7,7 @@ mod common;
 
 use std::path::Path;
 
-use common::hardware::{report, run_hw, serve};
+use common::hardware::{report, run_hw, serve, serve_pty};
 use common::{temp_files, twin};
 use serde_json::Value;
 
@@ -100,6 +100,21 @@ fn each_sensing_experiment_through_the_drivers_matches_the_direct_run() {
             );
         }
     }
+}
+
+#[test]
+fn the_drivers_reach_the_devices_over_pseudo_terminals_as_over_serial_ports() {
+    let dir = temp_files(&[]);
+    let server = serve_pty("scenarios/cave.toml");
+    assert!(
+        server.devices_toml.contains("serial = \"/dev/pts/"),
+        "{}",
+        server.devices_toml
+    );
+    let (hw, stdout) = run_hw("scenarios/cave.toml", &server, dir.path());
+    drop(server);
+    assert_eq!(hw["scans"].as_u64(), Some(39), "{stdout}");
+    assert!(stdout.contains("0 corrupted replies"), "{stdout}");
 }
 
 #[test]

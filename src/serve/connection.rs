@@ -52,7 +52,7 @@ pub fn serve(
     while !stop.load(Ordering::SeqCst) {
         match listener.accept() {
             Ok((stream, _)) => {
-                if let Err(err) = session(device, stream, twin, faults, started, stop) {
+                if let Err(err) = tcp_session(device, stream, twin, faults, started, stop) {
                     eprintln!("{device}: client dropped: {err}");
                 }
             }
@@ -69,9 +69,23 @@ pub fn serve(
 
 /// One client's session; the device state starts fresh for each client, as a device that
 /// was unplugged would (the base MCU's watchdog state lives with the twin).
-fn session(
+/// Serves `device` on the pseudo-terminal `pty` until `stop` (one endless session: a
+/// terminal has no connections; a link drop fault does not apply).
+pub fn serve_pty(
     device: Device,
-    mut stream: TcpStream,
+    pty: super::pty::Pty,
+    twin: &SharedTwin,
+    faults: &Faults,
+    stop: &AtomicBool,
+) {
+    if let Err(err) = session(device, pty, twin, faults, None, stop) {
+        eprintln!("{device}: the pseudo-terminal failed: {err}");
+    }
+}
+
+fn tcp_session(
+    device: Device,
+    stream: TcpStream,
     twin: &SharedTwin,
     faults: &Faults,
     started: Instant,
@@ -79,20 +93,39 @@ fn session(
 ) -> std::io::Result<()> {
     stream.set_nodelay(true)?;
     stream.set_read_timeout(Some(Duration::from_millis(5)))?;
+    session(device, stream, twin, faults, Some(started), stop)
+}
+
+/// Reads requests from `stream` and writes the device's replies, until the client goes
+/// (TCP) or `stop`. `started` is when the server started, for the link-drop fault (TCP).
+fn session(
+    device: Device,
+    mut stream: impl Read + Write,
+    twin: &SharedTwin,
+    faults: &Faults,
+    started: Option<Instant>,
+    stop: &AtomicBool,
+) -> std::io::Result<()> {
     let mut urg = UrgDevice::new(ScanGeometry::URG_04LX);
     let mut arm = ArmMcuDevice::new();
     let mut pending: Vec<u8> = Vec::new();
     let mut buf = [0_u8; 4096];
     let mut next_frame = Instant::now();
     while !stop.load(Ordering::SeqCst) {
-        if faults.drop_link_now(device.index(), started.elapsed()) {
+        if started.is_some_and(|t| faults.drop_link_now(device.index(), t.elapsed())) {
             eprintln!("{device}: dropping the link (injected fault)");
             return Ok(());
         }
         let n = match stream.read(&mut buf) {
             Ok(0) => return Ok(()),
             Ok(n) => n,
-            Err(err) if matches!(err.kind(), ErrorKind::WouldBlock | ErrorKind::TimedOut) => 0,
+            Err(err) if matches!(err.kind(), ErrorKind::WouldBlock | ErrorKind::TimedOut) => {
+                if started.is_none() {
+                    // A terminal does not wait in read: pace the loop here.
+                    std::thread::sleep(Duration::from_millis(2));
+                }
+                0
+            }
             Err(err) => return Err(err),
         };
         let reply = match device {

@@ -5,6 +5,7 @@
 
 mod connection;
 mod faults;
+mod pty;
 mod twin_devices;
 
 use std::net::{SocketAddr, TcpListener};
@@ -40,6 +41,8 @@ pub struct ServeOptions {
     pub duration: Option<Duration>,
     /// Faults injected into the replies.
     pub faults: FaultSpec,
+    /// Serve on pseudo-terminals instead of TCP.
+    pub pty: bool,
 }
 
 /// Runs the server for the scenario at `path`.
@@ -73,14 +76,23 @@ pub fn run(path: &std::path::Path, options: &ServeOptions) -> anyhow::Result<()>
         (connection::Device::Base, options.base),
         (connection::Device::Arm, options.arm),
     ] {
-        let listener = TcpListener::bind(address)
-            .with_context(|| format!("binding {address} for the {device}"))?;
-        listener.set_nonblocking(true)?;
-        outln!("{device}: tcp {}", listener.local_addr()?);
         let (twin, stop, faults) = (Arc::clone(&twin), Arc::clone(&stop), Arc::clone(&faults));
-        threads.push(std::thread::spawn(move || {
-            connection::serve(device, &listener, &twin, &faults, &stop);
-        }));
+        if options.pty {
+            let pty =
+                pty::Pty::open().with_context(|| format!("the {device}'s pseudo-terminal"))?;
+            outln!("{device}: pty {}", pty.path.display());
+            threads.push(std::thread::spawn(move || {
+                connection::serve_pty(device, pty, &twin, &faults, &stop);
+            }));
+        } else {
+            let listener = TcpListener::bind(address)
+                .with_context(|| format!("binding {address} for the {device}"))?;
+            listener.set_nonblocking(true)?;
+            outln!("{device}: tcp {}", listener.local_addr()?);
+            threads.push(std::thread::spawn(move || {
+                connection::serve(device, &listener, &twin, &faults, &stop);
+            }));
+        }
     }
     outln!(
         "serving {} at {}x real time; stop with Ctrl-C",

@@ -31,6 +31,16 @@ impl Drop for Server {
 /// Starts `twin serve scenario` on free loopback ports (`extra` appended to its
 /// arguments) and returns it with the DEVICES.toml that reaches it.
 pub fn serve(scenario: &str, extra: &[&str]) -> Server {
+    serve_on(scenario, extra, "tcp")
+}
+
+/// Starts `twin serve scenario --pty` (the devices on pseudo-terminals).
+pub fn serve_pty(scenario: &str) -> Server {
+    serve_on(scenario, &["--pty"], "pty")
+}
+
+/// Starts the server; `link` is how it reports its devices: `tcp` or `pty`.
+fn serve_on(scenario: &str, extra: &[&str], link: &str) -> Server {
     let mut child = Command::new(env!("CARGO_BIN_EXE_twin"))
         .args(["serve", scenario, "--speed", &SPEED.to_string()])
         .args([
@@ -55,16 +65,17 @@ pub fn serve(scenario: &str, extra: &[&str]) -> Server {
             .next()
             .and_then(Result::ok)
             .unwrap_or_else(|| panic!("twin serve printed no address for the {device}"));
-        line.strip_prefix(&format!("{device}: tcp "))
+        line.strip_prefix(&format!("{device}: {link} "))
             .unwrap_or_else(|| panic!("unexpected line {line:?}"))
             .to_owned()
     };
     let (urg, base, arm) = (address("urg"), address("base"), address("arm"));
     // Keep reading the server's output so it never blocks on a full pipe.
     std::thread::spawn(move || for _ in lines {});
+    let key = if link == "pty" { "serial" } else { "tcp" };
     let devices_toml = format!(
-        "time_scale = {SPEED}\n[urg]\ntcp = \"{urg}\"\n[base]\ntcp = \"{base}\"\ncounts_per_m = 2000\n\
-         [arm]\ntcp = \"{arm}\"\n"
+        "time_scale = {SPEED}\n[urg]\n{key} = \"{urg}\"\n[base]\n{key} = \"{base}\"\n\
+         counts_per_m = 2000\n[arm]\n{key} = \"{arm}\"\n"
     );
     Server {
         child,
