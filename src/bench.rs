@@ -285,6 +285,7 @@ fn experiments(paths: &[PathBuf], runs: usize, record: bool) -> anyhow::Result<(
             seed: 0,
             noise: NoiseMode::Default,
             hardware: None,
+            truth: None,
         };
         let mut wall_s = Vec::with_capacity(runs);
         let mut rtf = Vec::with_capacity(runs);

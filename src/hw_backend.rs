@@ -116,3 +116,112 @@ pub fn connect(file: &DevicesFile) -> anyhow::Result<Hardware> {
     let arm = ArmMcu::new(McuLink::new(open("arm", &file.arm)?, McuConfig::default()));
     Ok(HardwareRobot::new(urg, base, arm, clock))
 }
+
+/// The robot on its links, noting the sensor's own timestamp of every scan it returns (to
+/// match them with a truth log).
+pub struct StampedHardware {
+    /// The robot.
+    pub robot: Hardware,
+    /// The sensor's timestamp of each scan returned, in order.
+    pub device_ms: Vec<u32>,
+}
+
+impl std::fmt::Debug for StampedHardware {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("StampedHardware")
+            .field("scans", &self.device_ms.len())
+            .finish_non_exhaustive()
+    }
+}
+
+impl crawler_robot::devices::TrackDrive for StampedHardware {
+    fn set_track_speeds(
+        &mut self,
+        speeds: crawler_robot::devices::TrackSpeeds,
+    ) -> Result<(), crawler_robot::devices::DeviceError> {
+        self.robot.set_track_speeds(speeds)
+    }
+
+    fn track_travel(
+        &mut self,
+    ) -> Result<crawler_robot::devices::TrackTravel, crawler_robot::devices::DeviceError> {
+        self.robot.track_travel()
+    }
+}
+
+impl crawler_robot::devices::ArmServos for StampedHardware {
+    fn set_joint_targets(
+        &mut self,
+        targets: crawler_robot::kinematics::ArmJoints,
+    ) -> Result<(), crawler_robot::devices::DeviceError> {
+        self.robot.set_joint_targets(targets)
+    }
+
+    fn joint_angles(
+        &mut self,
+    ) -> Result<crawler_robot::kinematics::ArmJoints, crawler_robot::devices::DeviceError> {
+        self.robot.joint_angles()
+    }
+}
+
+impl crawler_robot::devices::Clock for StampedHardware {
+    fn now(&self) -> crawler_robot::time::Timestamp {
+        self.robot.now()
+    }
+
+    fn wait(
+        &mut self,
+        span: std::time::Duration,
+    ) -> Result<(), crawler_robot::devices::DeviceError> {
+        self.robot.wait(span)
+    }
+}
+
+impl crawler_robot::devices::RangeFinder for StampedHardware {
+    fn scan(
+        &mut self,
+    ) -> Result<crawler_robot::devices::LaserScan, crawler_robot::devices::DeviceError> {
+        let scan = self.robot.scan()?;
+        self.device_ms.push(
+            self.robot
+                .urg
+                .last_device_timestamp_ms()
+                .unwrap_or(u32::MAX),
+        );
+        Ok(scan)
+    }
+}
+
+impl crawler_robot::devices::Accelerometer for StampedHardware {
+    fn read_acceleration(
+        &mut self,
+    ) -> Result<crawler_robot::devices::AccelSample, crawler_robot::devices::DeviceError> {
+        self.robot.read_acceleration()
+    }
+}
+
+/// The scan lines of `scans`, with the truth `truth` holds for each (by the sensor's
+/// timestamps `device_ms`, in the same order), or without truth when there is no log.
+pub fn lines_with_truth(
+    scans: &[crawler_robot::sensing::RecordedScan],
+    device_ms: &[u32],
+    truth: Option<&crate::run::TruthLog>,
+) -> anyhow::Result<Vec<crate::run::scan_log::ScanLine>> {
+    scans
+        .iter()
+        .zip(device_ms.iter().chain(std::iter::repeat(&u32::MAX)))
+        .map(|(scan, &ms)| {
+            let mut line = crate::run::scan_log::ScanLine::new(scan);
+            if let Some(log) = truth {
+                line.truth = Some(log.scan(ms).with_context(|| {
+                    format!(
+                        "scan {} (sensor time {ms} ms) is not in the truth log: was it written by \
+                         the server this run used?",
+                        scan.index
+                    )
+                })?);
+            }
+            Ok(line)
+        })
+        .collect()
+}

@@ -79,6 +79,10 @@ enum Command {
         /// How to reach the devices, for `--backend hw`.
         #[arg(long, value_name = "DEVICES.toml", required_if_eq("backend", "hw"))]
         hw: Option<PathBuf>,
+        /// For `--backend hw` against `twin serve --truth-log FILE`: measure the run against
+        /// that ground truth (without it, the scenario's nominal start pose stands in).
+        #[arg(long, value_name = "FILE", requires = "hw")]
+        truth: Option<PathBuf>,
     },
     /// Run the twin as the robot's hardware: its URG-04LX (SCIP 2.0), base MCU and arm MCU
     /// on loopback TCP, the simulation in real time (or --speed times faster).
@@ -88,6 +92,9 @@ enum Command {
         /// Serve the devices on pseudo-terminals (their paths are printed) instead of TCP.
         #[arg(long)]
         pty: bool,
+        /// Write the ground truth of every scan served to FILE (for `twin run --truth`).
+        #[arg(long, value_name = "FILE")]
+        truth_log: Option<PathBuf>,
         /// The URG-04LX's address.
         #[arg(long, default_value = "127.0.0.1:10940")]
         urg_tcp: std::net::SocketAddr,
@@ -187,6 +194,7 @@ fn main() -> ExitCode {
             spawn,
             backend,
             hw,
+            truth,
         } => run::run(
             &scenario,
             &run::RunOptions {
@@ -198,12 +206,14 @@ fn main() -> ExitCode {
                     BackendKind::Sim => None,
                     BackendKind::Hw => hw,
                 },
+                truth,
             },
         ),
         Command::Replay { dir } => replay::run(&dir),
         Command::Serve {
             scenario,
             pty,
+            truth_log,
             urg_tcp,
             base_tcp,
             arm_tcp,
@@ -236,6 +246,7 @@ fn main() -> ExitCode {
                             seed,
                         },
                         pty,
+                        truth_log,
                     },
                 )
             }),

@@ -7,7 +7,7 @@ mod common;
 
 use std::path::Path;
 
-use common::hardware::{report, run_hw, serve, serve_pty};
+use common::hardware::{report, run_hw, serve, serve_pty, try_run_hw_with};
 use common::{temp_files, twin};
 use serde_json::Value;
 
@@ -118,7 +118,49 @@ fn the_drivers_reach_the_devices_over_pseudo_terminals_as_over_serial_ports() {
 }
 
 #[test]
-fn the_moving_mapping_run_is_refused_on_hardware_with_a_clear_error() {
+fn the_corridor_mapping_run_through_the_drivers_is_measured_against_the_servers_truth() {
+    let dir = temp_files(&[]);
+    let truth = dir.path().join("truth.jsonl");
+    let truth_arg = truth.display().to_string();
+    let server = serve("scenarios/corridor.toml", &["--truth-log", &truth_arg]);
+    let outcome = try_run_hw_with(
+        "scenarios/corridor.toml",
+        &server,
+        dir.path(),
+        &["--truth".as_ref(), truth.as_os_str()],
+    );
+    drop(server);
+    assert!(outcome.success, "{}\n{}", outcome.stdout, outcome.stderr);
+    println!("{}", outcome.stdout);
+    let hw = report(&dir.path().join("hw"));
+    let sim = run_sim("scenarios/corridor.toml", dir.path());
+    assert_eq!(hw["scans"], sim["scans"], "every scan of the drive");
+    let ate =
+        |report: &Value, method: &str| number(&report["mapping"][method]["ate_rms_mm"], method);
+    // The odometry integrates the same encoders over the same drive: measured 131.2..131.8
+    // mm through the drivers, 131.0 direct.
+    let (hw_odometry, sim_odometry) = (ate(&hw, "odometry"), ate(&sim, "odometry"));
+    assert!(
+        (hw_odometry - sim_odometry).abs() < 0.05 * sim_odometry,
+        "odometry ATE: hw {hw_odometry:.1} mm, sim {sim_odometry:.1} mm"
+    );
+    // ICP corrects most of the drift on both paths, less well through the drivers
+    // (measured 25..31 mm nearest, 33 mm interpolated, against 9.7 and 10.6 direct): the
+    // scans carry the host's stamps, which the links' latency shifts against the motion.
+    for method in ["icp_nearest", "icp_interpolated"] {
+        let (hw_ate, sim_ate) = (ate(&hw, method), ate(&sim, method));
+        println!("{method} ATE: hw {hw_ate:.1} mm, sim {sim_ate:.1} mm");
+        assert!(
+            hw_ate < 60.0 && hw_ate < hw_odometry / 2.0,
+            "{method}: hw {hw_ate:.1} mm"
+        );
+        let map_rms = number(&hw["mapping"][method]["map_rms_mm"], "map_rms_mm");
+        assert!(map_rms < 50.0, "{method}: map RMS {map_rms:.1} mm");
+    }
+}
+
+#[test]
+fn the_mapping_run_on_hardware_without_truth_says_what_it_needs() {
     let dir = temp_files(&[(
         "devices.toml",
         "[urg]\ntcp = \"127.0.0.1:9\"\n[base]\ntcp = \"127.0.0.1:9\"\ncounts_per_m = 2000\n[arm]\ntcp = \"127.0.0.1:9\"\n",
@@ -135,7 +177,7 @@ fn the_moving_mapping_run_is_refused_on_hardware_with_a_clear_error() {
         dir.path().as_os_str(),
     ]);
     assert!(
-        !outcome.success && outcome.stderr.contains("not supported yet"),
+        !outcome.success && outcome.stderr.contains("--truth"),
         "{}",
         outcome.stderr
     );

@@ -106,6 +106,79 @@ pub fn execute(
     Ok(report)
 }
 
+/// Drives the run of `loaded`'s `[mapping]` through the real drivers (`devices`), and
+/// measures it against the truth log of the `twin serve` behind them; writes the outputs
+/// into `out`.
+pub fn execute_hw(
+    loaded: &Loaded,
+    spec: &MappingSpec,
+    path: &Path,
+    out: &Path,
+    options: &RunOptions,
+    recording: &Recording,
+    devices: &Path,
+) -> anyhow::Result<MappingReport> {
+    let wall = Instant::now();
+    let scenario = &loaded.scenario;
+    let truth_path = options.truth.as_deref().with_context(|| {
+        format!(
+            "{}: the mapping report measures trajectories and maps against the ground truth; \
+             on the virtual hardware give --truth with the file of `twin serve --truth-log`",
+            path.display()
+        )
+    })?;
+    let file = crate::hw_backend::DevicesFile::read(devices)?;
+    let mut robot = crate::hw_backend::StampedHardware {
+        robot: crate::hw_backend::connect(&file)
+            .with_context(|| format!("the devices of {}", devices.display()))?,
+        device_ms: Vec::new(),
+    };
+    let base_from_imu = crate::run::base_from_imu(loaded)?;
+    let track_separation_m = track_separation_m(loaded)?;
+    let scans_path = out.join("scans.jsonl");
+    let mut log = ScanLogWriter::create(&scans_path)?;
+    let nominal = crate::run::analysis_nominal_start(scenario);
+    let mut scan_recorder = ScanRecorder::new(
+        recording,
+        scenario,
+        MapTruth::from_start(&nominal).world_from_map,
+    );
+    let outcome = run_moving(
+        &mut robot,
+        &loaded.arm,
+        &base_from_imu,
+        track_separation_m,
+        &spec.drive,
+        |scan, _| {
+            scan_recorder.record(scan);
+            log.record(scan);
+        },
+    );
+    let moving = log.finish(outcome, robot.now())?;
+    let truth = crate::run::TruthLog::read(truth_path)?;
+    let lines = crate::hw_backend::lines_with_truth(&moving.scans, &robot.device_ms, Some(&truth))?;
+    scan_log::write_lines(&scans_path, &lines)?;
+    let world_from_map = MapTruth::from_start(&truth.start).world_from_map;
+    let meta = RunMeta {
+        scenario_file: path.display().to_string(),
+        seed: options.seed,
+        noise: "device, truth from the server",
+        sim_time_s: robot.now().as_secs_f64(),
+    };
+    let mut report = analyse(
+        scenario,
+        spec,
+        &lines,
+        &world_from_map,
+        &meta,
+        out,
+        recording,
+    )?;
+    report.header.wall_time_s = wall.elapsed().as_secs_f64();
+    write_report(&report, out)?;
+    Ok(report)
+}
+
 /// Maps `lines` three ways and measures each; writes cloud.ply (the paper's method's map)
 /// and the TUM trajectories into `out`.
 pub fn analyse(

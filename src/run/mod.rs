@@ -8,6 +8,7 @@ mod report;
 pub mod scan_log;
 mod stairs;
 mod truth;
+mod truth_log;
 
 use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
@@ -17,11 +18,12 @@ use crawler_robot::devices::Clock;
 use crawler_robot::sensing::{SensingController, TiltEstimate};
 use crawler_sim::{NoiseMode, SimBackend, SimWorld};
 
-pub use analysis::{RunMeta, analyse};
+pub use analysis::{RunMeta, analyse, nominal_start as analysis_nominal_start};
 pub use evaluate::ReferenceResult;
 pub use report::RunHeader;
 use scan_log::ScanLogWriter;
 pub use truth::MapTruth;
+pub use truth_log::{TruthLine, TruthLog};
 
 use crate::loaded::Loaded;
 use crate::recording::{RecordOptions, RecordedRobot, Recording, ScanRecorder};
@@ -43,6 +45,8 @@ pub struct RunOptions {
     /// Drive the devices of this `DEVICES.toml` through the real drivers instead of the
     /// in-process twin.
     pub hardware: Option<PathBuf>,
+    /// The truth log of the `twin serve` the hardware run talks to.
+    pub truth: Option<PathBuf>,
 }
 
 /// Runs the scenario at `path`, writes its outputs and prints the table.
@@ -111,14 +115,13 @@ fn execute_mapping(
     verbosity: Verbosity,
     recording: &Recording,
 ) -> anyhow::Result<f64> {
-    anyhow::ensure!(
-        options.hardware.is_none(),
-        "{}: --backend hw runs the sensing experiments (stairs, valley, cave); the moving \
-         mapping run through the drivers is not supported yet",
-        path.display()
-    );
     let out = out_dir(loaded, options)?;
-    let report = crate::mapping_run::execute(loaded, spec, path, &out, options, recording)?;
+    let report = match &options.hardware {
+        Some(devices) => {
+            crate::mapping_run::execute_hw(loaded, spec, path, &out, options, recording, devices)?
+        }
+        None => crate::mapping_run::execute(loaded, spec, path, &out, options, recording)?,
+    };
     let table = crate::mapping_run::table(&report);
     recording.log_report_text(&loaded.scenario.name, &table);
     if verbosity == Verbosity::Table {
@@ -226,10 +229,14 @@ fn execute_sensing_hw(
 ) -> anyhow::Result<f64> {
     let scenario = &loaded.scenario;
     let file = crate::hw_backend::DevicesFile::read(devices)?;
-    let mut robot = crate::hw_backend::connect(&file)
-        .with_context(|| format!("the devices of {}", devices.display()))?;
+    let mut robot = crate::hw_backend::StampedHardware {
+        robot: crate::hw_backend::connect(&file)
+            .with_context(|| format!("the devices of {}", devices.display()))?,
+        device_ms: Vec::new(),
+    };
     let base_from_imu = base_from_imu(loaded)?;
     let controller = SensingController::new(&loaded.arm, base_from_imu);
+    // Where the scans are drawn in the recording: the nominal start until the truth is read.
     let world_from_map = MapTruth::from_start(&analysis::nominal_start(scenario)).world_from_map;
     let mut scan_recorder = ScanRecorder::new(recording, scenario, world_from_map);
     let scans_path = out.join("scans.jsonl");
@@ -238,17 +245,22 @@ fn execute_sensing_hw(
         scan_recorder.record(scan);
         log.record(scan);
     });
-    let laser_off = robot.urg.laser_off();
+    let laser_off = robot.robot.urg.laser_off();
     let sensing = log.finish(outcome, robot.now())?;
     if let Err(err) = laser_off {
         eprintln!("warning: turning the laser off: {err}");
     }
-    let lines: Vec<scan_log::ScanLine> =
-        sensing.scans.iter().map(scan_log::ScanLine::new).collect();
+    let truth = options.truth.as_deref().map(TruthLog::read).transpose()?;
+    let lines =
+        crate::hw_backend::lines_with_truth(&sensing.scans, &robot.device_ms, truth.as_ref())?;
     let meta = RunMeta {
         scenario_file: path.display().to_string(),
         seed: options.seed,
-        noise: "device",
+        noise: if truth.is_some() {
+            "device, truth from the server"
+        } else {
+            "device"
+        },
         sim_time_s: robot.now().as_secs_f64(),
     };
     let analysis = analyse(scenario, &lines, &meta, wall.elapsed().as_secs_f64())?;
@@ -256,7 +268,7 @@ fn execute_sensing_hw(
     let table = analysis.report.table();
     recording.log_references(robot.now(), &analysis.report.reference_points);
     recording.log_report_text(&scenario.name, &table);
-    let stats = robot.urg.stats();
+    let stats = robot.robot.urg.stats();
     if verbosity == Verbosity::Table {
         out!("{table}");
         outln!(
@@ -266,8 +278,8 @@ fn execute_sensing_hw(
             stats.corrupted_replies,
             stats.timeouts,
             stats.reconnects,
-            robot.base.link().stats(),
-            robot.arm.link().stats()
+            robot.robot.base.link().stats(),
+            robot.robot.arm.link().stats()
         );
         outln!(
             "wrote {}/{{report.json, cloud.ply, scans.jsonl}}{}; {:.1} s of robot time",

@@ -198,6 +198,17 @@ impl ScanLogWriter {
 
 /// Rewrites the log at `path` with every scan and the ground truth the simulator recorded
 /// for it, and returns the lines.
+/// Writes `lines` to `path` anew (a hardware run's scans once their truth is known).
+pub fn write_lines(path: &std::path::Path, lines: &[ScanLine]) -> anyhow::Result<()> {
+    let file =
+        std::fs::File::create(path).with_context(|| format!("creating {}", path.display()))?;
+    let mut writer = std::io::BufWriter::new(file);
+    for line in lines {
+        append(&mut writer, line).with_context(|| format!("writing {}", path.display()))?;
+    }
+    Ok(())
+}
+
 pub fn rewrite_with_truth(
     path: &std::path::Path,
     scans: &[RecordedScan],
@@ -214,11 +225,6 @@ pub fn rewrite_with_truth(
             ..ScanLine::new(scan)
         })
         .collect();
-    let file =
-        std::fs::File::create(path).with_context(|| format!("creating {}", path.display()))?;
-    let mut writer = std::io::BufWriter::new(file);
-    for line in &lines {
-        append(&mut writer, line).with_context(|| format!("writing {}", path.display()))?;
-    }
+    write_lines(path, &lines)?;
     Ok(lines)
 }

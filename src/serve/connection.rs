@@ -136,11 +136,17 @@ fn session(
                     let line: Vec<u8> = pending.drain(..=end).take(end).collect();
                     let mut locked = twin.lock();
                     reply.extend(urg.handle_line(&line, &mut TwinUrg(&mut locked.backend)));
+                    if let Err(err) = locked.log_new_truths() {
+                        eprintln!("urg: writing the truth log: {err}");
+                    }
                 }
                 if urg.streaming() && Instant::now() >= next_frame {
                     let mut locked = twin.lock();
                     if let Some(frame) = urg.stream_frame(&mut TwinUrg(&mut locked.backend)) {
                         reply.extend(frame);
+                    }
+                    if let Err(err) = locked.log_new_truths() {
+                        eprintln!("urg: writing the truth log: {err}");
                     }
                     next_frame = Instant::now() + Duration::from_millis(100);
                 }

@@ -43,6 +43,8 @@ pub struct ServeOptions {
     pub faults: FaultSpec,
     /// Serve on pseudo-terminals instead of TCP.
     pub pty: bool,
+    /// Write the ground truth of every scan served here (for `twin run --truth`).
+    pub truth_log: Option<std::path::PathBuf>,
 }
 
 /// Runs the server for the scenario at `path`.
@@ -67,7 +69,11 @@ pub fn run(path: &std::path::Path, options: &ServeOptions) -> anyhow::Result<()>
     let world = SimWorld::new(&loaded.scenario, &loaded.description)?;
     let mut backend = SimBackend::new(world, &loaded.scenario, options.seed, options.noise)?;
     backend.wait(Duration::from_secs_f64(crate::run::LANDING_S))?;
-    let twin = Arc::new(SharedTwin::new(backend, options.speed));
+    let twin = Arc::new(SharedTwin::new(
+        backend,
+        options.speed,
+        options.truth_log.as_deref(),
+    )?);
     let stop = Arc::new(AtomicBool::new(false));
     let faults = Arc::new(faults::Faults::new(options.faults));
     let mut threads = Vec::new();

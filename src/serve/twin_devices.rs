@@ -1,6 +1,7 @@
 //! The twin behind the virtual devices: the simulation paced to the wall clock, and the
 //! twin's sensors and actuators as the device state machines see them.
 
+use std::io::Write as _;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::{Mutex, MutexGuard};
 use std::time::{Duration, Instant};
@@ -29,21 +30,71 @@ pub struct Inner {
     pub base: BaseMcuDevice,
     /// Simulated time at the start, s.
     sim_start_s: f64,
+    /// Where the ground truth of each scan served goes, and how many are written.
+    truth_log: Option<(std::io::BufWriter<std::fs::File>, usize)>,
+}
+
+impl Inner {
+    /// Writes the truth of the scans served since the last call to the truth log.
+    pub fn log_new_truths(&mut self) -> std::io::Result<()> {
+        let Some((file, written)) = &mut self.truth_log else {
+            return Ok(());
+        };
+        for truth in &self.backend.scan_truths()[*written..] {
+            let line = crate::run::TruthLine::Scan {
+                device_ms: ((truth.stamp.as_nanos() / 1_000_000) as u32) & 0xFF_FFFF,
+                world_from_base: crate::run::scan_log::StoredPose::from_isometry(
+                    &truth.world_from_base,
+                ),
+                world_from_laser: crate::run::scan_log::StoredPose::from_isometry(
+                    &truth.world_from_laser,
+                ),
+            };
+            serde_json::to_writer(&mut *file, &line)?;
+            file.write_all(b"\n")?;
+            *written += 1;
+        }
+        file.flush()
+    }
 }
 
 impl SharedTwin {
-    /// `backend` served at `speed` times real time from now.
-    pub fn new(backend: SimBackend, speed: f64) -> Self {
+    /// `backend` served at `speed` times real time from now, the truth of its scans
+    /// written to `truth_log` (after a first line with the robot's start pose).
+    pub fn new(
+        backend: SimBackend,
+        speed: f64,
+        truth_log: Option<&std::path::Path>,
+    ) -> anyhow::Result<Self> {
+        use anyhow::Context as _;
         let sim_start_s = backend.now().as_secs_f64();
-        Self {
+        let truth_log = match truth_log {
+            Some(path) => {
+                let file = std::fs::File::create(path)
+                    .with_context(|| format!("creating {}", path.display()))?;
+                let mut file = std::io::BufWriter::new(file);
+                let start = crate::run::TruthLine::Start {
+                    world_from_base: crate::run::scan_log::StoredPose::from_isometry(
+                        &backend.world().world_from_base(),
+                    ),
+                };
+                serde_json::to_writer(&mut file, &start)?;
+                file.write_all(b"\n")?;
+                file.flush()?;
+                Some((file, 0))
+            }
+            None => None,
+        };
+        Ok(Self {
             inner: Mutex::new(Inner {
                 backend,
                 base: BaseMcuDevice::new(COUNTS_PER_M),
                 sim_start_s,
+                truth_log,
             }),
             speed,
             started: Instant::now(),
-        }
+        })
     }
 
     /// The twin, locked.

@@ -103,10 +103,20 @@ pub fn run_hw(scenario: &str, server: &Server, dir: &Path) -> (Value, String) {
 
 /// Runs `scenario` through the hardware backend against `server`, as it goes.
 pub fn try_run_hw(scenario: &str, server: &Server, dir: &Path) -> super::Outcome {
+    try_run_hw_with(scenario, server, dir, &[])
+}
+
+/// [`try_run_hw`] with `extra` arguments.
+pub fn try_run_hw_with(
+    scenario: &str,
+    server: &Server,
+    dir: &Path,
+    extra: &[&std::ffi::OsStr],
+) -> super::Outcome {
     let devices = dir.join("devices.toml");
     std::fs::write(&devices, &server.devices_toml).expect("devices.toml");
     let out = dir.join("hw");
-    twin([
+    let mut args: Vec<&std::ffi::OsStr> = vec![
         "run".as_ref(),
         scenario.as_ref(),
         "--backend".as_ref(),
@@ -115,5 +125,7 @@ pub fn try_run_hw(scenario: &str, server: &Server, dir: &Path) -> super::Outcome
         devices.as_os_str(),
         "--out".as_ref(),
         out.as_os_str(),
-    ])
+    ];
+    args.extend(extra);
+    twin(args)
 }

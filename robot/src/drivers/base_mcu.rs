@@ -1,7 +1,7 @@
 //! The base MCU: the track drive (with the keep-alive its watchdog needs), the track
 //! encoders, and the accelerometer.
 
-use std::time::{Duration, Instant};
+use std::time::Duration;
 
 use nalgebra::Vector3;
 
@@ -16,7 +16,8 @@ use crate::time::Timestamp;
 /// Fastest belt speed the MCU accepts, m/s.
 pub const MAX_TRACK_SPEED_MPS: f64 = 2.0;
 
-/// The track command is sent again after this long: well inside the MCU's watchdog.
+/// The track command is sent again after this long (robot time): well inside the MCU's
+/// watchdog.
 const KEEPALIVE: Duration = Duration::from_millis(150);
 
 /// The base MCU over `T`.
@@ -24,7 +25,7 @@ pub struct BaseMcu<T: Transport> {
     link: McuLink<T>,
     counts_per_m: f64,
     speeds: TrackSpeeds,
-    last_command: Option<Instant>,
+    last_command: Option<Timestamp>,
     clock: Box<dyn Fn() -> Timestamp + Send>,
 }
 
@@ -62,7 +63,12 @@ impl<T: Transport> BaseMcu<T> {
     /// Sends the track command again if the watchdog would otherwise stop a moving robot.
     pub fn keep_alive(&mut self) -> Result<(), DeviceError> {
         let moving = self.speeds != TrackSpeeds::STOP;
-        if moving && self.last_command.is_none_or(|t| t.elapsed() >= KEEPALIVE) {
+        let now = (self.clock)();
+        if moving
+            && self
+                .last_command
+                .is_none_or(|t| now.saturating_since(t) >= KEEPALIVE)
+        {
             self.send_tracks(self.speeds)?;
         }
         Ok(())
@@ -76,7 +82,7 @@ impl<T: Transport> BaseMcu<T> {
         };
         match self.link.request(&request).map_err(backend)? {
             Response::Ack => {
-                self.last_command = Some(Instant::now());
+                self.last_command = Some((self.clock)());
                 Ok(())
             }
             reply => Err(wrong(&self.link, &request, reply)),

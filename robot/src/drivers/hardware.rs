@@ -12,7 +12,7 @@ use crate::kinematics::ArmJoints;
 use crate::link::Transport;
 use crate::time::Timestamp;
 
-/// Longest sleep between two keep-alive checks.
+/// Longest sleep between two keep-alive checks, robot time.
 const WAIT_SLICE: Duration = Duration::from_millis(50);
 
 /// The robot's clock on the host: monotonic time since a start, times a scale (1 on the
@@ -82,7 +82,7 @@ impl<U: Transport, B: Transport, A: Transport> Clock for HardwareRobot<U, B, A> 
             if left.is_zero() {
                 break;
             }
-            std::thread::sleep(left.min(WAIT_SLICE));
+            std::thread::sleep(left.min(self.clock.host_span(WAIT_SLICE)));
             self.base.keep_alive()?;
         }
         Ok(())

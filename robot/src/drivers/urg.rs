@@ -59,6 +59,7 @@ pub struct UrgDriver<T: Transport> {
     info: BTreeMap<String, String>,
     stats: UrgStats,
     clock: Box<dyn Fn() -> Timestamp + Send>,
+    last_device_ms: Option<u32>,
 }
 
 impl<T: Transport> std::fmt::Debug for UrgDriver<T> {
@@ -88,6 +89,7 @@ impl<T: Transport> UrgDriver<T> {
             info: BTreeMap::new(),
             stats: UrgStats::default(),
             clock,
+            last_device_ms: None,
         };
         driver.handshake()?;
         Ok(driver)
@@ -106,6 +108,11 @@ impl<T: Transport> UrgDriver<T> {
     /// What the driver has had to put up with so far.
     pub fn stats(&self) -> UrgStats {
         self.stats
+    }
+
+    /// The sensor's own 24-bit millisecond timestamp of the last scan returned.
+    pub fn last_device_timestamp_ms(&self) -> Option<u32> {
+        self.last_device_ms
     }
 
     /// Turns the laser off (`QT`).
@@ -128,6 +135,7 @@ impl<T: Transport> UrgDriver<T> {
         })?;
         // The reply follows the sweep: step 0 passed about one scan period ago.
         let stamp = self.sweep_start();
+        self.last_device_ms = Some(data.timestamp_ms);
         Ok(self.make_scan(stamp, &data.values))
     }
 
