@@ -148,7 +148,8 @@ fn session(
                     if let Err(err) = locked.log_new_truths() {
                         eprintln!("urg: writing the truth log: {err}");
                     }
-                    next_frame = Instant::now() + Duration::from_millis(100);
+                    // One frame per scan period of robot time.
+                    next_frame = Instant::now() + twin.wall_span(Duration::from_millis(100));
                 }
                 if !reply.is_empty() {
                     // A scan replies once the sweep is over in real time.

@@ -104,6 +104,11 @@ impl SharedTwin {
             .unwrap_or_else(std::sync::PoisonError::into_inner)
     }
 
+    /// The wall time a span of simulated time takes.
+    pub fn wall_span(&self, sim: Duration) -> Duration {
+        sim.div_f64(self.speed)
+    }
+
     /// Sleeps until the wall clock has caught up with the simulation (after a scan, which
     /// steps the simulation through the 100 ms sweep at once).
     pub fn wait_for_wall_clock(&self) {
