@@ -159,12 +159,13 @@ fn the_corridor_mapping_run_through_the_drivers_is_measured_against_the_servers_
     }
 }
 
+/// A DEVICES.toml whose devices are all on a port nothing listens on.
+const UNREACHABLE_DEVICES: &str = "[urg]\ntcp = \"127.0.0.1:9\"\n[base]\ntcp = \"127.0.0.1:9\"\n\
+counts_per_m = 2000\n[arm]\ntcp = \"127.0.0.1:9\"\n";
+
 #[test]
 fn the_mapping_run_on_hardware_without_truth_says_what_it_needs() {
-    let dir = temp_files(&[(
-        "devices.toml",
-        "[urg]\ntcp = \"127.0.0.1:9\"\n[base]\ntcp = \"127.0.0.1:9\"\ncounts_per_m = 2000\n[arm]\ntcp = \"127.0.0.1:9\"\n",
-    )]);
+    let dir = temp_files(&[("devices.toml", UNREACHABLE_DEVICES)]);
     let devices = dir.path().join("devices.toml");
     let outcome = twin([
         "run".as_ref(),
@@ -185,10 +186,7 @@ fn the_mapping_run_on_hardware_without_truth_says_what_it_needs() {
 
 #[test]
 fn a_device_that_is_not_there_is_named() {
-    let dir = temp_files(&[(
-        "devices.toml",
-        "[urg]\ntcp = \"127.0.0.1:9\"\n[base]\ntcp = \"127.0.0.1:9\"\ncounts_per_m = 2000\n[arm]\ntcp = \"127.0.0.1:9\"\n",
-    )]);
+    let dir = temp_files(&[("devices.toml", UNREACHABLE_DEVICES)]);
     let devices = dir.path().join("devices.toml");
     let outcome = twin([
         "run".as_ref(),

@@ -92,7 +92,7 @@ pub fn execute(
         noise: crate::run::noise_name(options.noise),
         sim_time_s: robot.now().as_secs_f64(),
     };
-    let mut report = analyse(
+    report_run(
         scenario,
         spec,
         &lines,
@@ -100,10 +100,8 @@ pub fn execute(
         &meta,
         out,
         recording,
-    )?;
-    report.header.wall_time_s = wall.elapsed().as_secs_f64();
-    write_report(&report, out)?;
-    Ok(report)
+        wall,
+    )
 }
 
 /// Drives the run of `loaded`'s `[mapping]` through the real drivers (`devices`), and
@@ -165,7 +163,7 @@ pub fn execute_hw(
         noise: "device, truth from the server",
         sim_time_s: robot.now().as_secs_f64(),
     };
-    let mut report = analyse(
+    report_run(
         scenario,
         spec,
         &lines,
@@ -173,7 +171,23 @@ pub fn execute_hw(
         &meta,
         out,
         recording,
-    )?;
+        wall,
+    )
+}
+
+/// Analyses a run's `lines`, writes its report into `out` and returns it.
+#[allow(clippy::too_many_arguments)]
+fn report_run(
+    scenario: &Scenario,
+    spec: &MappingSpec,
+    lines: &[ScanLine],
+    world_from_map: &Isometry3<f64>,
+    meta: &RunMeta,
+    out: &Path,
+    recording: &Recording,
+    wall: Instant,
+) -> anyhow::Result<MappingReport> {
+    let mut report = analyse(scenario, spec, lines, world_from_map, meta, out, recording)?;
     report.header.wall_time_s = wall.elapsed().as_secs_f64();
     write_report(&report, out)?;
     Ok(report)

@@ -214,8 +214,9 @@ fn execute_sensing(
     Ok(sim_s)
 }
 
-/// The sensing run through the real drivers: no ground truth on this side, so the report
-/// takes the scenario's nominal start pose for the true one.
+/// The sensing run through the real drivers: measured against the truth log of the
+/// `twin serve` behind them (`--truth`), or, without one, against the scenario's nominal
+/// start pose standing in for the true one.
 #[allow(clippy::too_many_arguments)]
 fn execute_sensing_hw(
     loaded: &Loaded,
