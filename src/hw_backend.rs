@@ -126,6 +126,18 @@ pub struct StampedHardware {
     pub device_ms: Vec<u32>,
 }
 
+impl StampedHardware {
+    /// Connects every device `devices` (a DEVICES.toml) names.
+    pub fn connect(devices: &Path) -> anyhow::Result<Self> {
+        let file = DevicesFile::read(devices)?;
+        Ok(Self {
+            robot: connect(&file)
+                .with_context(|| format!("the devices of {}", devices.display()))?,
+            device_ms: Vec::new(),
+        })
+    }
+}
+
 impl std::fmt::Debug for StampedHardware {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         f.debug_struct("StampedHardware")

@@ -63,21 +63,16 @@ pub fn execute(
     let world_from_map =
         MapTruth::from_start(&recorded.inner().world().world_from_base()).world_from_map;
 
-    let track_separation_m = track_separation_m(loaded)?;
     let scans_path = out.join("scans.jsonl");
     let mut log = ScanLogWriter::create(&scans_path)?;
-    let mut scan_recorder = ScanRecorder::new(recording, scenario, world_from_map);
-    let outcome = run_moving(
+    let outcome = drive_logged(
         &mut recorded,
-        &loaded.arm,
-        &base_from_imu,
-        track_separation_m,
-        &spec.drive,
-        |scan, _| {
-            scan_recorder.record(scan);
-            log.record(scan);
-        },
-    );
+        loaded,
+        spec,
+        recording,
+        world_from_map,
+        &mut log,
+    )?;
     let truth_path: Vec<Isometry3<f64>> = recorded
         .ground_truth()
         .iter()
@@ -125,33 +120,20 @@ pub fn execute_hw(
             path.display()
         )
     })?;
-    let file = crate::hw_backend::DevicesFile::read(devices)?;
-    let mut robot = crate::hw_backend::StampedHardware {
-        robot: crate::hw_backend::connect(&file)
-            .with_context(|| format!("the devices of {}", devices.display()))?,
-        device_ms: Vec::new(),
-    };
-    let base_from_imu = crate::run::base_from_imu(loaded)?;
-    let track_separation_m = track_separation_m(loaded)?;
+    let mut robot = crate::hw_backend::StampedHardware::connect(devices)?;
     let scans_path = out.join("scans.jsonl");
     let mut log = ScanLogWriter::create(&scans_path)?;
+    // The recording places the scans at the nominal start until the truth is read.
     let nominal = crate::run::analysis_nominal_start(scenario);
-    let mut scan_recorder = ScanRecorder::new(
-        recording,
-        scenario,
-        MapTruth::from_start(&nominal).world_from_map,
-    );
-    let outcome = run_moving(
+    let world_from_nominal = MapTruth::from_start(&nominal).world_from_map;
+    let outcome = drive_logged(
         &mut robot,
-        &loaded.arm,
-        &base_from_imu,
-        track_separation_m,
-        &spec.drive,
-        |scan, _| {
-            scan_recorder.record(scan);
-            log.record(scan);
-        },
-    );
+        loaded,
+        spec,
+        recording,
+        world_from_nominal,
+        &mut log,
+    )?;
     let moving = log.finish(outcome, robot.now())?;
     let truth = crate::run::TruthLog::read(truth_path)?;
     let lines = crate::hw_backend::lines_with_truth(&moving.scans, &robot.device_ms, Some(&truth))?;
@@ -173,6 +155,33 @@ pub fn execute_hw(
         recording,
         wall,
     )
+}
+
+/// Drives `spec`'s moving run on `robot`, each scan logged to `log` and to `recording`
+/// (placed by `world_from_map`); the run's outcome, for [`ScanLogWriter::finish`].
+fn drive_logged(
+    robot: &mut impl crawler_robot::devices::Robot,
+    loaded: &Loaded,
+    spec: &MappingSpec,
+    recording: &Recording,
+    world_from_map: Isometry3<f64>,
+    log: &mut ScanLogWriter,
+) -> anyhow::Result<Result<crawler_robot::sensing::MovingRun, crawler_robot::sensing::SensingError>>
+{
+    let base_from_imu = crate::run::base_from_imu(loaded)?;
+    let track_separation_m = track_separation_m(loaded)?;
+    let mut scan_recorder = ScanRecorder::new(recording, &loaded.scenario, world_from_map);
+    Ok(run_moving(
+        robot,
+        &loaded.arm,
+        &base_from_imu,
+        track_separation_m,
+        &spec.drive,
+        |scan, _| {
+            scan_recorder.record(scan);
+            log.record(scan);
+        },
+    ))
 }
 
 /// Analyses a run's `lines`, writes its report into `out` and returns it.

@@ -229,12 +229,7 @@ fn execute_sensing_hw(
     devices: &Path,
 ) -> anyhow::Result<f64> {
     let scenario = &loaded.scenario;
-    let file = crate::hw_backend::DevicesFile::read(devices)?;
-    let mut robot = crate::hw_backend::StampedHardware {
-        robot: crate::hw_backend::connect(&file)
-            .with_context(|| format!("the devices of {}", devices.display()))?,
-        device_ms: Vec::new(),
-    };
+    let mut robot = crate::hw_backend::StampedHardware::connect(devices)?;
     let base_from_imu = base_from_imu(loaded)?;
     let controller = SensingController::new(&loaded.arm, base_from_imu);
     // Where the scans are drawn in the recording: the nominal start until the truth is read.
