@@ -23,14 +23,19 @@ impl StoredPose {
         }
     }
 
-    /// The transform (the quaternion normalised).
+    /// The transform (the quaternion normalised, unless it is a unit quaternion to within
+    /// rounding: normalising one again moves its last bits, so a pose read back from a
+    /// run file would differ from the pose the run wrote).
     pub fn to_isometry(self) -> Isometry3<f64> {
         let [x, y, z] = self.xyz_m;
         let [qx, qy, qz, qw] = self.quat_xyzw;
-        Isometry3::from_parts(
-            Translation3::new(x, y, z),
-            UnitQuaternion::new_normalize(Quaternion::new(qw, qx, qy, qz)),
-        )
+        let quaternion = Quaternion::new(qw, qx, qy, qz);
+        let rotation = if (quaternion.norm_squared() - 1.0).abs() <= 8.0 * f64::EPSILON {
+            UnitQuaternion::new_unchecked(quaternion)
+        } else {
+            UnitQuaternion::new_normalize(quaternion)
+        };
+        Isometry3::from_parts(Translation3::new(x, y, z), rotation)
     }
 }
 

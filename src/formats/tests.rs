@@ -394,3 +394,24 @@ fn reports_read_back_equal_and_keep_their_keys() {
     assert_eq!(row["feature"], "corner");
     assert_eq!(sensing["noise"], "device, truth from the server");
 }
+
+#[test]
+fn a_pose_read_back_and_stored_again_keeps_every_bit() {
+    // A quaternion normalised once (as the truth log's reader does) and normalised again
+    // moved its last bits, and a replay's map frame then differed from the run's.
+    for (x, yaw) in [(0.3, -5.875e-8), (1.7, 0.4), (-2.0, 3.0)] {
+        let stored = pose(x, yaw);
+        let again = StoredPose::from_isometry(&stored.to_isometry());
+        let twice = StoredPose::from_isometry(&again.to_isometry());
+        assert_eq!(again, twice, "x {x}, yaw {yaw}");
+    }
+    let scaled = StoredPose {
+        xyz_m: [0.0; 3],
+        quat_xyzw: [0.0, 0.0, 0.0, 2.0],
+    };
+    let unit = scaled.to_isometry().rotation.quaternion().norm();
+    assert!(
+        (unit - 1.0).abs() < 1e-15,
+        "a scaled quaternion is normalised: {unit}"
+    );
+}
