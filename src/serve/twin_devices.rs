@@ -151,10 +151,12 @@ impl SharedTwin {
     }
 
     /// Steps `twin` to the robot time the wall clock says it is now (not past a stream's
-    /// hold). The clock thread does it every millisecond; a device does it before it
-    /// answers, so what it reads (its counter, the encoders) is of the moment the request
-    /// came, not of the clock thread's last step.
-    pub fn catch_up(&self, twin: &mut Inner) -> std::result::Result<(), DeviceError> {
+    /// hold), and returns that time. The clock thread does it every millisecond; a device
+    /// does it before it answers, so what it reads (the encoders) is of the moment the
+    /// request came, not of the clock thread's last step. The world moves in whole physics
+    /// steps and may stand up to one past that moment; the devices' counters read the
+    /// moment itself, as a free-running counter does.
+    pub fn catch_up(&self, twin: &mut Inner) -> std::result::Result<Timestamp, DeviceError> {
         let mut target_s = self.sim_start_s + self.started.elapsed().as_secs_f64() * self.speed;
         if let Some(hold) = twin.stream_hold {
             target_s = target_s.min(hold.as_secs_f64());
@@ -163,7 +165,9 @@ impl SharedTwin {
         if behind_s > 0.0 {
             twin.backend.wait(Duration::from_secs_f64(behind_s))?;
         }
-        Ok(())
+        Ok(Timestamp::from_duration(Duration::from_secs_f64(
+            target_s.max(0.0),
+        )))
     }
 
     /// Steps the simulation to follow the wall clock until `stop` is set or `done` says so;
@@ -197,12 +201,13 @@ fn time_ms(backend: &SimBackend) -> u32 {
     (backend.now().as_nanos() / 1_000_000) as u32
 }
 
-/// The twin's range finder as the URG device reads it.
-pub struct TwinUrg<'a>(pub &'a mut SimBackend);
+/// The twin's range finder as the URG device reads it, for a request that came at robot
+/// time `.1` (what [`SharedTwin::catch_up`] returned).
+pub struct TwinUrg<'a>(pub &'a mut SimBackend, pub Timestamp);
 
 impl ScanSource for TwinUrg<'_> {
     fn time_ms(&mut self) -> u32 {
-        self.0.lrf().clock().reading_ms(self.0.now())
+        self.0.lrf().clock().reading_ms(self.1)
     }
 
     fn scan(&mut self) -> Result<(u32, Vec<u16>), String> {
@@ -214,12 +219,13 @@ impl ScanSource for TwinUrg<'_> {
     }
 
     fn reset_time(&mut self) {
-        let now = self.0.now();
-        self.0.lrf_mut().clock_mut().reset(now);
+        let at = self.1;
+        self.0.lrf_mut().clock_mut().reset(at);
     }
 }
 
-/// The twin's tracks, encoders and accelerometer as the base MCU reads them.
+/// The twin's tracks, encoders and accelerometer as the base MCU reads them (its counter
+/// reads the world's time, the time of the readings it stamps).
 pub struct TwinBase<'a>(pub &'a mut SimBackend);
 
 impl BaseHardware for TwinBase<'_> {

@@ -60,11 +60,13 @@ impl UrgSession {
                 let mut locked = twin.lock();
                 // The request is answered as of its arrival (a failing twin is the clock
                 // thread's to report).
-                let _ = twin.catch_up(&mut locked);
+                let at = twin
+                    .catch_up(&mut locked)
+                    .unwrap_or_else(|_| locked.backend.now());
                 let before = locked.backend.now();
                 let reply = self
                     .device
-                    .handle_line(&line, &mut TwinUrg(&mut locked.backend));
+                    .handle_line(&line, &mut TwinUrg(&mut locked.backend, at));
                 let after = locked.backend.now();
                 if !self.device.streaming() {
                     locked.stream_hold = None;
@@ -103,7 +105,10 @@ impl UrgSession {
             if locked.backend.now() + step < hold {
                 return;
             }
-            let frame = self.device.stream_frame(&mut TwinUrg(&mut locked.backend));
+            let now = locked.backend.now();
+            let frame = self
+                .device
+                .stream_frame(&mut TwinUrg(&mut locked.backend, now));
             let after = locked.backend.now();
             locked.stream_hold = self
                 .device
