@@ -37,6 +37,11 @@ pub struct AccelerometerConfig {
     /// temperature drift (ADXL335: +-1 mg/degC), a few mg (3 mg = 0.03 m/s^2, a tilt error
     /// of 0.17 deg) over the temperature change of a run.
     pub bias_sigma_mps2: f64,
+    /// Cutoff of the single-pole output filter the readings pass through, Hz. Default 50:
+    /// the ADXL335's bandwidth with a 0.1 uF capacitor on each output (its datasheet's
+    /// 1 / (2 pi 32 kOhm C)), the usual choice for tilt sensing. The twin's readings then
+    /// follow the body's motion as the part does, and not the solver's step-to-step jitter.
+    pub bandwidth_hz: f64,
 }
 
 impl Default for AccelerometerConfig {
@@ -44,6 +49,7 @@ impl Default for AccelerometerConfig {
         Self {
             noise_sigma_mps2: 0.026,
             bias_sigma_mps2: 0.03,
+            bandwidth_hz: 50.0,
         }
     }
 }
@@ -61,6 +67,15 @@ impl AccelerometerConfig {
                     format!("{value} is outside the allowed range [0, 10]"),
                 ));
             }
+        }
+        if !(self.bandwidth_hz > 0.0 && self.bandwidth_hz <= 1e4) {
+            return Err((
+                format!("{prefix}.bandwidth_hz"),
+                format!(
+                    "{} is outside the allowed range (0, 10000]",
+                    self.bandwidth_hz
+                ),
+            ));
         }
         Ok(())
     }
@@ -117,7 +132,8 @@ impl AccelerometerEmulator {
         self.bias_mps2
     }
 
-    /// A sample now: the specific force at imu_link in imu_link, plus bias and noise.
+    /// A sample now: the specific force at imu_link in imu_link through the output
+    /// filter, plus bias and noise.
     /// Fails if the robot has no imu_link or the simulation is no longer finite.
     pub fn sample(&mut self, world: &SimWorld) -> Result<AccelSample> {
         let exact_mps2 = world

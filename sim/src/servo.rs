@@ -56,6 +56,8 @@ pub struct Servo {
     motor_rad: f64,
     /// The joint's angle on the last step, rad (for its speed).
     last_angle_rad: f64,
+    /// The joint's speed, low-passed over [`LOAD_SIDE_SPEED_TAU_S`], rad/s.
+    speed_radps: f64,
 }
 
 /// Smallest deflection of a link from its motor angle that says which way the load
@@ -66,6 +68,10 @@ const LOAD_SIDE_FRACTION_OF_PLAY: f64 = 0.1;
 /// Fastest a joint may turn for its deflection to be read as its load, rad/s: while it
 /// moves (after the play was crossed) the deflection is the position loop's lag.
 const LOAD_SIDE_STILL_RADPS: f64 = 0.02;
+/// Time constant of the speed compared with [`LOAD_SIDE_STILL_RADPS`], s: the solver's
+/// step-to-step jitter of the angle, divided by a short step, reads as speed; averaged
+/// over 20 ms the same motion reads alike at any time step.
+const LOAD_SIDE_SPEED_TAU_S: f64 = 0.02;
 
 impl Servo {
     /// The gains the scenario's physics settings give a servo of `limits`.
@@ -99,6 +105,7 @@ impl Servo {
             play_side: 0.0,
             motor_rad: initial_rad,
             last_angle_rad: initial_rad,
+            speed_radps: 0.0,
         }
     }
 
@@ -154,8 +161,11 @@ impl Servo {
         let setpoint_velocity = step / dt_s;
         if self.errors.backlash_rad > 0.0 {
             let angle_rad = self.angle_rad(multibody_joints);
-            let speed_radps = (angle_rad - self.last_angle_rad).abs() / dt_s;
+            let step_speed_radps = (angle_rad - self.last_angle_rad) / dt_s;
             self.last_angle_rad = angle_rad;
+            let gain = 1.0 - (-dt_s / LOAD_SIDE_SPEED_TAU_S).exp();
+            self.speed_radps += gain * (step_speed_radps - self.speed_radps);
+            let speed_radps = self.speed_radps.abs();
             let deflection = angle_rad - self.motor_rad;
             let threshold_rad = LOAD_SIDE_FRACTION_OF_PLAY * self.errors.backlash_rad;
             if speed_radps < LOAD_SIDE_STILL_RADPS && deflection.abs() > threshold_rad {

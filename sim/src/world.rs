@@ -61,6 +61,11 @@ struct ImuPoint {
     /// The point's acceleration in the world over the last step, m/s^2 (zero before the
     /// first step: the robot is placed at rest).
     acceleration_mps2: Vector3<f64>,
+    /// The acceleration through the accelerometer's single-pole output filter, m/s^2.
+    filtered_mps2: Vector3<f64>,
+    /// The filter's gain per step, `1 - exp(-dt / tau)` (exact for an input held over
+    /// the step).
+    filter_gain: f64,
 }
 
 impl std::fmt::Debug for SimWorld {
@@ -101,6 +106,11 @@ impl SimWorld {
         let params = IntegrationParameters {
             dt: physics.time_step_s as f32,
             friction_model: FrictionModel::Coulomb,
+            // Friction held in the stabilisation pass as well: without it the pass that
+            // pushes the tracks out of the ground slides them, and a robot standing still
+            // while its arm moved crept 0.5..1.5 mm and up to 1 mrad of yaw over a standing
+            // experiment, by amounts that changed with the time step.
+            friction_in_bias_pass: true,
             ..Default::default()
         };
         let mut bodies = RigidBodySet::new();
@@ -137,6 +147,12 @@ impl SimWorld {
                 // Every body is built at rest.
                 velocity_mps: Vector3::zeros(),
                 acceleration_mps2: Vector3::zeros(),
+                filtered_mps2: Vector3::zeros(),
+                filter_gain: 1.0
+                    - (-std::f64::consts::TAU
+                        * scenario.sensors.accelerometer.bandwidth_hz
+                        * physics.time_step_s)
+                        .exp(),
             });
         Ok(Self {
             tracks: TrackDriveState::new(
@@ -237,6 +253,7 @@ impl SimWorld {
         if let Some(imu) = &mut self.imu {
             imu.acceleration_mps2 = (velocity_mps - imu.velocity_mps) / dt_s;
             imu.velocity_mps = velocity_mps;
+            imu.filtered_mps2 += imu.filter_gain * (imu.acceleration_mps2 - imu.filtered_mps2);
         }
     }
 
@@ -265,8 +282,9 @@ impl SimWorld {
         self.imu.as_ref().map(|imu| imu.acceleration_mps2)
     }
 
-    /// What an ideal accelerometer at imu_link reads: the specific force in imu_link,
-    /// `R_world_from_imu^T * (a_imu_world - g_world)`, m/s^2 (+9.81 along z at rest on
+    /// What an error-free accelerometer at imu_link reads through its output filter
+    /// (`[sensors.accelerometer] bandwidth_hz`): the specific force in imu_link,
+    /// `R_world_from_imu^T * (a_filtered_world - g_world)`, m/s^2 (+9.81 along z at rest on
     /// level ground); `None` if the robot has no imu_link.
     pub fn imu_specific_force_mps2(&self) -> Option<Vector3<f64>> {
         let imu = self.imu.as_ref()?;
@@ -275,7 +293,7 @@ impl SimWorld {
         Some(
             world_from_imu
                 .rotation
-                .inverse_transform_vector(&(imu.acceleration_mps2 - gravity_mps2)),
+                .inverse_transform_vector(&(imu.filtered_mps2 - gravity_mps2)),
         )
     }
 
@@ -460,7 +478,7 @@ mod tests {
     #[test]
     fn waits_shorter_than_a_step_add_up_to_the_requested_time() {
         let mut world = flat_world();
-        assert_eq!(world.time_step(), Duration::from_millis(2));
+        assert_eq!(world.time_step(), Duration::from_millis(4));
         for _ in 0..1000 {
             world.advance(Duration::from_micros(500)).expect("step");
         }

@@ -6,8 +6,10 @@ use serde::Deserialize;
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct PhysicsConfig {
-    /// Physics time step, s. Default 0.002 (500 Hz): the servo loop and the track contacts
-    /// stay stable and a 100 ms LRF sweep spans 50 steps.
+    /// Physics time step, s. Default 0.004 (250 Hz; the solver takes four substeps of
+    /// 1 ms in each): the standing experiments' reference points land within 0.1 mm of
+    /// those at 0.25 ms and the corridor's odometry within 2 mm of 1 ms, and a 100 ms LRF
+    /// sweep spans 25 steps (each beam is cast from the pose interpolated to its time).
     pub time_step_s: f64,
     /// Gravity along world z, m/s^2. Default -9.81.
     pub gravity_z_mps2: f64,
@@ -42,7 +44,7 @@ pub struct PhysicsConfig {
 impl Default for PhysicsConfig {
     fn default() -> Self {
         Self {
-            time_step_s: 0.002,
+            time_step_s: 0.004,
             gravity_z_mps2: -9.81,
             track_friction: 0.9,
             body_friction: 0.5,
