@@ -312,8 +312,8 @@ enum BenchCommand {
     /// Whole experiments (`twin run`, outputs written under out/bench/): wall time and
     /// real-time factor.
     Run {
-        /// The scenario files.
-        #[arg(default_values = ["scenarios/stairs.toml", "scenarios/valley.toml", "scenarios/cave.toml"])]
+        /// The scenario files (by default the paper's four experiments).
+        #[arg(default_values = ["scenarios/stairs.toml", "scenarios/valley.toml", "scenarios/cave.toml", "scenarios/corridor.toml"])]
         scenarios: Vec<PathBuf>,
         /// Number of runs of each.
         #[arg(long, default_value_t = 5)]
