@@ -476,6 +476,40 @@ mod tests {
     }
 
     #[test]
+    fn the_accelerometer_reads_the_motion_through_its_output_filter() {
+        // The belts ramp at 2 m/s^2 from rest: the body's acceleration jumps in the first
+        // steps, and the reading follows it with the 50 Hz filter's 3.2 ms time constant.
+        let mut world = flat_world();
+        world.advance(Duration::from_millis(500)).expect("settle");
+        world.set_track_speeds(TrackSpeeds {
+            left_mps: 0.5,
+            right_mps: 0.5,
+        });
+        let gain = 1.0 - (-std::f64::consts::TAU * 50.0 * 0.004_f64).exp();
+        let mut filtered_x = world.imu_acceleration_mps2().expect("imu").x;
+        let mut largest_lag: f64 = 0.0;
+        for _ in 0..25 {
+            world.step().expect("step");
+            let truth = world.imu_acceleration_mps2().expect("imu");
+            filtered_x += gain * (truth.x - filtered_x);
+            let read = world.imu_specific_force_mps2().expect("imu");
+            // Level ground, the body's x forward: the reading's x is the filtered forward
+            // acceleration.
+            assert!(
+                (read.x - filtered_x).abs() < 0.05,
+                "read {:.3} m/s^2, truth through the filter {filtered_x:.3}, unfiltered {:.3}",
+                read.x,
+                truth.x
+            );
+            largest_lag = largest_lag.max((truth.x - read.x).abs());
+        }
+        assert!(
+            largest_lag > 0.3,
+            "the reading follows the body at once (largest lag {largest_lag:.3} m/s^2)"
+        );
+    }
+
+    #[test]
     fn waits_shorter_than_a_step_add_up_to_the_requested_time() {
         let mut world = flat_world();
         assert_eq!(world.time_step(), Duration::from_millis(4));

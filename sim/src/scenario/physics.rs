@@ -7,9 +7,10 @@ use serde::Deserialize;
 #[serde(deny_unknown_fields, default)]
 pub struct PhysicsConfig {
     /// Physics time step, s. Default 0.004 (250 Hz; the solver takes four substeps of
-    /// 1 ms in each): the standing experiments' reference points land within 0.1 mm of
-    /// those at 0.25 ms and the corridor's odometry within 2 mm of 1 ms, and a 100 ms LRF
-    /// sweep spans 25 steps (each beam is cast from the pose interpolated to its time).
+    /// 1 ms in each): the standing experiments' reference points land within 0.12 mm of
+    /// distance and 0.3 mm of position of those at 0.25 ms (2 ms: 0.09 and 0.24), the
+    /// corridor's odometry within 2 mm of 1 ms, and a 100 ms LRF sweep spans 25 steps (each
+    /// beam is cast from the pose interpolated to its time).
     pub time_step_s: f64,
     /// Gravity along world z, m/s^2. Default -9.81.
     pub gravity_z_mps2: f64,
