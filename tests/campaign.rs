@@ -23,6 +23,14 @@ fn run(campaign_file: &str, out: &Path, extra: &[&str]) -> Outcome {
     campaign(&[&["run", campaign_file, "--out", &out], extra].concat())
 }
 
+/// Runs `campaign_file` into `out`, asserting it succeeds and prints `tally` (e.g. "8 runs,
+/// 8 done").
+fn run_ok(campaign_file: &str, out: &Path, extra: &[&str], tally: &str) {
+    let outcome = run(campaign_file, out, extra);
+    assert!(outcome.success, "{}", outcome.stderr);
+    assert!(outcome.stdout.contains(tally), "{}", outcome.stdout);
+}
+
 fn merged(out: &Path) -> (String, Value) {
     let outcome = campaign(&["merge", &out.display().to_string()]);
     assert!(outcome.success, "merge: {}", outcome.stderr);
@@ -35,22 +43,15 @@ fn merged(out: &Path) -> (String, Value) {
 fn the_smoke_campaign_gives_one_summary_with_two_jobs_and_as_two_shards() {
     let dir = temp_files(&[]);
     let (local, sharded) = (dir.path().join("local"), dir.path().join("sharded"));
-    let outcome = run(SMOKE, &local, &["--jobs", "2"]);
-    assert!(outcome.success, "{}", outcome.stderr);
-    assert!(
-        outcome.stdout.contains("8 runs, 8 done"),
-        "{}",
-        outcome.stdout
-    );
+    run_ok(SMOKE, &local, &["--jobs", "2"], "8 runs, 8 done");
     // Two shards, the second as a Slurm array task would run it (its index from the
     // environment is tested in the library; here both take --shard).
     for shard in ["1/2", "0/2"] {
-        let outcome = run(SMOKE, &sharded, &["--jobs", "1", "--shard", shard]);
-        assert!(outcome.success, "{}", outcome.stderr);
-        assert!(
-            outcome.stdout.contains("4 runs, 4 done"),
-            "{}",
-            outcome.stdout
+        run_ok(
+            SMOKE,
+            &sharded,
+            &["--jobs", "1", "--shard", shard],
+            "4 runs, 4 done",
         );
     }
     let (local_text, summary) = merged(&local);
@@ -110,13 +111,7 @@ fn a_campaign_resumes_where_it_stopped_and_a_merge_lists_what_is_missing() {
     let again = run(SMOKE, &out, &["--shard", "0/4"]);
     assert_eq!(again.code, Some(1), "{}", again.stderr);
     assert!(again.stderr.contains("--resume"), "{}", again.stderr);
-    let resumed = run(SMOKE, &out, &["--resume"]);
-    assert!(resumed.success, "{}", resumed.stderr);
-    assert!(
-        resumed.stdout.contains("8 runs, 6 done, 2 skipped"),
-        "{}",
-        resumed.stdout
-    );
+    run_ok(SMOKE, &out, &["--resume"], "8 runs, 6 done, 2 skipped");
     let (_, whole) = merged(&out);
     assert_eq!(whole["done"], 8);
 }
