@@ -271,7 +271,7 @@ fn the_corridor_mapping_run_through_the_drivers_is_measured_against_the_servers_
     for (speed, link, odometry_tolerance) in [
         (SPEED, "direct", 0.05),
         (1.0, "direct", 0.05),
-        (SPEED, "bluetooth", 0.08),
+        (SPEED, "bluetooth", 0.14),
     ] {
         let record = (speed == SPEED && link == "direct").then_some(rrd.as_path());
         let (hw, stdout) = corridor_through_the_drivers(dir.path(), speed, link, record);
@@ -296,10 +296,12 @@ fn the_corridor_mapping_run_through_the_drivers_is_measured_against_the_servers_
             "{what}: step 0 off by up to {largest_ms} ms"
         );
         assert!(drift_ppm.abs() < 10.0, "{what}: drift {drift_ppm} ppm");
-        // The odometry integrates the same encoders over the same drive: measured 83.9..
-        // 84.0 mm through direct links, 83.9..84.4 direct. Over Bluetooth 88.5: the control
-        // loop waits on the link, so its scans fall some 30 mm further along, where the
-        // drift (growing with the square of the distance) is larger.
+        // The odometry integrates the same encoders over the same drive: measured 118.1..
+        // 118.7 mm through direct links, 115.5..117.7 direct. Over Bluetooth 128.3..128.7:
+        // the control loop waits on the link, so its scans fall some 30 mm further along,
+        // where the drift (growing with the square of the distance) is larger, and the
+        // arm's moves start later in the drive; at the 8 ms step the tracks' slip, 16 %
+        // short of its converged value, moves with when they start.
         let hw_odometry = ate(&hw, "odometry");
         for sim in &direct {
             let sim_odometry = ate(sim, "odometry");

@@ -52,10 +52,10 @@ fn assert_obstacle_faces(report: &Value, offset_mm: f64, angle_deg: f64) {
 }
 
 /// Bounds from the measured values (ideal profile, default noise, seeds 0..7 at mirror
-/// phases 0, 25, 50 and 75 ms: ATE odometry 83.9..84.4 mm, ICP nearest 10.8..34.4 mm,
-/// interpolated 6.8..45.1 mm, at most 0.53 of the odometry's; map RMS at most 24.5 mm, p95
-/// 59.4 mm) with room for seed and platform, tight enough that a mapper that does not
-/// register (the odometry's 84 mm) fails.
+/// phases 0, 25, 50 and 75 ms: ATE odometry 124.2..125.2 mm, ICP nearest 10.6..35.4 mm,
+/// interpolated 7.4..41.3 mm, at most 0.33 of the odometry's; map RMS at most 25.2 mm, p95
+/// 55.2 mm) with room for seed and platform, tight enough that a mapper that does not
+/// register (the odometry's 125 mm) fails.
 #[test]
 fn the_corridor_run_measures_every_method_and_both_icp_methods_remove_the_drift() {
     let dir = temp_files(&[]);
@@ -205,16 +205,17 @@ fn the_corridor_run_measures_every_method_and_both_icp_methods_remove_the_drift(
 /// The paper's robot (the scenario's default, real profile): eq. (1) from the commanded
 /// angles while the arm lags its triangle wave, with the calibration errors and the range
 /// offset. Measured over seeds 0..7 at mirror phases 0, 25, 50 and 75 ms: ICP ATE nearest
-/// 11.5..47.0 mm, interpolated 8.4..50.0 mm, at most 0.59 of the odometry's, map RMS at most
-/// 37.3 mm, p95 70.9 mm, odometry 83.8..84.4 mm; the bounds leave room for seed and platform
-/// and still fail a mapper that does not register (the odometry's 84 mm).
+/// 12.1..42.6 mm, interpolated 9.6..56.3 mm, at most 0.45 of the odometry's, map RMS at most
+/// 37.3 mm, p95 83.5 mm, odometry 123.8..125.2 mm (the heading a 0.3 % differential gives
+/// through the skid-steer's slip; 138 mm with 1/4 ms steps); the bounds leave room for seed
+/// and platform and still fail a mapper that does not register (the odometry's 125 mm).
 #[test]
 fn on_the_real_profile_both_icp_methods_still_remove_most_of_the_drift() {
     let dir = temp_files(&[]);
     let report = run(dir.path(), &[]);
     assert_eq!(report["profile"], "real", "the corridor's default profile");
     let odometry = metric(&report, "odometry", "ate_rms_mm");
-    assert_within("odometry ATE, mm", odometry, 60.0, 120.0);
+    assert_within("odometry ATE, mm", odometry, 100.0, 150.0);
     for method in ["icp_nearest", "icp_interpolated"] {
         let ate = metric(&report, method, "ate_rms_mm");
         assert_within(&format!("{method} ATE, mm"), ate, 0.0, 70.0);
@@ -253,12 +254,7 @@ fn a_moving_scan_is_posed_by_the_odometry_at_its_own_time() {
     // and takes 71 ms; at 0.2 m/s the mean of the poses read before and after it lands
     // 5.2..5.4 mm from where the robot was at the scan's front step (measured); the pose
     // interpolated to that time, 0.2..1.5 mm.
-    let experiment = crawler_twin::Experiment::load("scenarios/corridor.toml")
-        .and_then(|e| e.with_field("physics.track_ground_speed_error", vec![0.0, 0.0]))
-        .and_then(|e| e.with_field("mapping.drive.distance_m", 2.5))
-        .unwrap_or_else(|err| panic!("{err}"))
-        .with_noise(crawler_twin::NoiseMode::None);
-    let outcome = experiment.run_twin().unwrap_or_else(|err| panic!("{err}"));
+    let outcome = straight_corridor_drive();
     let report = outcome.report.as_mapping().expect("a mapping run");
     let map_from_world = report.map_origin_in_world.to_isometry().inverse();
     let mut worst_mm: f64 = 0.0;
@@ -280,4 +276,30 @@ fn a_moving_scan_is_posed_by_the_odometry_at_its_own_time() {
         worst_mm < 3.0,
         "a scan's pose {worst_mm:.2} mm off its own time's"
     );
+}
+
+/// 2.5 m of the corridor's drive, the arm on its triangle wave, on tracks that roll true
+/// and without noise.
+fn straight_corridor_drive() -> crawler_twin::RunOutcome {
+    crawler_twin::Experiment::load("scenarios/corridor.toml")
+        .and_then(|e| e.with_field("physics.track_ground_speed_error", vec![0.0, 0.0]))
+        .and_then(|e| e.with_field("mapping.drive.distance_m", 2.5))
+        .unwrap_or_else(|err| panic!("{err}"))
+        .with_noise(crawler_twin::NoiseMode::None)
+        .run_twin()
+        .unwrap_or_else(|err| panic!("{err}"))
+}
+
+#[test]
+fn driving_straight_on_true_tracks_while_the_arm_swings_keeps_the_heading() {
+    // The arm's reaction on the body must not steer it. Measured over 2.5 m: 0.012 deg;
+    // with the servos' pull uncapped at a move's start it was 0.21 deg (and the robot ran
+    // 10 mm ahead of its belts). The corridor's 0.3 % differential turns the robot some
+    // 2 deg over the same distance.
+    let outcome = straight_corridor_drive();
+    let last = outcome.lines.last().expect("scans");
+    let truth = last.truth.as_ref().expect("the twin knows its poses");
+    let rotation = truth.world_from_base.to_isometry().rotation;
+    let yaw_deg = rotation.euler_angles().2.to_degrees();
+    assert_within("yaw after 2.5 m on true tracks, deg", yaw_deg, -0.05, 0.05);
 }

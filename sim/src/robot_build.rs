@@ -2,7 +2,8 @@
 //!
 //! Links joined by fixed joints share one rigid body (their colliders and inertials are
 //! merged); each revolute joint starts a new body, joined to its parent by a multibody
-//! joint with a force-based position motor: the servo.
+//! joint whose implicit spring and damper (at the stall torque, its capped motor) are the
+//! servo's position loop.
 
 use std::collections::VecDeque;
 
@@ -140,12 +141,6 @@ pub(crate) fn build_robot(
                 [joint.limits.lower_rad as f32, joint.limits.upper_rad as f32],
             )
             .motor_model(JointAxis::AngX, MotorModel::ForceBased)
-            .motor_position(
-                JointAxis::AngX,
-                joint.initial_rad as f32,
-                servo_gains.stiffness as f32,
-                servo_gains.damping as f32,
-            )
             .motor_max_force(JointAxis::AngX, joint.limits.effort_nm as f32)
             .build();
         let handle = multibody_joints

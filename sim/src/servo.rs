@@ -2,8 +2,16 @@
 //! its rated speed, pushing with no more than its rated torque.
 //!
 //! The speed limit is a setpoint that ramps toward the command (as a servo's internal
-//! controller effectively does); the torque limit is the motor's force cap; between them
-//! a force-based PD motor (N m/rad, N m s/rad) plays the servo's position loop.
+//! controller effectively does); between it and the joint a PD law (N m/rad, N m s/rad)
+//! plays the servo's position loop, capped at the stall torque.
+//!
+//! Below the stall torque the PD law is the multibody joint's own implicit spring and
+//! damper, integrated with the generalised dynamics: `k (s - q) + d (s' - q')` is a spring
+//! of stiffness `k` toward `s + (d / k) s'` and a damper `d`, and a static load bends it by
+//! exactly `tau / k`. As a motor constraint, solved once per substep ahead of the tracks'
+//! contacts, the same law came out up to a third softer at the 2 ms substeps of an 8 ms
+//! step. At the stall torque the motor constraint takes over, its impulse capped in every
+//! substep.
 //!
 //! A real servo errs ([`ServoErrors`], from the error profile): it drives to its command
 //! plus its neutral's offset; it stops once the command is within half its dead band, so
@@ -72,6 +80,8 @@ const LOAD_SIDE_STILL_RADPS: f64 = 0.02;
 /// step-to-step jitter of the angle, divided by a short step, reads as speed; averaged
 /// over 20 ms the same motion reads alike at any time step.
 const LOAD_SIDE_SPEED_TAU_S: f64 = 0.02;
+/// A revolute joint's free axis in rapier's spatial layout (linear x, y, z, angular x..).
+const ANG_X: usize = 3;
 
 impl Servo {
     /// The gains the scenario's physics settings give a servo of `limits`.
@@ -173,16 +183,48 @@ impl Servo {
             }
         }
         self.motor_rad = self.setpoint_rad + self.play_side * 0.5 * self.errors.backlash_rad;
-        if let Some((multibody, link_id)) = multibody_joints.get_mut(self.handle)
-            && let Some(link) = multibody.link_mut(link_id)
-        {
+        let (k, d) = (self.gains.stiffness, self.gains.damping);
+        if k <= 0.0 {
+            return;
+        }
+        let Some((multibody, link_id)) = multibody_joints.get_mut(self.handle) else {
+            return;
+        };
+        let Some(dof) = multibody.link(link_id).map(|link| link.assembly_id()) else {
+            return;
+        };
+        let speed_radps = multibody
+            .generalized_velocity()
+            .get(dof)
+            .map_or(0.0, |&v| f64::from(v));
+        let Some(link) = multibody.link_mut(link_id) else {
+            return;
+        };
+        let angle_rad = f64::from(link.joint.coords()[ANG_X]);
+        let rest_rad = self.motor_rad + setpoint_velocity * d / k;
+        let saturated =
+            (k * (rest_rad - angle_rad) - d * speed_radps).abs() > self.limits.effort_nm;
+        let loop_damping = if saturated {
+            // At the stall torque (a move's start, an obstacle, a load it cannot carry):
+            // the motor constraint, whose impulse is capped in every substep. Uncapped, the
+            // spring's pull at a move's start reached six times the stall torque, and its
+            // reaction slid the tracks: up to 10 mm over a 2.5 m drive on true tracks.
+            link.joint.set_spring(ANG_X, 0.0, 0.0);
             link.joint.data.set_motor(
                 JointAxis::AngX,
                 self.motor_rad as f32,
                 setpoint_velocity as f32,
-                self.gains.stiffness as f32,
-                self.gains.damping as f32,
+                k as f32,
+                d as f32,
             );
+            0.0
+        } else {
+            link.joint.set_spring(ANG_X, k as f32, rest_rad as f32);
+            link.joint.data.motor_axes.remove(JointAxesMask::ANG_X);
+            d
+        };
+        if dof < multibody.damping().len() {
+            multibody.damping_mut()[dof] = (loop_damping + self.viscous_damping) as f32;
         }
     }
 
@@ -191,15 +233,17 @@ impl Servo {
         multibody_joints
             .get(self.handle)
             .and_then(|(multibody, link_id)| multibody.link(link_id))
-            .map_or(f64::NAN, |link| link.joint.coords()[3] as f64)
+            .map_or(f64::NAN, |link| f64::from(link.joint.coords()[ANG_X]))
     }
 
-    /// Sets the joint's viscous damping (URDF `<dynamics damping>`) on its degree of freedom.
+    /// Sets the joint's damping on its degree of freedom: the position loop's and the
+    /// joint's own viscous damping (URDF `<dynamics damping>`), both implicit (each step
+    /// sets it again, without the loop's while the motor constraint holds the joint).
     pub(crate) fn apply_joint_damping(&self, multibody: &mut Multibody, link_id: usize) {
         if let Some(dof) = multibody.link(link_id).map(|link| link.assembly_id())
             && dof < multibody.damping().len()
         {
-            multibody.damping_mut()[dof] = self.viscous_damping as f32;
+            multibody.damping_mut()[dof] = (self.gains.damping + self.viscous_damping) as f32;
         }
     }
 

@@ -120,6 +120,11 @@ impl TrackDriveState {
         }
     }
 
+    /// Whether both belts stand still and are commanded to: the robot is not driving.
+    pub fn at_rest(&self) -> bool {
+        self.belt_mps == [0.0; 2] && self.commanded_mps == [0.0; 2]
+    }
+
     /// The contact hook for the current belt speeds: the speed the belt surface really
     /// has at the ground, which the encoders (sprocket turns times the nominal radius) do
     /// not see.

@@ -106,10 +106,7 @@ impl SimWorld {
         let params = IntegrationParameters {
             dt: physics.time_step_s as f32,
             friction_model: FrictionModel::Coulomb,
-            // Friction held in the stabilisation pass as well: without it the pass that
-            // pushes the tracks out of the ground slides them, and a robot standing still
-            // while its arm moved crept 0.5..1.5 mm and up to 1 mrad of yaw over a standing
-            // experiment, by amounts that changed with the time step.
+            // Set on every step by the drive state (see `step`).
             friction_in_bias_pass: true,
             ..Default::default()
         };
@@ -201,6 +198,14 @@ impl SimWorld {
         }
         let dt_s = self.step_nanos as f64 * 1e-9;
         self.tracks.advance(dt_s);
+        // Friction in the stabilisation pass holds a standing robot: without it the pass
+        // that pushes the tracks out of the ground slides them, and a robot standing still
+        // while its arm moved crept 0.5..1.5 mm and up to 1 mrad of yaw, by amounts that
+        // changed with the step. While the belts run it is left out: it also holds the
+        // skid-steer's small lateral slips, and the heading a 0.3 % differential gives came
+        // out 40 % short of the converged one (corridor odometry ATE 84 against 138 mm at
+        // 1/4 ms steps; without it 125 at the 4 ms step, 135 at 1 ms).
+        self.params.friction_in_bias_pass = self.tracks.at_rest();
         for servo in &mut self.robot.servos {
             servo.advance(dt_s, &mut self.multibody_joints);
         }
@@ -464,10 +469,15 @@ mod tests {
     use super::*;
 
     fn flat_world() -> SimWorld {
+        flat_world_with("")
+    }
+
+    /// Flat ground, with `extra` TOML appended to the scenario.
+    fn flat_world_with(extra: &str) -> SimWorld {
         let source =
             std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../scenarios/inline.toml");
         let scenario = Scenario::from_toml_str(
-            "name = \"t\"\n[robot]\nurdf = \"../urdf/crawler.urdf\"\n",
+            &format!("name = \"t\"\n[robot]\nurdf = \"../urdf/crawler.urdf\"\n{extra}"),
             &source,
         )
         .expect("scenario");
@@ -478,14 +488,16 @@ mod tests {
     #[test]
     fn the_accelerometer_reads_the_motion_through_its_output_filter() {
         // The belts ramp at 2 m/s^2 from rest: the body's acceleration jumps in the first
-        // steps, and the reading follows it with the 50 Hz filter's 3.2 ms time constant.
-        let mut world = flat_world();
+        // steps, and the reading follows it with the 50 Hz filter's 3.2 ms time constant
+        // (at 2 ms steps, so that the filter shows: at the default 8 ms it passes 92 % of
+        // a step's change).
+        let mut world = flat_world_with("[physics]\ntime_step_s = 0.002\n");
         world.advance(Duration::from_millis(500)).expect("settle");
         world.set_track_speeds(TrackSpeeds {
             left_mps: 0.5,
             right_mps: 0.5,
         });
-        let gain = 1.0 - (-std::f64::consts::TAU * 50.0 * 0.004_f64).exp();
+        let gain = 1.0 - (-std::f64::consts::TAU * 50.0 * world.time_step().as_secs_f64()).exp();
         let mut filtered_x = world.imu_acceleration_mps2().expect("imu").x;
         let mut largest_lag: f64 = 0.0;
         for _ in 0..25 {
@@ -512,19 +524,19 @@ mod tests {
     #[test]
     fn waits_shorter_than_a_step_add_up_to_the_requested_time() {
         let mut world = flat_world();
-        assert_eq!(world.time_step(), Duration::from_millis(4));
+        assert_eq!(world.time_step(), Duration::from_millis(8));
         for _ in 0..1000 {
-            world.advance(Duration::from_micros(500)).expect("step");
+            world.advance(Duration::from_millis(1)).expect("step");
         }
         assert_eq!(
             world.time(),
-            Timestamp::from_nanos(500_000_000),
-            "1000 waits of 0.5 ms"
+            Timestamp::from_nanos(1_000_000_000),
+            "1000 waits of 1 ms"
         );
         world.advance(Duration::from_micros(2500)).expect("step");
         assert_eq!(
             world.time(),
-            Timestamp::from_nanos(504_000_000),
+            Timestamp::from_nanos(1_008_000_000),
             "a wait ends on the next whole step"
         );
     }

@@ -155,13 +155,19 @@ impl SharedTwin {
     /// does it before it answers, so what it reads (the encoders) is of the moment the
     /// request came, not of the clock thread's last step. The world moves in whole physics
     /// steps and may stand up to one past that moment; the devices' counters read the
-    /// moment itself, as a free-running counter does.
+    /// moment itself, as a free-running counter does. Held, the world stops short of the
+    /// hold, within one step before it: a step ending past a scan's start would have the
+    /// first beams of that scan behind it, whatever the step (it need not divide 100 ms).
     pub fn catch_up(&self, twin: &mut Inner) -> std::result::Result<Timestamp, DeviceError> {
         let mut target_s = self.sim_start_s + self.started.elapsed().as_secs_f64() * self.speed;
+        let mut step_to_s = target_s;
         if let Some(hold) = twin.stream_hold {
-            target_s = target_s.min(hold.as_secs_f64());
+            let hold_s = hold.as_secs_f64();
+            target_s = target_s.min(hold_s);
+            let step_s = twin.backend.world().time_step().as_secs_f64();
+            step_to_s = target_s.min(hold_s - step_s);
         }
-        let behind_s = target_s - twin.backend.now().as_secs_f64();
+        let behind_s = step_to_s - twin.backend.now().as_secs_f64();
         if behind_s > 0.0 {
             twin.backend.wait(Duration::from_secs_f64(behind_s))?;
         }

@@ -6,11 +6,12 @@ use serde::Deserialize;
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct PhysicsConfig {
-    /// Physics time step, s. Default 0.004 (250 Hz; the solver takes four substeps of
-    /// 1 ms in each): the standing experiments' reference points land within 0.12 mm of
-    /// distance and 0.3 mm of position of those at 0.25 ms (2 ms: 0.09 and 0.24), the
-    /// corridor's odometry within 2 mm of 1 ms, and a 100 ms LRF sweep spans 25 steps (each
-    /// beam is cast from the pose interpolated to its time).
+    /// Physics time step, s. Default 0.008 (125 Hz; the solver takes four substeps of
+    /// 2 ms in each): the standing experiments' reference points land within 0.11 mm of
+    /// distance and 0.18 mm of position of those at 0.25 ms steps, the corridor's odometry
+    /// ATE 16 % short of its converged value (the tracks' skid-steer slip; README, "Speed"),
+    /// and a 100 ms LRF sweep spans 12.5 steps (each beam is cast from the pose
+    /// interpolated to its own time).
     pub time_step_s: f64,
     /// Gravity along world z, m/s^2. Default -9.81.
     pub gravity_z_mps2: f64,
@@ -45,7 +46,7 @@ pub struct PhysicsConfig {
 impl Default for PhysicsConfig {
     fn default() -> Self {
         Self {
-            time_step_s: 0.004,
+            time_step_s: 0.008,
             gravity_z_mps2: -9.81,
             track_friction: 0.9,
             body_friction: 0.5,

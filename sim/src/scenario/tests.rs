@@ -25,7 +25,7 @@ fn error_of(text: &str) -> String {
 fn a_minimal_scenario_takes_every_default() {
     let scenario = Scenario::from_toml_str(MINIMAL, &inline_source()).expect("valid");
     assert!(scenario.scene.ground.enabled);
-    assert_eq!(scenario.physics.time_step_s, 0.004);
+    assert_eq!(scenario.physics.time_step_s, 0.008);
     assert!(
         scenario.urdf_path().is_file(),
         "{}",
