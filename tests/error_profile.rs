@@ -277,11 +277,11 @@ fn commanded_angles_alone_leave_out_the_sag_the_gravity_load_gives() {
             }
         }
     }
-    // Measured: 0.010 deg at a 2 ms step, 0.028 deg at the default 4 ms (the shoulder rests
-    // 0.29 deg down against tau / k's 0.265: the motor's spring is solved over four 1 ms
-    // substeps, and comes out some 9 % softer than k).
+    // Measured: 0.0014 deg at the default 8 ms (the loop is the joint's implicit spring;
+    // as a motor constraint it came out 9 % softer than k at 4 ms steps, 0.028 deg off,
+    // and 28 % at 8 ms, 0.076 deg).
     println!("largest miss of tau / k over every scan and joint: {worst_deg:.4} deg");
-    assert!(worst_deg < 0.035, "sag off tau / k by {worst_deg:.4} deg");
+    assert!(worst_deg < 0.01, "sag off tau / k by {worst_deg:.4} deg");
 }
 
 /// The arm's resting angles on flat ground after moving from the start pose

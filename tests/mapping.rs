@@ -52,10 +52,10 @@ fn assert_obstacle_faces(report: &Value, offset_mm: f64, angle_deg: f64) {
 }
 
 /// Bounds from the measured values (ideal profile, default noise, seeds 0..7 at mirror
-/// phases 0, 25, 50 and 75 ms: ATE odometry 124.2..125.2 mm, ICP nearest 10.6..35.4 mm,
-/// interpolated 7.4..41.3 mm, at most 0.33 of the odometry's; map RMS at most 25.2 mm, p95
-/// 55.2 mm) with room for seed and platform, tight enough that a mapper that does not
-/// register (the odometry's 125 mm) fails.
+/// phases 0, 25, 50 and 75 ms: ATE odometry 115.0..116.2 mm, ICP nearest 8.3..36.1 mm,
+/// interpolated 6.7..41.8 mm, at most 0.36 of the odometry's; map RMS at most 27.1 mm, p95
+/// 57.9 mm) with room for seed and platform, tight enough that a mapper that does not
+/// register (the odometry's 116 mm) fails.
 #[test]
 fn the_corridor_run_measures_every_method_and_both_icp_methods_remove_the_drift() {
     let dir = temp_files(&[]);
@@ -205,10 +205,11 @@ fn the_corridor_run_measures_every_method_and_both_icp_methods_remove_the_drift(
 /// The paper's robot (the scenario's default, real profile): eq. (1) from the commanded
 /// angles while the arm lags its triangle wave, with the calibration errors and the range
 /// offset. Measured over seeds 0..7 at mirror phases 0, 25, 50 and 75 ms: ICP ATE nearest
-/// 12.1..42.6 mm, interpolated 9.6..56.3 mm, at most 0.45 of the odometry's, map RMS at most
-/// 37.3 mm, p95 83.5 mm, odometry 123.8..125.2 mm (the heading a 0.3 % differential gives
-/// through the skid-steer's slip; 138 mm with 1/4 ms steps); the bounds leave room for seed
-/// and platform and still fail a mapper that does not register (the odometry's 125 mm).
+/// 11.5..39.9 mm and once 98.0 (a wrong registration kept, seed 3 at 25 ms), interpolated
+/// 11.5..53.1 mm, otherwise at most 0.46 of the odometry's, map RMS at most 38.5 mm, p95
+/// 70.9 mm, odometry 114.7..115.9 mm (the heading a 0.3 % differential gives through the
+/// skid-steer's slip; 138 mm with 1/4 ms steps); the bounds leave room for seed and
+/// platform and still fail a mapper that does not register (the odometry's 115 mm).
 #[test]
 fn on_the_real_profile_both_icp_methods_still_remove_most_of_the_drift() {
     let dir = temp_files(&[]);

@@ -203,8 +203,8 @@ impl SimWorld {
         // while its arm moved crept 0.5..1.5 mm and up to 1 mrad of yaw, by amounts that
         // changed with the step. While the belts run it is left out: it also holds the
         // skid-steer's small lateral slips, and the heading a 0.3 % differential gives came
-        // out 40 % short of the converged one (corridor odometry ATE 84 against 138 mm at
-        // 1/4 ms steps; without it 125 at the 4 ms step, 135 at 1 ms).
+        // out 39 % short of the converged one (corridor odometry ATE 84 mm at 4 ms steps
+        // against 138 at 1/4 ms; without it 116 at the 8 ms step, 126 at 4, 135 at 1 ms).
         self.params.friction_in_bias_pass = self.tracks.at_rest();
         for servo in &mut self.robot.servos {
             servo.advance(dt_s, &mut self.multibody_joints);
