@@ -1,85 +1,22 @@
 //! The emulated 3-axis accelerometer on the body's main board: the specific force at
 //! imu_link (from the world's tracked acceleration) plus a MEMS sensor's white noise and a
-//! constant per-axis bias, both seeded. Its configuration is `[sensors.accelerometer]`.
+//! constant per-axis bias, both seeded. Its configuration is `[sensors.accelerometer]`
+//! ([`AccelerometerConfig`], scenario data).
 
 use crawler_robot::devices::AccelSample;
 use nalgebra::Vector3;
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use rand_distr::StandardNormal;
-use serde::Deserialize;
 
 use crate::error::{Result, SimError};
 use crate::noise_mode::NoiseMode;
+pub use crate::scenario::AccelerometerConfig;
+pub use crate::world::IMU_LINK;
 use crate::world::SimWorld;
-
-/// The URDF link of the accelerometer: its origin is the sensing point, its axes the
-/// sensor's axes.
-pub const IMU_LINK: &str = "imu_link";
 
 /// ChaCha stream of the accelerometer's bias and noise (the range finder uses stream 1).
 const NOISE_STREAM: u64 = 2;
-
-/// The accelerometer's error model. Every field is optional.
-///
-/// The defaults are those of an analog MEMS accelerometer of the ADXL335 class (the kind
-/// a hobby-grade body board of the paper's era carries) read through its output filter.
-#[derive(Debug, Clone, PartialEq, Deserialize)]
-#[serde(deny_unknown_fields, default)]
-pub struct AccelerometerConfig {
-    /// Standard deviation of the white noise on each axis of each sample, m/s^2. Default
-    /// 0.026: the ADXL335's noise density of 300 ug/sqrt(Hz) over the noise bandwidth of
-    /// a 50 Hz single-pole output filter (pi/2 * 50 Hz = 78.5 Hz): 300e-6 * 9.81 *
-    /// sqrt(78.5) = 0.026 m/s^2, a tilt noise of 0.15 deg.
-    pub noise_sigma_mps2: f64,
-    /// Standard deviation of the constant bias of each axis, drawn once per seed, m/s^2.
-    /// Default 0.03: what is left after the usual one-time zero-g calibration is mostly
-    /// temperature drift (ADXL335: +-1 mg/degC), a few mg (3 mg = 0.03 m/s^2, a tilt error
-    /// of 0.17 deg) over the temperature change of a run.
-    pub bias_sigma_mps2: f64,
-    /// Cutoff of the single-pole output filter the readings pass through, Hz. Default 50:
-    /// the ADXL335's bandwidth with a 0.1 uF capacitor on each output (its datasheet's
-    /// 1 / (2 pi 32 kOhm C)), the usual choice for tilt sensing. The twin's readings then
-    /// follow the body's motion as the part does, and not the solver's step-to-step jitter.
-    pub bandwidth_hz: f64,
-}
-
-impl Default for AccelerometerConfig {
-    fn default() -> Self {
-        Self {
-            noise_sigma_mps2: 0.026,
-            bias_sigma_mps2: 0.03,
-            bandwidth_hz: 50.0,
-        }
-    }
-}
-
-impl AccelerometerConfig {
-    /// `Ok`, or the dotted field (under `prefix`) and what is wrong with it.
-    pub(crate) fn validate(&self, prefix: &str) -> std::result::Result<(), (String, String)> {
-        for (field, value) in [
-            ("noise_sigma_mps2", self.noise_sigma_mps2),
-            ("bias_sigma_mps2", self.bias_sigma_mps2),
-        ] {
-            if !(0.0..=10.0).contains(&value) {
-                return Err((
-                    format!("{prefix}.{field}"),
-                    format!("{value} is outside the allowed range [0, 10]"),
-                ));
-            }
-        }
-        if !(self.bandwidth_hz > 0.0 && self.bandwidth_hz <= 1e4) {
-            return Err((
-                format!("{prefix}.bandwidth_hz"),
-                format!(
-                    "{} is outside the allowed range (0, 10000]",
-                    self.bandwidth_hz
-                ),
-            ));
-        }
-        Ok(())
-    }
-}
 
 /// One emulated accelerometer.
 #[derive(Debug, Clone)]

@@ -9,7 +9,6 @@ use crawler_robot::time::Timestamp;
 use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
 use rapier3d::prelude::*;
 
-use crate::accelerometer::IMU_LINK;
 use crate::convert;
 use crate::error::{Result, SimError};
 use crate::profile::{KinematicErrors, RobotErrors, perturb_description};
@@ -18,6 +17,10 @@ use crate::scenario::{PhysicsConfig, Scenario};
 use crate::scene_build::build_scene;
 use crate::servo::Servo;
 use crate::tracks::TrackDriveState;
+
+/// The URDF link of the accelerometer: its origin is the sensing point, its axes the
+/// sensor's axes.
+pub const IMU_LINK: &str = "imu_link";
 
 /// The simulated robot in its scene. Stepping is deterministic: the same scenario and
 /// commands give bit-identical states.

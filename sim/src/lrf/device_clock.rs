@@ -4,8 +4,7 @@
 
 use crawler_robot::time::Timestamp;
 
-/// The counter wraps at this, ms.
-pub const COUNTER_WRAP_MS: u64 = 1 << 24;
+pub use crate::scenario::COUNTER_WRAP_MS;
 
 /// The device's counter against robot time.
 #[derive(Debug, Clone, Copy, PartialEq)]

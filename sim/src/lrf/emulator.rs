@@ -14,7 +14,6 @@ use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use rapier3d::math::Vector;
 
-use super::config::LrfConfig;
 use super::device_clock::DeviceClock;
 use super::reading_model::ReadingModel;
 use super::scan_truth::ScanTruth;
@@ -24,6 +23,7 @@ use super::sweep::{SweepTiming, interpolate_pose};
 use crate::error::{Result, SimError};
 use crate::noise_mode::NoiseMode;
 use crate::profile::RobotErrors;
+use crate::scenario::LrfConfig;
 use crate::scenario::Scene;
 use crate::world::SimWorld;
 

@@ -3,11 +3,10 @@
 //! into the device's integer-millimetre readings and error codes by its noise and error
 //! model.
 //!
-//! One concept per file: the configuration (`config`), the error codes (`error_code`), the
+//! One concept per file (the configuration, [`LrfConfig`], is scenario data): the error codes (`error_code`), the
 //! scene ray caster (`scene_caster`), the noise and error model (`reading_model`), the
 //! sweep timing (`sweep`), and the emulator that runs them (`emulator`).
 
-mod config;
 mod device_clock;
 mod emulator;
 mod error_code;
@@ -17,7 +16,7 @@ mod scene_caster;
 mod spot;
 mod sweep;
 
-pub use config::LrfConfig;
+pub use crate::scenario::LrfConfig;
 pub use device_clock::{COUNTER_WRAP_MS, DeviceClock};
 pub(crate) use emulator::missing_laser_link;
 pub use emulator::{LASER_LINK, LrfEmulator};

@@ -15,9 +15,9 @@ use rand::RngExt;
 use rand_chacha::ChaCha8Rng;
 use rand_distr::StandardNormal;
 
-use super::config::LrfConfig;
 use super::error_code::LrfErrorCode;
 use super::scene_caster::{RayHit, Surface};
+use crate::scenario::LrfConfig;
 
 /// Turns ray hits into raw readings.
 #[derive(Debug, Clone)]

@@ -5,9 +5,11 @@
 //! fields are errors that name the file, line and field; every default is stated on its
 //! field.
 
+mod accelerometer_config;
 mod compare;
 mod error;
 mod experiment;
+mod lrf_config;
 mod mapping;
 mod physics;
 mod robot_start;
@@ -19,12 +21,14 @@ use std::path::{Path, PathBuf};
 
 use serde::Deserialize;
 
+pub use accelerometer_config::AccelerometerConfig;
 pub use compare::{CompareSpec, Region, StandoffSpec};
 pub use crawler_robot::sensing::SensingPlan;
 pub use error::ScenarioError;
 pub use experiment::{
     DistanceOrigin, FaceRef, PaperRow, ReferenceFaces, ReferenceSpec, StairsSpec,
 };
+pub use lrf_config::{COUNTER_WRAP_MS, LrfConfig};
 pub use mapping::{MappingEvaluationSpec, MappingSpec};
 pub use physics::PhysicsConfig;
 pub use robot_start::RobotStart;

@@ -3,8 +3,7 @@
 
 use serde::Deserialize;
 
-use crate::accelerometer::AccelerometerConfig;
-use crate::lrf::LrfConfig;
+use super::{AccelerometerConfig, LrfConfig};
 
 /// Models of the emulated URG-04LX and accelerometer. Every field has a default.
 #[derive(Debug, Clone, Deserialize, Default)]

@@ -3,6 +3,10 @@
 
 use serde::Deserialize;
 
+/// The URG-04LX's 24-bit millisecond counter wraps at this, ms (the range of
+/// `clock_offset_ms`).
+pub const COUNTER_WRAP_MS: u64 = 1 << 24;
+
 /// How the emulated URG-04LX measures. Every field is optional.
 ///
 /// The step geometry, the 20..5600 mm reporting limits and the 100 ms sweep are the
@@ -83,7 +87,7 @@ impl LrfConfig {
                 "clock_offset_ms",
                 self.clock_offset_ms,
                 0.0,
-                (super::COUNTER_WRAP_MS - 1) as f64,
+                (COUNTER_WRAP_MS - 1) as f64,
             ),
             ("clock_drift_ppm", self.clock_drift_ppm, -1000.0, 1000.0),
             ("mirror_phase_ms", self.mirror_phase_ms, 0.0, 99.999),
