@@ -223,9 +223,7 @@ impl Servo {
             link.joint.data.motor_axes.remove(JointAxesMask::ANG_X);
             d
         };
-        if dof < multibody.damping().len() {
-            multibody.damping_mut()[dof] = (loop_damping + self.viscous_damping) as f32;
-        }
+        self.set_dof_damping(multibody, dof, loop_damping);
     }
 
     /// The joint's measured angle, rad.
@@ -236,14 +234,19 @@ impl Servo {
             .map_or(f64::NAN, |link| f64::from(link.joint.coords()[ANG_X]))
     }
 
-    /// Sets the joint's damping on its degree of freedom: the position loop's and the
-    /// joint's own viscous damping (URDF `<dynamics damping>`), both implicit (each step
-    /// sets it again, without the loop's while the motor constraint holds the joint).
+    /// Sets the joint's damping on its degree of freedom as built: the position loop's and
+    /// the joint's own viscous damping (URDF `<dynamics damping>`), both implicit.
     pub(crate) fn apply_joint_damping(&self, multibody: &mut Multibody, link_id: usize) {
-        if let Some(dof) = multibody.link(link_id).map(|link| link.assembly_id())
-            && dof < multibody.damping().len()
-        {
-            multibody.damping_mut()[dof] = (self.gains.damping + self.viscous_damping) as f32;
+        if let Some(dof) = multibody.link(link_id).map(|link| link.assembly_id()) {
+            self.set_dof_damping(multibody, dof, self.gains.damping);
+        }
+    }
+
+    /// The damping of degree of freedom `dof`: `loop_damping` (the position loop's, none
+    /// while the motor constraint holds the joint) and the joint's viscous damping.
+    fn set_dof_damping(&self, multibody: &mut Multibody, dof: usize, loop_damping: f64) {
+        if dof < multibody.damping().len() {
+            multibody.damping_mut()[dof] = (loop_damping + self.viscous_damping) as f32;
         }
     }
 

@@ -3,9 +3,10 @@
 //! into the device's integer-millimetre readings and error codes by its noise and error
 //! model.
 //!
-//! One concept per file (the configuration, [`LrfConfig`], is scenario data): the error codes (`error_code`), the
-//! scene ray caster (`scene_caster`), the noise and error model (`reading_model`), the
-//! sweep timing (`sweep`), and the emulator that runs them (`emulator`).
+//! One concept per file (the configuration, [`LrfConfig`], is scenario data): the error
+//! codes (`error_code`), the scene ray caster (`scene_caster`), the noise and error model
+//! (`reading_model`), the sweep timing (`sweep`), and the emulator that runs them
+//! (`emulator`).
 
 mod device_clock;
 mod emulator;
