@@ -272,6 +272,7 @@ fn experiments(paths: &[PathBuf], runs: usize, record: bool) -> Result<String> {
                 spawn: false,
             },
             dir: Some(out),
+            mcap: None,
         };
         let mut wall_s = Vec::with_capacity(runs);
         let mut rtf = Vec::with_capacity(runs);

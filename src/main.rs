@@ -76,6 +76,10 @@ enum Command {
         /// Start a rerun viewer (`rerun` on PATH, version 0.36.3) and stream the run to it.
         #[arg(long)]
         spawn: bool,
+        /// Write the run as a ROS 2 bag to FILE (.mcap: LaserScan, PointCloud2, TF,
+        /// JointState, Imu, Odometry per mapping method, the URDF, /clock), as the run goes.
+        #[arg(long, value_name = "FILE")]
+        mcap: Option<PathBuf>,
         /// Which robot: the twin, in process (`sim`), or devices through the real drivers
         /// (`hw`: the robot, or `twin serve`), as `--hw DEVICES.toml` says.
         #[arg(long, value_enum, default_value_t = BackendKind::Sim)]
@@ -438,6 +442,7 @@ fn main() -> ExitCode {
             calibration,
             rrd,
             spawn,
+            mcap,
             backend,
             hw,
             truth,
@@ -445,7 +450,7 @@ fn main() -> ExitCode {
             &scenario,
             out,
             (seed, noise.mode(), profile.map(Profile::name), calibration),
-            RecordOptions { rrd, spawn },
+            (RecordOptions { rrd, spawn }, mcap),
             match (backend, hw) {
                 (BackendKind::Hw, Some(devices)) => Backend::Hardware {
                     devices,
@@ -732,7 +737,7 @@ fn run(
     scenario: &std::path::Path,
     out: Option<PathBuf>,
     (seed, noise, profile, calibration): (u64, NoiseMode, Option<ProfileName>, Option<PathBuf>),
-    record: RecordOptions,
+    (record, mcap): (RecordOptions, Option<PathBuf>),
     backend: Backend,
 ) -> anyhow::Result<()> {
     let mut experiment = Experiment::load(scenario)?
@@ -748,6 +753,7 @@ fn run(
     let outputs = Outputs {
         dir: Some(dir.clone()),
         record: record.clone(),
+        mcap: mcap.clone(),
     };
     let RunOutcome {
         report,
@@ -761,6 +767,9 @@ fn run(
     out!("{}", report.table());
     if let Some(links) = link_summary {
         outln!("devices: {links}");
+    }
+    if let Some(mcap) = &mcap {
+        outln!("wrote {} (ROS 2 bag)", mcap.display());
     }
     let header = report.header();
     let files = match report {

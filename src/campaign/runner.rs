@@ -160,6 +160,7 @@ fn run_one(run: &RunEntry, runs_dir: &Path) -> Result<RunStatus> {
             &Outputs {
                 dir: Some(temporary.clone()),
                 record: Default::default(),
+                mcap: None,
             },
         )
     }) {

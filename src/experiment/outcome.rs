@@ -28,6 +28,8 @@ pub struct Outputs {
     pub dir: Option<PathBuf>,
     /// The rerun recording.
     pub record: RecordOptions,
+    /// The ROS 2 bag (an MCAP file), written as the run goes; `None` writes none.
+    pub mcap: Option<PathBuf>,
 }
 
 /// What a run gave.

@@ -1,6 +1,6 @@
 //! Running an experiment: the one path from a scenario to its report, for the twin and the
-//! drivers, sensing and mapping alike: the session drives the robot while the scan log
-//! and the recording observe it, then the evaluation measures the lines it yields and the
+//! drivers, sensing and mapping alike: the session drives the robot while the scan log,
+//! the recording and the ROS 2 bag observe it, then the evaluation measures the lines it yields and the
 //! outputs are written.
 
 use std::time::Instant;
@@ -11,7 +11,7 @@ use super::{Backend, Experiment, Outputs, RunOutcome};
 use crate::error::{Error, Result};
 use crate::evaluation::{evaluate_mapping, evaluate_sensing, laser_gap_warnings};
 use crate::formats::{NoiseLabel, RunHeader, RunReport};
-use crate::outputs::{Recording, RecordingObserver, RunDir, ScanLogFile};
+use crate::outputs::{McapObserver, Recording, RecordingObserver, RunDir, ScanLogFile};
 use crate::session::{RunKind, RunRecord, connect, run_kind, run_session};
 
 impl Experiment {
@@ -85,7 +85,19 @@ impl Experiment {
             &loaded.arm,
             loaded.base_from_imu()?,
         );
-        let mut observers = (log, recorder);
+        let mcap = outputs
+            .mcap
+            .as_deref()
+            .map(|path| {
+                McapObserver::create(
+                    path,
+                    &loaded.description,
+                    &loaded.arm,
+                    loaded.base_from_imu()?,
+                )
+            })
+            .transpose()?;
+        let mut observers = ((log, recorder), mcap);
         let (record, noise, robot_errors): (RunRecord, NoiseLabel, _) = match backend {
             Backend::Twin => {
                 let mut robot = SimBackend::from_scenario(
@@ -109,7 +121,7 @@ impl Experiment {
                 )
             }
         };
-        let (log, recorder) = observers;
+        let ((log, recorder), mut mcap) = observers;
         recorder.finish();
         if let Some(log) = log {
             log.finish(&record.lines)?;
@@ -143,6 +155,9 @@ impl Experiment {
                     dir.write_mapping(&evaluation)?;
                 }
                 recording.log_mapping(&evaluation);
+                if let Some(mcap) = mcap.take() {
+                    mcap.finish(&record.lines, Some(&evaluation), record.end)?;
+                }
                 RunReport::Mapping(Box::new(evaluation.report))
             }
             _ => {
@@ -152,6 +167,9 @@ impl Experiment {
                     dir.write_sensing(&evaluation)?;
                 }
                 recording.log_references(record.end, &evaluation.report.reference_points);
+                if let Some(mcap) = mcap.take() {
+                    mcap.finish(&record.lines, None, record.end)?;
+                }
                 RunReport::Sensing(Box::new(evaluation.report))
             }
         };

@@ -4,6 +4,7 @@
 #![allow(dead_code)]
 
 pub mod hardware;
+pub mod python;
 pub mod recording;
 
 use std::path::{Path, PathBuf};

@@ -78,6 +78,12 @@ impl RobotDescription {
         validate::locate(&self.text, &self.source_name, element, name)
     }
 
+    /// The URDF text as read (before any [`Self::adjust_joint_origin`]): what a ROS
+    /// `/robot_description` carries.
+    pub fn urdf_text(&self) -> &str {
+        &self.text
+    }
+
     /// The robot's name attribute.
     pub fn name(&self) -> &str {
         &self.robot.name

@@ -1,0 +1,116 @@
+//! `twin run --mcap`: the run as a ROS 2 bag, read back with the ROS 2 tools' own readers
+//! (Python's `mcap`, `mcap-ros2-support` and `rosbags`, installed by the test into
+//! `target/`, see tests/common/python.rs) by `tests/ros2/check_bag.py`, which checks the
+//! topics, counts and stamps, the LaserScan ranges against `scans.jsonl`, the TF tree
+//! against the URDF and the mapping methods' poses against their TUM files.
+
+mod common;
+
+use std::path::Path;
+use std::process::Command;
+
+use common::hardware::{run_hw_with, serve};
+use common::python::ros2_python;
+use common::{root, temp_files, twin};
+
+/// Runs the bag checker on `bag` against the run folder `run_dir`; its output.
+fn check_bag(bag: &Path, run_dir: &Path, extra: &[&str]) -> String {
+    let output = Command::new(ros2_python())
+        .arg(root().join("tests/ros2/check_bag.py"))
+        .arg(bag)
+        .arg(run_dir)
+        .args(extra)
+        .output()
+        .expect("run check_bag.py");
+    let stdout = String::from_utf8_lossy(&output.stdout).into_owned();
+    println!("{stdout}");
+    assert!(
+        output.status.success(),
+        "the bag {} does not read back:\n{stdout}\n{}",
+        bag.display(),
+        String::from_utf8_lossy(&output.stderr)
+    );
+    stdout
+}
+
+/// `twin run scenario --mcap` into a fresh folder; the folder and the bag's path.
+fn run_with_bag(scenario: &str, extra: &[&str]) -> (tempfile::TempDir, std::path::PathBuf) {
+    let dir = temp_files(&[]);
+    let out = dir.path().join("run");
+    let bag = out.join("run.mcap");
+    let mut args = vec!["run".as_ref(), scenario.as_ref(), "--out".as_ref()];
+    args.extend([out.as_os_str(), "--mcap".as_ref(), bag.as_os_str()]);
+    args.extend(extra.iter().map(|a| std::ffi::OsStr::new(*a)));
+    let outcome = twin(&args);
+    assert!(
+        outcome.success,
+        "twin run {scenario} --mcap failed:\n{}\n{}",
+        outcome.stdout, outcome.stderr
+    );
+    assert!(
+        outcome
+            .stdout
+            .contains(&format!("wrote {} (ROS 2 bag)", bag.display())),
+        "{}",
+        outcome.stdout
+    );
+    (dir, bag)
+}
+
+#[test]
+fn a_sensing_run_on_the_twin_reads_back_as_a_ros2_bag() {
+    // The real profile: servos without feedback, so JointState comes from eq. (1)'s joints.
+    let (dir, bag) = run_with_bag("scenarios/valley.toml", &[]);
+    let checked = check_bag(&bag, &dir.path().join("run"), &[]);
+    assert!(checked.contains("bag ok"), "{checked}");
+}
+
+#[test]
+fn a_mapping_run_gives_each_method_its_odometry_and_map() {
+    let (dir, bag) = run_with_bag("scenarios/corridor.toml", &["--profile", "ideal"]);
+    let checked = check_bag(&bag, &dir.path().join("run"), &[]);
+    for method in ["odometry", "icp_nearest", "icp_interpolated"] {
+        assert!(
+            checked.contains(&format!("{method}: 18 poses equal trajectory_{method}.tum")),
+            "{checked}"
+        );
+    }
+}
+
+#[test]
+fn a_run_through_the_drivers_writes_the_same_bag() {
+    let dir = temp_files(&[]);
+    let bag = dir.path().join("hw.mcap");
+    let server = serve("scenarios/cave.toml", &["--profile", "ideal"]);
+    let bag_arg = bag.display().to_string();
+    let (_, stdout) = run_hw_with(
+        "scenarios/cave.toml",
+        &server,
+        dir.path(),
+        &["--profile", "ideal", "--mcap", &bag_arg],
+    );
+    drop(server);
+    assert!(stdout.contains("(ROS 2 bag)"), "{stdout}");
+    let checked = check_bag(&bag, &dir.path().join("hw"), &["--hardware"]);
+    assert!(checked.contains("bag ok"), "{checked}");
+}
+
+#[test]
+fn a_bag_that_cannot_be_created_is_named_before_the_run() {
+    let dir = temp_files(&[("blocker", "a file, not a folder")]);
+    let bag = dir.path().join("blocker/run.mcap");
+    let outcome = twin([
+        "run".as_ref(),
+        "scenarios/valley.toml".as_ref(),
+        "--out".as_ref(),
+        dir.path().join("run").as_os_str(),
+        "--mcap".as_ref(),
+        bag.as_os_str(),
+    ]);
+    assert_eq!(outcome.code, Some(1), "{}", outcome.stderr);
+    assert!(
+        outcome.stderr.contains("blocker"),
+        "the error names the path: {}",
+        outcome.stderr
+    );
+}
