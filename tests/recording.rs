@@ -7,8 +7,9 @@ mod common;
 use std::collections::BTreeMap;
 use std::path::Path;
 
-use common::recording::{Entity, entity, instances, read_recording, urdf_links};
+use common::recording::{Entity, entity, instances, read_eye_controls, read_recording, urdf_links};
 use common::{Outcome, report_without_wall_time, root, temp_files, twin};
+use crawler_twin::outputs::recording::Framing;
 use serde_json::Value;
 
 /// Runs `scenario` with a recording; the report and the decoded recording.
@@ -121,15 +122,74 @@ fn each_static_experiment_records_its_scans_links_and_reference_points() {
             assert!(!entities.contains_key("world/reference/true"), "{name}");
             continue;
         }
-        for kind in ["true", "measured"] {
+        for kind in ["true", "measured", "labels"] {
             let logged = entity(&entities, &format!("world/reference/{kind}"));
             assert_eq!(
                 instances(logged, "Points3D:positions"),
                 references.len(),
                 "{name}: every reference point, {kind}"
             );
-            assert_eq!(instances(logged, "Points3D:labels"), references.len());
         }
+        let labels = entity(&entities, "world/reference/labels");
+        assert_eq!(instances(labels, "Points3D:labels"), references.len());
+        let leaders = entity(&entities, "world/reference/leaders");
+        assert_eq!(instances(leaders, "LineStrips3D:strips"), references.len());
+    }
+}
+
+#[test]
+fn each_recording_opens_framed_on_its_experiment() {
+    for name in ["stairs", "valley", "cave", "corridor"] {
+        let dir = temp_files(&[]);
+        let rrd = dir.path().join("run.rrd");
+        let outcome = twin([
+            "run".as_ref(),
+            format!("scenarios/{name}.toml").as_ref(),
+            "--out".as_ref(),
+            dir.path().as_os_str(),
+            "--rrd".as_ref(),
+            rrd.as_os_str(),
+        ]);
+        assert!(outcome.success, "{name}: {}", outcome.stderr);
+        let (view, eye, target) =
+            read_eye_controls(&rrd).unwrap_or_else(|| panic!("{name}: the layout sets no eye"));
+        assert!(view.starts_with("view/"), "{name}: {view}");
+        let scenario = common::scenario(name);
+        let framing = Framing::of(&scenario);
+        let as_f32 = |p: &nalgebra::Point3<f64>| [p.x as f32, p.y as f32, p.z as f32];
+        assert_eq!(eye, as_f32(&framing.eye_m), "{name}: the eye");
+        assert_eq!(target, as_f32(&framing.target_m), "{name}: the target");
+        // What the run measures lies in the framed region, and the region fills the view:
+        // its bounding sphere spans at least 40 deg of it from the eye.
+        let inside = |p: nalgebra::Point3<f64>| {
+            (0..3).all(|i| p[i] >= framing.low_m[i] - 1e-9 && p[i] <= framing.high_m[i] + 1e-9)
+        };
+        assert!(
+            inside(scenario.robot.position_m.into()),
+            "{name}: the robot"
+        );
+        for reference in &scenario.reference {
+            assert!(
+                inside(reference.position_m.into()),
+                "{name}: {}",
+                reference.name
+            );
+        }
+        let radius_m = (framing.high_m - framing.low_m).norm() / 2.0;
+        let distance_m = (framing.eye_m - framing.target_m).norm();
+        let span_deg = 2.0 * (radius_m / distance_m).min(1.0).asin().to_degrees();
+        println!(
+            "{name}: region {:.2} m across, eye {distance_m:.2} m away, spanning {span_deg:.0} deg",
+            2.0 * radius_m
+        );
+        assert!(
+            (40.0..=90.0).contains(&span_deg),
+            "{name}: the experiment spans {span_deg:.1} deg of the view"
+        );
+        assert!(
+            framing.eye_m.z > framing.target_m.z,
+            "{name}: the eye looks down"
+        );
     }
 }
 

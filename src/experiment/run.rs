@@ -11,6 +11,7 @@ use super::{Backend, Experiment, Outputs, RunOutcome};
 use crate::error::{Error, Result};
 use crate::evaluation::{evaluate_mapping, evaluate_sensing, laser_gap_warnings};
 use crate::formats::{NoiseLabel, RunHeader, RunReport};
+use crate::outputs::recording::Framing;
 use crate::outputs::{McapObserver, Recording, RecordingObserver, RunDir, ScanLogFile};
 use crate::session::{RunKind, RunRecord, connect, run_kind, run_session};
 
@@ -44,7 +45,7 @@ impl Experiment {
         let recording = Recording::open(&outputs.record, &scenario.name)?;
         recording.log_scene(scenario);
         let mut warnings = recording.log_robot_model(&loaded.description);
-        recording.send_layout(kind == RunKind::Mapping);
+        recording.send_layout(&Framing::of(scenario), kind == RunKind::Mapping);
         let outcome = self.drive_and_report(backend, outputs, &recording, wall, &mut warnings);
         match outcome {
             Ok(outcome) => {

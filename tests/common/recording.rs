@@ -85,3 +85,39 @@ pub fn urdf_links() -> Vec<String> {
         .filter_map(|rest| rest.split('"').next().map(str::to_owned))
         .collect()
 }
+
+/// The layout's 3D eye: (view path, position, look target), from the recording's
+/// blueprint store; `None` if the layout sets none.
+pub fn read_eye_controls(path: &Path) -> Option<(String, [f32; 3], [f32; 3])> {
+    use re_sdk_types::components::Position3D;
+    let file = std::fs::File::open(path).unwrap_or_else(|err| panic!("{}: {err}", path.display()));
+    for message in DecoderApp::decode_lazy(std::io::BufReader::new(file)) {
+        let message = message.unwrap_or_else(|err| panic!("{}: {err}", path.display()));
+        let LogMsg::ArrowMsg(store, arrow) = message else {
+            continue;
+        };
+        if store.kind() != StoreKind::Blueprint {
+            continue;
+        }
+        let chunk = re_chunk::Chunk::from_arrow_msg(&arrow).expect("a chunk");
+        let entity = chunk.entity_path().to_string();
+        let Some(view) = entity.strip_suffix("/EyeControls3D") else {
+            continue;
+        };
+        let first = |component: &'static str| -> [f32; 3] {
+            chunk
+                .iter_component::<Position3D>(component.into())
+                .flat_map(|batch| batch.to_vec())
+                .next()
+                .unwrap_or_else(|| panic!("{entity}: no {component}"))
+                .0
+                .0
+        };
+        return Some((
+            view.trim_start_matches('/').to_owned(),
+            first("EyeControls3D:position"),
+            first("EyeControls3D:look_target"),
+        ));
+    }
+    None
+}

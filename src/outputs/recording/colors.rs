@@ -45,6 +45,8 @@ pub const TRUTH: Rgba32 = Rgba32::from_rgb(30, 200, 60);
 pub const ODOMETRY: Rgba32 = Rgba32::from_rgb(200, 200, 200);
 /// A measured reference point.
 pub const MEASURED: Rgba32 = Rgba32::from_rgb(240, 50, 50);
+/// Reference labels and the leader lines to their points.
+pub const LABEL_LEADER: Rgba32 = Rgba32::from_rgb(235, 235, 235);
 /// Scene boxes (dark ones are drawn darker).
 pub const SCENE: Rgba32 = Rgba32::from_rgb(170, 160, 140);
 /// Scene boxes with a dark (low-reflectance) surface.

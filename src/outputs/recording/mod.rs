@@ -6,6 +6,7 @@
 mod blueprint;
 pub mod colors;
 mod coverage;
+mod framing;
 mod open;
 mod results;
 mod robot_observer;
@@ -22,6 +23,7 @@ use rr::{AsComponents, EntityPath, RecordingStream};
 
 use crate::error::{Error, Result};
 
+pub use framing::Framing;
 pub use robot_observer::RecordingObserver;
 pub use scans::ScanRecorder;
 

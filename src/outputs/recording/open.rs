@@ -13,7 +13,7 @@ use crate::error::{Error, Result};
 pub const VIEWER_VERSION: &str = "0.36.3";
 
 /// The application id recordings are filed under in the viewer.
-const APPLICATION_ID: &str = "crawler-twin";
+pub(super) const APPLICATION_ID: &str = "crawler-twin";
 
 impl Recording {
     /// Opens the recording `options` ask for, named `name` (the scenario): nothing, a file,

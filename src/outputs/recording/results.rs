@@ -26,8 +26,10 @@ impl Recording {
         );
     }
 
-    /// Logs the measured reference points at `end`: true (green) and measured (red, labelled
-    /// with the errors) in the world, and the error vector between them.
+    /// Logs the measured reference points at `end`: true (green) and measured (red) in the
+    /// world, the error vector between them, and each point's label (its name and errors)
+    /// on a leader line pushed out from the points' centre, so that labels of nearby
+    /// points stay apart.
     pub fn log_references(&self, end: Timestamp, rows: &[ReferenceResult]) {
         if rows.is_empty() {
             return;
@@ -45,14 +47,34 @@ impl Recording {
             format!("{WORLD}/reference/true"),
             &rr::Points3D::new(truth.iter().copied())
                 .with_colors([colors::TRUTH])
-                .with_radii([rr::Radius::new_scene_units(0.008)])
-                .with_labels(rows.iter().map(|r| r.row.name.clone())),
+                .with_radii([rr::Radius::new_scene_units(0.008)]),
         );
         self.log(
             format!("{WORLD}/reference/measured"),
             &rr::Points3D::new(measured.iter().copied())
                 .with_colors([colors::MEASURED])
-                .with_radii([rr::Radius::new_scene_units(0.008)])
+                .with_radii([rr::Radius::new_scene_units(0.008)]),
+        );
+        self.log(
+            format!("{WORLD}/reference/error"),
+            &rr::LineStrips3D::new(truth.iter().zip(&measured).map(|(t, m)| [*t, *m]))
+                .with_colors([colors::MEASURED]),
+        );
+        let true_points: Vec<Point3<f64>> = rows
+            .iter()
+            .map(|r| Point3::from(r.true_in_world_m))
+            .collect();
+        let anchors: Vec<[f32; 3]> = label_anchors(&true_points).iter().map(to_f32).collect();
+        self.log(
+            format!("{WORLD}/reference/leaders"),
+            &rr::LineStrips3D::new(truth.iter().zip(&anchors).map(|(t, a)| [*t, *a]))
+                .with_colors([colors::LABEL_LEADER]),
+        );
+        self.log(
+            format!("{WORLD}/reference/labels"),
+            &rr::Points3D::new(anchors.iter().copied())
+                .with_colors([colors::LABEL_LEADER])
+                .with_radii([rr::Radius::new_ui_points(1.0)])
                 .with_labels(rows.iter().map(|r| {
                     let ratio = r
                         .row
@@ -60,15 +82,10 @@ impl Recording {
                         .error_ratio_pct
                         .map_or_else(String::new, |pct| format!(" ({pct:.2} %)"));
                     format!(
-                        "{}: distance error {:.1} mm{ratio}, 3D error {:.1} mm",
+                        "{}: {:+.1} mm{ratio}, 3D {:.1} mm",
                         r.row.name, r.row.distances.error_mm, r.row.position_error_mm
                     )
                 })),
-        );
-        self.log(
-            format!("{WORLD}/reference/error"),
-            &rr::LineStrips3D::new(truth.iter().zip(&measured).map(|(t, m)| [*t, *m]))
-                .with_colors([colors::MEASURED]),
         );
     }
 
@@ -154,6 +171,70 @@ impl Recording {
                     colors::method(method.method),
                 );
             }
+        }
+    }
+}
+
+/// How far a reference label sits from its point, m: outside the cluster of points, short
+/// enough to read as the point's.
+const LABEL_OFFSET_M: f64 = 0.12;
+
+/// Where each point's label goes: out from the points' centre by [`LABEL_OFFSET_M`] (up
+/// for a point at the centre), so that labels spread as the points do.
+fn label_anchors(points: &[Point3<f64>]) -> Vec<Point3<f64>> {
+    let centre = points
+        .iter()
+        .fold(nalgebra::Vector3::zeros(), |sum, p| sum + p.coords)
+        / points.len().max(1) as f64;
+    points
+        .iter()
+        .map(|point| {
+            let out = point.coords - centre;
+            let direction = if out.norm() > 1e-3 {
+                out.normalize()
+            } else {
+                nalgebra::Vector3::z()
+            };
+            point + direction * LABEL_OFFSET_M
+        })
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Table I's layout: three points on the far wall's top edge, three on its bottom edge.
+    #[test]
+    fn labels_of_nearby_points_move_apart() {
+        let points: Vec<Point3<f64>> = [
+            [0.7, -0.5, 0.0],
+            [0.7, 0.0, 0.0],
+            [0.7, 0.5, 0.0],
+            [0.7, -0.5, -0.61],
+            [0.7, 0.0, -0.61],
+            [0.7, 0.5, -0.61],
+        ]
+        .map(Point3::from)
+        .to_vec();
+        let anchors = label_anchors(&points);
+        let closest = |set: &[Point3<f64>]| {
+            let mut best = f64::INFINITY;
+            for (i, a) in set.iter().enumerate() {
+                for b in &set[i + 1..] {
+                    best = best.min((a - b).norm());
+                }
+            }
+            best
+        };
+        let (points_m, labels_m) = (closest(&points), closest(&anchors));
+        assert!(
+            labels_m >= points_m,
+            "labels {labels_m} m apart, points {points_m} m"
+        );
+        for (point, anchor) in points.iter().zip(&anchors) {
+            let offset_m = (anchor - point).norm();
+            assert!((offset_m - LABEL_OFFSET_M).abs() < 1e-12, "{offset_m}");
         }
     }
 }
