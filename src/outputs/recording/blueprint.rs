@@ -1,10 +1,10 @@
 //! The default layout: the 3D view of the world, opening on the experiment ([`Framing`]),
 //! with the time series beside it and the report below them.
 
-use super::rr::blueprint::components::PlayState;
+use super::rr::blueprint::components::{PanelState, PlayState};
 use super::rr::blueprint::{
-    Blueprint, BlueprintActivation, ContainerLike, Horizontal, Spatial3DView, TextDocumentView,
-    TimePanel, TimeSeriesView, Vertical,
+    Blueprint, BlueprintActivation, BlueprintPanel, ContainerLike, Horizontal, SelectionPanel,
+    Spatial3DView, TextDocumentView, TimePanel, TimeSeriesView, Vertical,
 };
 use super::rr::log::LogMsg;
 use super::rr::{self, EntityPath, RecordingStream, RecordingStreamResult, StoreKind};
@@ -21,6 +21,7 @@ impl Recording {
     /// ICP and mapping-error plots.
     pub fn send_layout(&self, framing: &Framing, mapping: bool) {
         let Some(stream) = &self.stream else { return };
+        self.framing.set(Some(*framing));
         let mut plots: Vec<ContainerLike> = vec![
             TimeSeriesView::new("Track speeds (m/s)")
                 .with_origin("plots/tracks")
@@ -63,7 +64,11 @@ impl Recording {
         let time = TimePanel::new()
             .with_timeline(SIM_TIME)
             .with_play_state(PlayState::Following);
-        let blueprint = Blueprint::new(root).with_time_panel(time);
+        // The side panels start collapsed, leaving the window to the views.
+        let blueprint = Blueprint::new(root)
+            .with_time_panel(time)
+            .with_blueprint_panel(BlueprintPanel::from_state(PanelState::Collapsed))
+            .with_selection_panel(SelectionPanel::from_state(PanelState::Collapsed));
         let eye = EyeControls3D::new()
             .with_position(to_f32(&framing.eye_m))
             .with_look_target(to_f32(&framing.target_m))

@@ -18,7 +18,7 @@ const SENSED_AHEAD_M: f64 = 2.0;
 /// Half-width of a mapping drive's swath, m (the corridor's walls).
 const DRIVE_SWATH_M: f64 = 0.6;
 /// The eye's direction from the target in the robot's start frame: back, left, up.
-const EYE_DIRECTION: [f64; 3] = [-0.8, 0.7, 0.9];
+const EYE_DIRECTION: [f64; 3] = [-0.45, 1.0, 0.9];
 /// Eye distance per metre of the region's bounding-sphere radius: its sphere fills a
 /// view of about 50 deg.
 const DISTANCE_PER_RADIUS: f64 = 2.4;

@@ -55,6 +55,8 @@ impl RecordOptions {
 pub struct Recording {
     stream: Option<RecordingStream>,
     failure: RefCell<Option<String>>,
+    /// How the 3D view opens, once the layout is sent: labels are placed for it.
+    framing: std::cell::Cell<Option<Framing>>,
 }
 
 impl Recording {
@@ -63,6 +65,7 @@ impl Recording {
         Self {
             stream: None,
             failure: RefCell::new(None),
+            framing: std::cell::Cell::new(None),
         }
     }
 

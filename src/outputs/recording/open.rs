@@ -67,6 +67,7 @@ impl Recording {
         Ok(Self {
             stream: Some(stream),
             failure: RefCell::new(None),
+            framing: std::cell::Cell::new(None),
         })
     }
 }

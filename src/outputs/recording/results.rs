@@ -5,8 +5,9 @@
 use super::rr::datatypes::Rgba32;
 use crawler_robot::mapper::{MapResult, ScanOutcome};
 use crawler_robot::time::Timestamp;
-use nalgebra::{Isometry3, Point3};
+use nalgebra::{Isometry3, Point3, Vector3};
 
+use super::framing::Framing;
 use super::rr;
 use super::scans::to_f32;
 use super::scene::WORLD;
@@ -64,7 +65,10 @@ impl Recording {
             .iter()
             .map(|r| Point3::from(r.true_in_world_m))
             .collect();
-        let anchors: Vec<[f32; 3]> = label_anchors(&true_points).iter().map(to_f32).collect();
+        let anchors: Vec<[f32; 3]> = label_anchors(&true_points, self.framing.get().as_ref())
+            .iter()
+            .map(to_f32)
+            .collect();
         self.log(
             format!("{WORLD}/reference/leaders"),
             &rr::LineStrips3D::new(truth.iter().zip(&anchors).map(|(t, a)| [*t, *a]))
@@ -81,10 +85,7 @@ impl Recording {
                         .distances
                         .error_ratio_pct
                         .map_or_else(String::new, |pct| format!(" ({pct:.2} %)"));
-                    format!(
-                        "{}: {:+.1} mm{ratio}, 3D {:.1} mm",
-                        r.row.name, r.row.distances.error_mm, r.row.position_error_mm
-                    )
+                    format!("{}: {:+.1} mm{ratio}", r.row.name, r.row.distances.error_mm)
                 })),
         );
     }
@@ -99,12 +100,29 @@ impl Recording {
             .iter()
             .map(|pose| to_f32(&Point3::from(pose.translation.vector)))
             .collect();
+        // A robot that stood still has no path to name, and its label would cover the
+        // points it measured.
+        let (low, high) = strip.iter().fold(
+            ([f32::INFINITY; 3], [f32::NEG_INFINITY; 3]),
+            |(low, high), p| {
+                (
+                    std::array::from_fn(|i| low[i].min(p[i])),
+                    std::array::from_fn(|i| high[i].max(p[i])),
+                )
+            },
+        );
+        let extent_m = (0..3).map(|i| high[i] - low[i]).fold(0.0, f32::max);
+        let labels: Vec<&str> = if extent_m > MIN_LABELLED_PATH_M {
+            vec![name]
+        } else {
+            Vec::new()
+        };
         self.log_static(
             format!("{WORLD}/trajectory/{name}"),
             &rr::LineStrips3D::new([strip])
                 .with_colors([colour])
                 .with_radii([rr::Radius::new_ui_points(1.5)])
-                .with_labels([name]),
+                .with_labels(labels),
         );
     }
 
@@ -175,27 +193,39 @@ impl Recording {
     }
 }
 
-/// How far a reference label sits from its point, m: outside the cluster of points, short
-/// enough to read as the point's.
-const LABEL_OFFSET_M: f64 = 0.12;
+/// The shortest path whose trajectory is labelled, m.
+const MIN_LABELLED_PATH_M: f32 = 0.1;
 
-/// Where each point's label goes: out from the points' centre by [`LABEL_OFFSET_M`] (up
-/// for a point at the centre), so that labels spread as the points do.
-fn label_anchors(points: &[Point3<f64>]) -> Vec<Point3<f64>> {
+/// How far a reference label sits from its point, in radii of the framed region: outside
+/// the cluster of points, near enough to read as the point's.
+const LABEL_OFFSET_PER_RADIUS: f64 = 0.1;
+/// The offset without a framing, m.
+const LABEL_OFFSET_M: f64 = 0.1;
+
+/// Where each point's label goes: out from the points' centre, across the line of sight
+/// of `framing`'s eye (so that the labels spread on the screen as the points do; up on the
+/// screen for a point in line with the centre).
+fn label_anchors(points: &[Point3<f64>], framing: Option<&Framing>) -> Vec<Point3<f64>> {
     let centre = points
         .iter()
-        .fold(nalgebra::Vector3::zeros(), |sum, p| sum + p.coords)
+        .fold(Vector3::zeros(), |sum, p| sum + p.coords)
         / points.len().max(1) as f64;
+    let (sight, offset_m) = framing.map_or((None, LABEL_OFFSET_M), |framing| {
+        let radius_m = (framing.high_m - framing.low_m).norm() / 2.0;
+        (
+            (framing.target_m - framing.eye_m).try_normalize(1e-9),
+            LABEL_OFFSET_PER_RADIUS * radius_m,
+        )
+    });
+    let across = |v: Vector3<f64>| sight.map_or(v, |s| v - s * s.dot(&v));
     points
         .iter()
         .map(|point| {
-            let out = point.coords - centre;
-            let direction = if out.norm() > 1e-3 {
-                out.normalize()
-            } else {
-                nalgebra::Vector3::z()
-            };
-            point + direction * LABEL_OFFSET_M
+            let direction = across(point.coords - centre)
+                .try_normalize(1e-3)
+                .or_else(|| across(Vector3::z()).try_normalize(1e-3))
+                .unwrap_or_else(Vector3::z);
+            point + direction * offset_m
         })
         .collect()
 }
@@ -217,7 +247,7 @@ mod tests {
         ]
         .map(Point3::from)
         .to_vec();
-        let anchors = label_anchors(&points);
+        let anchors = label_anchors(&points, None);
         let closest = |set: &[Point3<f64>]| {
             let mut best = f64::INFINITY;
             for (i, a) in set.iter().enumerate() {
