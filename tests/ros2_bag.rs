@@ -114,3 +114,79 @@ fn a_bag_that_cannot_be_created_is_named_before_the_run() {
         outcome.stderr
     );
 }
+
+#[test]
+fn a_run_that_fails_half_way_leaves_a_readable_bag_of_what_it_measured() {
+    // A device run whose devices go away after its third scan: the drivers give up and the
+    // run stops with an error.
+    let dir = temp_files(&[]);
+    let bag = dir.path().join("failed.mcap");
+    let out = dir.path().join("out");
+    let devices = dir.path().join("devices.toml");
+    let server = serve("scenarios/cave.toml", &["--profile", "ideal"]);
+    std::fs::write(&devices, &server.devices_toml).expect("devices.toml");
+    let mut run = Command::new(env!("CARGO_BIN_EXE_twin"))
+        .args([
+            "run",
+            "scenarios/cave.toml",
+            "--backend",
+            "hw",
+            "--profile",
+            "ideal",
+        ])
+        .arg("--hw")
+        .arg(&devices)
+        .arg("--out")
+        .arg(&out)
+        .arg("--mcap")
+        .arg(&bag)
+        .current_dir(root())
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .expect("start twin run");
+    let scans_so_far = || {
+        std::fs::read_to_string(out.join("scans.jsonl"))
+            .map(|text| text.lines().count())
+            .unwrap_or(0)
+    };
+    // Waits on the run's own output, not on a time.
+    while scans_so_far() < 3 {
+        if run.try_wait().expect("the run").is_some() {
+            break;
+        }
+        std::thread::yield_now();
+    }
+    drop(server);
+    let output = run.wait_with_output().expect("the run ends");
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert!(
+        !output.status.success(),
+        "the run went on without its devices"
+    );
+    assert!(!stderr.contains("panicked"), "{stderr}");
+    let scans_taken = scans_so_far();
+    // The file is closed (summary, index) and holds every scan taken before the stop.
+    let bytes = std::fs::read(&bag).expect("the bag");
+    let summary = mcap::Summary::read(&bytes)
+        .expect("a readable MCAP")
+        .expect("with its summary");
+    let (mut scans, mut clouds) = (0, 0);
+    for message in mcap::MessageStream::new(&bytes).expect("messages") {
+        match message.expect("a message").channel.topic.as_str() {
+            "/scan" => scans += 1,
+            "/scan_cloud" => clouds += 1,
+            _ => {}
+        }
+    }
+    println!(
+        "{scans} scans of {scans_taken} taken, {} channels; the run said: {stderr}",
+        summary.channels.len()
+    );
+    assert!(
+        scans_taken >= 3,
+        "the devices went away after the third scan"
+    );
+    assert_eq!(scans, scans_taken, "every scan taken is in the bag");
+    assert_eq!(clouds, scans_taken, "with its cloud");
+}
