@@ -145,11 +145,13 @@ fn scan(path: &Path, runs: usize, batch: u32) -> Result<String> {
         .collect();
     let stats = Stats::of(&mut per_scan_us);
     Ok(format!(
-        "one {}-beam scan ({hits} hits) in '{}' ({} boxes): median {:.1} us ({:.0} ns a beam), \
+        "one {}-beam scan ({hits} hits) in '{}' ({} boxes, {} meshes, {} height maps): median {:.1} us ({:.0} ns a beam), \
          min {:.1}, max {:.1} over {runs} x {batch} scans",
         readings.len(),
         loaded.scenario.name,
         loaded.scenario.scene.boxes.len(),
+        loaded.scenario.scene.meshes.len(),
+        loaded.scenario.scene.heightmaps.len(),
         stats.median,
         stats.median * 1e3 / readings.len().max(1) as f64,
         stats.min,

@@ -47,16 +47,7 @@ pub fn check(path: &Path, settle_s: f64) -> Result<String> {
         description.links().len(),
         description.joints().len()
     );
-    say!(
-        out,
-        "scene      ground {}, {} boxes",
-        if scenario.scene.ground.enabled {
-            "plane z = 0"
-        } else {
-            "none"
-        },
-        scenario.scene.boxes.len()
-    );
+    print_scene(scenario, &mut out);
     say!(
         out,
         "physics    {} rigid bodies, {} colliders, step {:.1} ms, total mass {:.3} kg",
@@ -127,6 +118,75 @@ pub fn check(path: &Path, settle_s: f64) -> Result<String> {
 
 /// Prints each sweep of the plan with its joint ranges, after checking that the arm
 /// reaches every target with the body at the scenario's start tilt.
+/// The scene's elements: counts, then a line per mesh, height map and rubble pile.
+fn print_scene(scenario: &crawler_sim::scenario::Scenario, out: &mut String) {
+    let scene = &scenario.scene;
+    let fixed_boxes = scene.boxes.len() - scene.rubble_box_count;
+    say!(
+        out,
+        "scene      ground {}, {} boxes, {} meshes, {} height maps, {} rubble piles",
+        if scene.ground.enabled {
+            "plane z = 0"
+        } else {
+            "none"
+        },
+        fixed_boxes,
+        scene.mesh_elements.len(),
+        scene.heightmaps.len(),
+        scene.rubble.len()
+    );
+    for (element, mesh) in scene.mesh_elements.iter().zip(&scene.meshes) {
+        let groups: Vec<&str> = mesh.groups.iter().map(|g| g.name.as_str()).collect();
+        let (low, high) = mesh.z_range_m();
+        say!(
+            out,
+            "  mesh '{}' from {}: {} vertices, {} triangles, groups: {}; z {:.3}..{:.3} m",
+            mesh.name,
+            element.file,
+            mesh.vertices_m.len(),
+            mesh.triangles.len(),
+            if groups.is_empty() {
+                "none".to_owned()
+            } else {
+                groups.join(", ")
+            },
+            low,
+            high
+        );
+    }
+    for (element, map) in scene.heightmap_elements.iter().zip(&scene.heightmaps) {
+        let (rows, columns) = map.grid();
+        let (low, high) = map.z_range_m();
+        say!(
+            out,
+            "  height map '{}' from {}: {rows} x {columns} samples over {:.3} x {:.3} m, z \
+             {low:.3}..{high:.3} m",
+            map.name,
+            element.png.as_deref().unwrap_or("inline heights_m"),
+            map.size_m[0],
+            map.size_m[1]
+        );
+    }
+    for (element, pile) in scene.rubble.iter().zip(&scene.rubble_piles) {
+        say!(
+            out,
+            "  rubble '{}' (seed {}): {} boxes, {} rocks settled {:.1} s over {:.2} x {:.2} m \
+             at ({:.2}, {:.2}); top z {:.3} m, fastest piece {:.4} m/s when frozen",
+            element.name,
+            element.seed,
+            pile.boxes,
+            pile.rocks,
+            element.settle_s,
+            element.footprint_m[0],
+            element.footprint_m[1],
+            element.center_m[0],
+            element.center_m[1],
+            pile.top_z_m,
+            pile.residual_speed_mps
+        );
+    }
+}
+
 fn print_sensing_plan(loaded: &Loaded, out: &mut String) -> Result<()> {
     let plan = &loaded.scenario.sensing;
     if plan.sweeps.is_empty() {

@@ -7,8 +7,10 @@ use crate::convert;
 use crate::robot_build::{ROBOT_GROUP, SCENE_GROUP};
 use crate::scenario::Scene;
 
-/// Inserts the scene's ground and boxes as fixed colliders; returns each collider with its
-/// name (`ground`, or the box's).
+/// Inserts the scene's ground, boxes, meshes and height maps as fixed colliders; returns
+/// each collider with its name (`ground`, or the element's). Meshes are parry triangle
+/// meshes with internal edges fixed, and height maps height fields likewise, so the tracks
+/// slide over the seams between triangles instead of catching on them.
 pub(crate) fn build_scene(
     scene: &Scene,
     colliders: &mut ColliderSet,
@@ -40,6 +42,25 @@ pub(crate) fn build_scene(
                 .build(),
         );
         named.push((handle, obstacle.name.clone()));
+    }
+    for mesh in &scene.meshes {
+        let handle = colliders.insert(
+            ColliderBuilder::new(mesh.shape().clone())
+                .friction(mesh.friction as f32)
+                .collision_groups(groups)
+                .build(),
+        );
+        named.push((handle, mesh.name.clone()));
+    }
+    for map in &scene.heightmaps {
+        let handle = colliders.insert(
+            ColliderBuilder::new(map.shape().clone())
+                .position(map.world_from_shape())
+                .friction(map.friction as f32)
+                .collision_groups(groups)
+                .build(),
+        );
+        named.push((handle, map.name.clone()));
     }
     named
 }

@@ -1,14 +1,20 @@
 //! Ground truth for a map: how far a point is from the nearest surface of the scene.
 
 use nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion, Vector3};
+use rapier3d::math::{Pose, Vector};
+use rapier3d::parry::shape::SharedShape;
 
 use crate::scenario::Scene;
 
-/// The scene's surfaces (ground plane and box faces), for point-to-surface distances.
+/// The scene's surfaces (ground plane, box faces, mesh triangles, height fields), for
+/// point-to-surface distances.
 #[derive(Debug, Clone)]
 pub struct SceneDistance {
     ground: bool,
     boxes: Vec<(Isometry3<f64>, Vector3<f64>)>,
+    /// Meshes (world frame) and height fields with their poses: distances by parry's point
+    /// projection (f32, so good to about a micrometre at these ranges).
+    shapes: Vec<(Pose, SharedShape)>,
 }
 
 impl SceneDistance {
@@ -30,14 +36,23 @@ impl SceneDistance {
                 )
             })
             .collect();
+        let meshes = scene
+            .meshes
+            .iter()
+            .map(|m| (Pose::IDENTITY, m.shape().clone()));
+        let heightmaps = scene
+            .heightmaps
+            .iter()
+            .map(|h| (h.world_from_shape(), h.shape().clone()));
         Self {
             ground: scene.ground.enabled,
             boxes,
+            shapes: meshes.chain(heightmaps).collect(),
         }
     }
 
-    /// Distance from `point_world` to the nearest scene surface, m (inside a box, to its
-    /// nearest face); infinite for an empty scene.
+    /// Distance from `point_world` to the nearest scene surface, m (inside a box or a
+    /// mesh, to its nearest face); infinite for an empty scene.
     pub fn distance_to_surface_m(&self, point_world: &Point3<f64>) -> f64 {
         let mut nearest = if self.ground {
             point_world.z.abs()
@@ -53,6 +68,18 @@ impl SceneDistance {
             let outside = q.map(|v| v.max(0.0)).norm();
             let distance = if outside > 0.0 { outside } else { -q.max() };
             nearest = nearest.min(distance);
+        }
+        if !self.shapes.is_empty() {
+            let p = Vector::new(
+                point_world.x as f32,
+                point_world.y as f32,
+                point_world.z as f32,
+            );
+            for (pose, shape) in &self.shapes {
+                // Projected onto the surface (not solid): inside a rock, to its nearest face.
+                let projection = shape.project_point(pose, p, false);
+                nearest = nearest.min(f64::from((projection.point - p).length()));
+            }
         }
         nearest
     }

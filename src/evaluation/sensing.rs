@@ -3,15 +3,17 @@
 
 use crawler_robot::cloud::PointCloud;
 use crawler_robot::sensing::{ScanTarget, scan_points};
+use crawler_sim::SceneDistance;
 use crawler_sim::scenario::Scenario;
 use std::collections::HashMap;
 
 use nalgebra::{Isometry3, Point3, Vector3};
 
+use super::metrics::{percentile, rms};
 use super::references::{Origin, Origins};
 use super::{evaluate_references, evaluate_stairs};
 use crate::error::Result;
-use crate::formats::report::{SensingReport, Summary};
+use crate::formats::report::{SensingReport, Summary, SurfaceError};
 use crate::formats::{RunHeader, ScanLine};
 use crate::truth::{MapTruth, nominal_start};
 
@@ -133,6 +135,32 @@ pub fn evaluate_sensing(
         excluded_reference_points: excluded,
         stairs,
         stairs_tilt_sweep,
+        surface_error: surface_error(scenario, &truth, &cloud),
     };
     Ok(SensingEvaluation { cloud, report })
+}
+
+/// How far the cloud's points (map frame) lie from the scene's surfaces, the map put into
+/// the world by `truth`.
+fn surface_error(
+    scenario: &Scenario,
+    truth: &MapTruth,
+    cloud: &PointCloud,
+) -> Option<SurfaceError> {
+    if cloud.is_empty() {
+        return None;
+    }
+    let surfaces = SceneDistance::from_scene(&scenario.scene);
+    let distances_m: Vec<f64> = cloud
+        .iter()
+        .map(|p| surfaces.distance_to_surface_m(&(truth.world_from_map * p.position_m)))
+        .collect();
+    let within = distances_m.iter().filter(|d| **d <= 0.01).count();
+    Some(SurfaceError {
+        points: distances_m.len(),
+        rms_mm: rms(&distances_m) * 1e3,
+        p95_mm: percentile(&distances_m, 0.95) * 1e3,
+        max_mm: distances_m.iter().copied().fold(0.0, f64::max) * 1e3,
+        within_10mm_pct: 100.0 * within as f64 / distances_m.len() as f64,
+    })
 }

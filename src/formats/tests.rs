@@ -12,6 +12,7 @@ use nalgebra::{Isometry3, Vector3};
 use super::report::{
     CloudPointResult, Excluded, FaceError, MappingReport, MethodMetrics, ReferenceKind,
     ReferenceResult, ScanDiagnostics, SensingReport, StairsResult, StepResult, Summary,
+    SurfaceError,
 };
 use super::*;
 
@@ -232,6 +233,13 @@ fn sensing_report() -> SensingReport {
             max_abs_error_mm: Some(0.6),
         }),
         stairs_tilt_sweep: None,
+        surface_error: Some(SurfaceError {
+            points: 1200,
+            rms_mm: 3.25,
+            p95_mm: 6.5,
+            max_mm: 41.0,
+            within_10mm_pct: 97.5,
+        }),
     }
 }
 

@@ -1,5 +1,6 @@
-//! Ray casting against the static scene only: the ground half-space and a parry BVH over
-//! the scenario's boxes, built once.
+//! Ray casting against the static scene only: the ground half-space, a parry BVH over
+//! the scenario's boxes, and a second BVH over its meshes and height maps (each of which
+//! has a BVH of its own triangles inside parry), built once.
 //!
 //! The robot's own colliders are not in it, so the sensor never sees its own body (the
 //! real URG-04LX, mounted on the arm, does not either except where its field of view
@@ -12,7 +13,7 @@ use rapier3d::math::{Pose, Rotation, Vector};
 use rapier3d::parry::bounding_volume::Aabb;
 use rapier3d::parry::partitioning::{Bvh, BvhBuildStrategy, BvhLeafCost};
 use rapier3d::parry::query::Ray;
-use rapier3d::parry::shape::Cuboid;
+use rapier3d::parry::shape::{Cuboid, SharedShape};
 
 use crate::convert;
 use crate::scenario::Scene;
@@ -121,6 +122,29 @@ impl SceneBox {
     }
 }
 
+/// A mesh or a height map as the ray caster keeps it: parry's shape and its pose.
+#[derive(Debug, Clone)]
+struct SceneShape {
+    world_from_shape: Pose,
+    shape: SharedShape,
+    surface: Surface,
+}
+
+impl SceneShape {
+    /// The ray's first hit on the shape within `max_range_m` (a ray starting inside a
+    /// closed mesh meets its inner side).
+    fn cast(&self, ray: &Ray, max_range_m: f32) -> Option<RayHit> {
+        let hit =
+            self.shape
+                .cast_ray_and_get_normal(&self.world_from_shape, ray, max_range_m, true)?;
+        Some(RayHit {
+            range_m: hit.time_of_impact,
+            cos_incidence: ray.dir.dot(hit.normal).abs().min(1.0),
+            surface: self.surface,
+        })
+    }
+}
+
 /// The static scene, ready for ray casts in world coordinates.
 #[derive(Debug, Clone)]
 pub struct SceneRayCaster {
@@ -129,6 +153,10 @@ pub struct SceneRayCaster {
     boxes: Vec<SceneBox>,
     /// Leaf `i` is `boxes[i]`.
     bvh: Bvh,
+    /// Meshes, then height maps.
+    shapes: Vec<SceneShape>,
+    /// Leaf `i` is `shapes[i]`.
+    shape_bvh: Bvh,
 }
 
 impl SceneRayCaster {
@@ -162,6 +190,21 @@ impl SceneRayCaster {
                 Cuboid::new(b.half_extents).aabb(&Pose::from_parts(b.center, rotation))
             })
             .collect();
+        let meshes = scene.meshes.iter().map(|m| SceneShape {
+            world_from_shape: Pose::IDENTITY,
+            shape: m.shape().clone(),
+            surface: Surface::of(m.dark),
+        });
+        let heightmaps = scene.heightmaps.iter().map(|h| SceneShape {
+            world_from_shape: h.world_from_shape(),
+            shape: h.shape().clone(),
+            surface: Surface::of(h.dark),
+        });
+        let shapes: Vec<SceneShape> = meshes.chain(heightmaps).collect();
+        let shape_leaves: Vec<Aabb> = shapes
+            .iter()
+            .map(|s| s.shape.compute_aabb(&s.world_from_shape))
+            .collect();
         Self {
             ground: scene
                 .ground
@@ -169,7 +212,14 @@ impl SceneRayCaster {
                 .then_some(Surface::of(scene.ground.dark)),
             boxes,
             bvh: Bvh::from_leaves(BvhBuildStrategy::Binned, &leaves),
+            shapes,
+            shape_bvh: Bvh::from_leaves(BvhBuildStrategy::Binned, &shape_leaves),
         }
+    }
+
+    /// Number of meshes and height maps in the second BVH.
+    pub fn shape_count(&self) -> usize {
+        self.shapes.len()
     }
 
     /// Number of boxes in the BVH.
@@ -196,9 +246,22 @@ impl SceneRayCaster {
             |node, _| slab_entry_m(node.mins(), node.maxs(), ray.origin, inverse_direction),
             |leaf, best_so_far_m| self.boxes.get(leaf as usize)?.cast(&ray, best_so_far_m),
         );
-        match nearest_box {
+        let nearest = match nearest_box {
             Some((_, hit)) if ground.is_none_or(|g| hit.range_m < g.range_m) => Some(hit),
             _ => ground,
+        };
+        if self.shapes.is_empty() {
+            return nearest;
+        }
+        let limit_m = nearest.map_or(max_range_m, |hit| hit.range_m);
+        let nearest_shape = self.shape_bvh.find_best(
+            limit_m,
+            |node, _| slab_entry_m(node.mins(), node.maxs(), ray.origin, inverse_direction),
+            |leaf, best_so_far_m| self.shapes.get(leaf as usize)?.cast(&ray, best_so_far_m),
+        );
+        match nearest_shape {
+            Some((_, hit)) if nearest.is_none_or(|n| hit.range_m < n.range_m) => Some(hit),
+            _ => nearest,
         }
     }
 

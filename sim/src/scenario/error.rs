@@ -39,6 +39,17 @@ pub enum ScenarioError {
         /// The path resolved against the scenario's folder.
         resolved: PathBuf,
     },
+    /// A scene file (mesh, height-map image) that is missing, unreadable or unusable.
+    #[error("{}: field {field}", path.display())]
+    SceneFile {
+        /// The scenario path.
+        path: PathBuf,
+        /// The dotted field that names the file.
+        field: String,
+        /// What is wrong with the file.
+        #[source]
+        err: super::SceneFileError,
+    },
     /// A value outside what the simulator accepts.
     #[error("{}: field {field}: {detail}", path.display())]
     Invalid {

@@ -6,8 +6,12 @@ use serde::{Deserialize, Serialize};
 use super::Scene;
 use super::check_finite;
 
-/// A face of the scene, as a scenario names it: `ground`, or `<box name>:<side>` with side
-/// one of `+x -x +y -y +z -z` (the box's own axes). Parsed once, when the scenario is read.
+/// A face of the scene, as a scenario names it: `ground`; `<box name>:<side>` with side
+/// one of `+x -x +y -y +z -z` (the box's own axes); `mesh:<mesh name>/<group>` for a named
+/// group of a mesh's triangles (an OBJ's `g` or `o`), or `mesh:<mesh name>` for the whole
+/// mesh; `heightmap:<name>` for a height map. Where a flat face is needed (reference
+/// points, stairs, coverage), a mesh group or height map must be planar within 1 mm.
+/// Parsed once, when the scenario is read.
 #[derive(Debug, Clone, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[serde(try_from = "String", into = "String")]
 pub enum FaceRef {
@@ -22,7 +26,22 @@ pub enum FaceRef {
         /// +1.0 or -1.0: which side along it.
         outward_positive: bool,
     },
+    /// A named group of a mesh's triangles, or the whole mesh.
+    Mesh {
+        /// The mesh's name (`scene.mesh.name`, or a rubble rock's).
+        mesh: String,
+        /// The group's name in the file; `None` for every triangle.
+        group: Option<String>,
+    },
+    /// A height map's surface.
+    Heightmap {
+        /// The height map's name.
+        name: String,
+    },
 }
+
+/// The six side tokens of a box face.
+const BOX_SIDES: [&str; 6] = ["+x", "-x", "+y", "-y", "+z", "-z"];
 
 impl std::fmt::Display for FaceRef {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
@@ -37,6 +56,12 @@ impl std::fmt::Display for FaceRef {
                 let axis = ['x', 'y', 'z'].get(*axis).copied().unwrap_or('?');
                 write!(f, "{name}:{sign}{axis}")
             }
+            Self::Mesh { mesh, group: None } => write!(f, "mesh:{mesh}"),
+            Self::Mesh {
+                mesh,
+                group: Some(group),
+            } => write!(f, "mesh:{mesh}/{group}"),
+            Self::Heightmap { name } => write!(f, "heightmap:{name}"),
         }
     }
 }
@@ -107,14 +132,37 @@ impl From<ReferenceFaces> for Vec<FaceRef> {
 }
 
 impl FaceRef {
-    /// Parses `ground` or `name:+x`-style face names.
+    /// Parses `ground`, `name:+x`, `mesh:name/group`, `mesh:name` and `heightmap:name`
+    /// face names (a box named `mesh` or `heightmap` keeps its `mesh:+x` sides).
     pub fn parse(text: &str) -> Result<Self, String> {
         if text == "ground" {
             return Ok(Self::Ground);
         }
+        let named = |rest: &str| !rest.is_empty() && !BOX_SIDES.contains(&rest);
+        if let Some(rest) = text.strip_prefix("mesh:").filter(|rest| named(rest)) {
+            let (mesh, group) = match rest.split_once('/') {
+                Some((mesh, group)) => (mesh, Some(group.to_owned())),
+                None => (rest, None),
+            };
+            if mesh.is_empty() || group.as_deref() == Some("") {
+                return Err(format!(
+                    "face '{text}' must be 'mesh:<mesh name>/<group>' or 'mesh:<mesh name>'"
+                ));
+            }
+            return Ok(Self::Mesh {
+                mesh: mesh.to_owned(),
+                group,
+            });
+        }
+        if let Some(rest) = text.strip_prefix("heightmap:").filter(|rest| named(rest)) {
+            return Ok(Self::Heightmap {
+                name: rest.to_owned(),
+            });
+        }
         let Some((name, side)) = text.rsplit_once(':') else {
             return Err(format!(
-                "face '{text}' must be 'ground' or '<box name>:<+x|-x|+y|-y|+z|-z>'"
+                "face '{text}' must be 'ground', '<box name>:<+x|-x|+y|-y|+z|-z>', \
+                 'mesh:<mesh name>/<group>' or 'heightmap:<name>'"
             ));
         };
         let (outward_positive, axis) = match side {
@@ -214,6 +262,10 @@ pub(super) fn check_face(
             field.to_owned(),
             format!("face '{face}' names box '{name}', which scene.box does not define"),
         )),
+        FaceRef::Mesh { .. } | FaceRef::Heightmap { .. } => scene
+            .mesh_face(face)
+            .map(|_| ())
+            .map_err(|detail| (field.to_owned(), detail)),
         _ => Ok(()),
     }
 }

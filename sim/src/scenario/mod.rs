@@ -9,12 +9,16 @@ mod accelerometer_config;
 mod compare;
 mod error;
 mod experiment;
+mod heightmap;
 mod lrf_config;
 mod mapping;
+mod mesh_file;
 mod physics;
 mod robot_start;
+mod rubble;
 mod scene;
 mod scene_faces;
+mod scene_mesh;
 mod sensors;
 
 use std::path::{Path, PathBuf};
@@ -28,12 +32,16 @@ pub use error::ScenarioError;
 pub use experiment::{
     DistanceOrigin, FaceRef, PaperRow, ReferenceFaces, ReferenceSpec, StairsSpec,
 };
+pub use heightmap::{HeightmapElement, MAX_HEIGHTMAP_SAMPLES, SceneHeightmap, read_gray_png};
 pub use lrf_config::{COUNTER_WRAP_MS, LrfConfig};
 pub use mapping::{MappingEvaluationSpec, MappingSpec};
+pub use mesh_file::{MeshFile, SceneFileError};
 pub use physics::PhysicsConfig;
 pub use robot_start::RobotStart;
-pub use scene::{BoxObstacle, Ground, Scene};
+pub use rubble::{MAX_RUBBLE_PIECES, Rubble, RubbleElement};
+pub use scene::{BoxObstacle, Ground, RubblePile, Scene};
 pub use scene_faces::SceneFace;
+pub use scene_mesh::{MeshElement, MeshGroup, PLANAR_TOLERANCE_M, SceneMesh, planar_face};
 pub use sensors::SensorsConfig;
 
 /// A scenario as read from its file, with the robot description path resolved.
@@ -104,6 +112,7 @@ impl Scenario {
         })?;
         scenario.source = source.to_owned();
         scenario.validate()?;
+        scenario.load_and_check_faces()?;
         Ok(scenario)
     }
 
@@ -136,6 +145,29 @@ impl Scenario {
         self.sensors.validate().map_err(|(f, d)| invalid(f, d))?;
         self.profile.validate().map_err(|(f, d)| invalid(f, d))?;
         self.sensing.validate().map_err(|(f, d)| invalid(f, d))?;
+        Ok(())
+    }
+
+    /// Loads the scene's files and piles, then checks what names the scene's faces.
+    fn load_and_check_faces(&mut self) -> Result<(), ScenarioError> {
+        let folder = self.source.parent().unwrap_or(Path::new(".")).to_owned();
+        self.scene.load(&folder).map_err(|err| match err {
+            scene::LoadError::File(field, err) => ScenarioError::SceneFile {
+                path: self.source.clone(),
+                field,
+                err,
+            },
+            scene::LoadError::Invalid(field, detail) => ScenarioError::Invalid {
+                path: self.source.clone(),
+                field,
+                detail,
+            },
+        })?;
+        let invalid = |field: String, detail: String| ScenarioError::Invalid {
+            path: self.source.clone(),
+            field,
+            detail,
+        };
         if let Some(origin) = &self.distance_origin {
             origin.validate().map_err(|(f, d)| invalid(f, d))?;
         }

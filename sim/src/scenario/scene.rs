@@ -1,8 +1,19 @@
-//! The static world: ground and boxes.
+//! The static world: ground, boxes, meshes, height maps and rubble piles.
+//!
+//! Meshes and height maps are read from their files, and rubble piles generated, when the
+//! scenario is read ([`Scene::load`]): everything downstream sees the loaded triangles,
+//! height fields and boxes, never a file.
 
+use std::path::Path;
+
+use nalgebra::{Isometry3, Translation3, UnitQuaternion};
 use serde::Deserialize;
 
 use super::check_finite;
+use super::heightmap::{HeightmapElement, SceneHeightmap};
+use super::mesh_file::{MeshFile, SceneFileError};
+use super::rubble::RubbleElement;
+use super::scene_mesh::{MeshElement, MeshGroup, SceneMesh};
 
 /// Everything in the world that is not the robot. Scenes are data: every shape the robot
 /// meets is listed here.
@@ -15,6 +26,41 @@ pub struct Scene {
     /// Boxes: walls, steps, slopes, obstacles.
     #[serde(default, rename = "box")]
     pub boxes: Vec<BoxObstacle>,
+    /// Mesh files placed in the world (`[[scene.mesh]]`).
+    #[serde(default, rename = "mesh")]
+    pub mesh_elements: Vec<MeshElement>,
+    /// Height-map terrain (`[[scene.heightmap]]`).
+    #[serde(default, rename = "heightmap")]
+    pub heightmap_elements: Vec<HeightmapElement>,
+    /// Seeded rubble piles (`[[scene.rubble]]`); their boxes join `boxes` and their rocks
+    /// `meshes` when the scene is loaded.
+    #[serde(default)]
+    pub rubble: Vec<RubbleElement>,
+    /// The loaded meshes: each `mesh_elements` entry in the world, then each rubble rock.
+    #[serde(skip)]
+    pub meshes: Vec<SceneMesh>,
+    /// The loaded height maps, one per `heightmap_elements` entry.
+    #[serde(skip)]
+    pub heightmaps: Vec<SceneHeightmap>,
+    /// How many of `boxes` (at the end) the rubble piles made.
+    #[serde(skip)]
+    pub rubble_box_count: usize,
+    /// What each rubble pile came to, in `rubble`'s order.
+    #[serde(skip)]
+    pub rubble_piles: Vec<RubblePile>,
+}
+
+/// A generated rubble pile, as `twin check` reports it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RubblePile {
+    /// Boxes in the pile.
+    pub boxes: usize,
+    /// Rocks in the pile.
+    pub rocks: usize,
+    /// The fastest piece's speed when frozen, m/s.
+    pub residual_speed_mps: f64,
+    /// The highest point of any piece, m.
+    pub top_z_m: f64,
 }
 
 /// The infinite ground plane at world z = 0.
@@ -65,8 +111,40 @@ pub struct BoxObstacle {
     pub dark: bool,
 }
 
-fn default_friction() -> f64 {
+pub(super) fn default_friction() -> f64 {
     0.8
+}
+
+pub(super) fn check_friction(field: &str, friction: f64) -> Result<(), (String, String)> {
+    if friction.is_finite() && friction >= 0.0 {
+        Ok(())
+    } else {
+        Err((
+            field.to_owned(),
+            format!("{friction} must be a non-negative number"),
+        ))
+    }
+}
+
+impl BoxObstacle {
+    /// The box's frame (centre, its own axes) in the world.
+    pub fn world_from_box(&self) -> Isometry3<f64> {
+        let [roll, pitch, yaw] = self.rpy_deg.map(f64::to_radians);
+        let [x, y, z] = self.center_m;
+        Isometry3::from_parts(
+            Translation3::new(x, y, z),
+            UnitQuaternion::from_euler_angles(roll, pitch, yaw),
+        )
+    }
+}
+
+/// A scene element that could not be loaded: the field and what is wrong.
+#[derive(Debug)]
+pub(super) enum LoadError {
+    /// A file that could not be read or used.
+    File(String, SceneFileError),
+    /// A value the loaded geometry cannot be made from.
+    Invalid(String, String),
 }
 
 impl Scene {
@@ -87,13 +165,124 @@ impl Scene {
                     format!("{:?} must be three positive lengths", obstacle.size_m),
                 ));
             }
-            if !(obstacle.friction.is_finite() && obstacle.friction >= 0.0) {
+            check_friction(&field("friction"), obstacle.friction)?;
+        }
+        for (index, element) in self.mesh_elements.iter().enumerate() {
+            element.validate(&|name| format!("scene.mesh[{index}] ('{}').{name}", element.name))?;
+        }
+        for (index, element) in self.heightmap_elements.iter().enumerate() {
+            element.validate(&|name| {
+                format!("scene.heightmap[{index}] ('{}').{name}", element.name)
+            })?;
+        }
+        for (index, element) in self.rubble.iter().enumerate() {
+            element
+                .validate(&|name| format!("scene.rubble[{index}] ('{}').{name}", element.name))?;
+        }
+        self.check_unique_names()
+    }
+
+    /// Every box, mesh and height map has its own name (faces name them).
+    fn check_unique_names(&self) -> Result<(), (String, String)> {
+        let mut seen = std::collections::HashSet::new();
+        let names = self
+            .boxes
+            .iter()
+            .map(|b| ("scene.box", &b.name))
+            .chain(self.mesh_elements.iter().map(|m| ("scene.mesh", &m.name)))
+            .chain(
+                self.heightmap_elements
+                    .iter()
+                    .map(|h| ("scene.heightmap", &h.name)),
+            )
+            .chain(self.rubble.iter().map(|r| ("scene.rubble", &r.name)));
+        for (table, name) in names {
+            if !seen.insert(name.as_str()) {
                 return Err((
-                    field("friction"),
-                    format!("{} must be a non-negative number", obstacle.friction),
+                    format!("{table} ('{name}').name"),
+                    format!("'{name}' names two scene elements; faces need one name per element"),
                 ));
             }
         }
+        Ok(())
+    }
+
+    /// Reads the mesh and height-map files (paths relative to `folder`) and generates the
+    /// rubble piles, filling `meshes`, `heightmaps` and the rubble's `boxes`. Called once,
+    /// after [`Self::validate`].
+    pub(super) fn load(&mut self, folder: &Path) -> Result<(), LoadError> {
+        self.meshes.clear();
+        self.heightmaps.clear();
+        for (index, element) in self.mesh_elements.iter().enumerate() {
+            let field = |name: &str| format!("scene.mesh[{index}] ('{}').{name}", element.name);
+            let file = MeshFile::read_file(&folder.join(&element.file))
+                .map_err(|err| LoadError::File(field("file"), err))?;
+            let world_from_file = element.world_from_file();
+            let vertices_m = file
+                .vertices
+                .iter()
+                .map(|v| {
+                    let scaled: [f64; 3] = std::array::from_fn(|i| v[i] * element.scale[i]);
+                    world_from_file * nalgebra::Point3::from(scaled)
+                })
+                .collect();
+            let groups = file
+                .groups
+                .into_iter()
+                .map(|(name, triangles)| MeshGroup { name, triangles })
+                .collect();
+            let mesh = SceneMesh::new(
+                element.name.clone(),
+                vertices_m,
+                file.triangles,
+                groups,
+                (element.friction, element.dark),
+            )
+            .map_err(|detail| LoadError::Invalid(field("file"), detail))?;
+            self.meshes.push(mesh);
+        }
+        for (index, element) in self.heightmap_elements.iter().enumerate() {
+            let field =
+                |name: &str| format!("scene.heightmap[{index}] ('{}').{name}", element.name);
+            let heights = element
+                .heights(folder)
+                .map_err(|err| LoadError::File(field("png"), err))?;
+            let map = SceneHeightmap::new(element, heights)
+                .map_err(|detail| LoadError::Invalid(field("png"), detail))?;
+            self.heightmaps.push(map);
+        }
+        self.boxes
+            .truncate(self.boxes.len() - self.rubble_box_count);
+        let fixed_boxes = self.boxes.clone();
+        let mut rubble_boxes = Vec::new();
+        self.rubble_piles.clear();
+        for (index, element) in self.rubble.iter().enumerate() {
+            let rubble = element.generate(&fixed_boxes).map_err(|detail| {
+                LoadError::Invalid(
+                    format!("scene.rubble[{index}] ('{}')", element.name),
+                    detail,
+                )
+            })?;
+            let box_tops = rubble.boxes.iter().map(|b| {
+                let half = b.size_m.map(|s| s / 2.0);
+                let rotation = b.world_from_box().rotation.to_rotation_matrix();
+                b.center_m[2]
+                    + (0..3)
+                        .map(|i| rotation[(2, i)].abs() * half[i])
+                        .sum::<f64>()
+            });
+            let rock_tops = rubble.rocks.iter().map(|r| r.z_range_m().1);
+            self.rubble_piles.push(RubblePile {
+                boxes: rubble.boxes.len(),
+                rocks: rubble.rocks.len(),
+                residual_speed_mps: rubble.residual_speed_mps,
+                top_z_m: box_tops.chain(rock_tops).fold(0.0, f64::max),
+            });
+            rubble_boxes.extend(rubble.boxes);
+            self.meshes.extend(rubble.rocks);
+        }
+        self.rubble_box_count = rubble_boxes.len();
+        self.boxes.extend(rubble_boxes);
         Ok(())
     }
 }

@@ -5,6 +5,7 @@ use nalgebra::{Isometry3, Point3, Translation3, Unit, UnitQuaternion, Vector3};
 
 use super::Scene;
 use super::experiment::FaceRef;
+use super::scene_mesh::planar_face;
 
 /// A face of the scene in the world frame: centre, outward normal, an in-plane axis, and
 /// the half extents along it and along normal x axis, m.
@@ -50,6 +51,7 @@ impl Scene {
                 half_u_m: GROUND_HALF_EXTENT_M,
                 half_v_m: GROUND_HALF_EXTENT_M,
             }),
+            FaceRef::Mesh { .. } | FaceRef::Heightmap { .. } => self.mesh_face(face).ok(),
             FaceRef::BoxSide {
                 name,
                 axis,
@@ -72,7 +74,59 @@ impl Scene {
         }
     }
 
-    /// Every face of the scene: the ground (if there is one), then each box's six sides.
+    /// A mesh group's or height map's plane as a face rectangle (see [`planar_face`]);
+    /// `Err` says why there is none: no such mesh, group or height map, or not planar.
+    pub fn mesh_face(&self, face: &FaceRef) -> Result<SceneFace, String> {
+        let (vertices, triangles) = match face {
+            FaceRef::Mesh { mesh, group } => {
+                let found = self
+                    .meshes
+                    .iter()
+                    .find(|m| &m.name == mesh)
+                    .ok_or_else(|| {
+                        format!(
+                            "face '{face}' names mesh '{mesh}', which scene.mesh does not define"
+                        )
+                    })?;
+                let triangles = found.group_triangles(group.as_deref()).ok_or_else(|| {
+                    let groups: Vec<&str> = found.groups.iter().map(|g| g.name.as_str()).collect();
+                    format!(
+                        "face '{face}': mesh '{mesh}' has no group '{}' (its groups: {})",
+                        group.as_deref().unwrap_or(""),
+                        if groups.is_empty() {
+                            "none".to_owned()
+                        } else {
+                            groups.join(", ")
+                        }
+                    )
+                })?;
+                (found.vertices_m.clone(), triangles)
+            }
+            FaceRef::Heightmap { name } => {
+                let found = self
+                    .heightmaps
+                    .iter()
+                    .find(|h| &h.name == name)
+                    .ok_or_else(|| {
+                        format!(
+                            "face '{face}' names height map '{name}', which scene.heightmap does \
+                             not define"
+                        )
+                    })?;
+                (found.vertices_m(), found.triangles())
+            }
+            _ => {
+                return self
+                    .face(face)
+                    .ok_or_else(|| format!("face '{face}' is not in the scene"));
+            }
+        };
+        planar_face(&vertices, &triangles)
+            .map_err(|why| format!("face '{face}' is used as a flat face, but {why}"))
+    }
+
+    /// Every flat face of the scene: the ground (if there is one), each box's six sides,
+    /// then each planar mesh group (or planar mesh without groups) and planar height map.
     pub fn face_refs(&self) -> Vec<FaceRef> {
         let ground = self.ground.enabled.then_some(FaceRef::Ground);
         let sides = self.boxes.iter().flat_map(|obstacle| {
@@ -84,7 +138,25 @@ impl Scene {
                 })
             })
         });
-        ground.into_iter().chain(sides).collect()
+        let mesh_faces = self.meshes.iter().flat_map(|mesh| {
+            let groups: Vec<Option<String>> = if mesh.groups.is_empty() {
+                vec![None]
+            } else {
+                mesh.groups.iter().map(|g| Some(g.name.clone())).collect()
+            };
+            groups.into_iter().map(|group| FaceRef::Mesh {
+                mesh: mesh.name.clone(),
+                group,
+            })
+        });
+        let heightmaps = self.heightmaps.iter().map(|h| FaceRef::Heightmap {
+            name: h.name.clone(),
+        });
+        let flat: Vec<FaceRef> = mesh_faces
+            .chain(heightmaps)
+            .filter(|face| self.mesh_face(face).is_ok())
+            .collect();
+        ground.into_iter().chain(sides).chain(flat).collect()
     }
 
     /// A point on the face's plane and its outward normal.

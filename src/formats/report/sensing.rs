@@ -67,6 +67,23 @@ fn mean(values: &[f64]) -> Option<f64> {
     (!values.is_empty()).then(|| values.iter().sum::<f64>() / values.len() as f64)
 }
 
+/// The cloud against the scene's true surfaces: each point's distance to the nearest
+/// surface (ground, box, mesh, height map), the cloud put into the world by the true start
+/// pose (the nominal one for a run without truth).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct SurfaceError {
+    /// Points measured.
+    pub points: usize,
+    /// Root mean square distance, mm.
+    pub rms_mm: f64,
+    /// 95th percentile, mm.
+    pub p95_mm: f64,
+    /// Largest distance, mm (a mixed pixel or a stray beam shows here first).
+    pub max_mm: f64,
+    /// Points within 10 mm of a surface, %.
+    pub within_10mm_pct: f64,
+}
+
 /// The report of a sensing run (schema in the README).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct SensingReport {
@@ -91,4 +108,7 @@ pub struct SensingReport {
     /// The stairs from the tilt sweeps alone, when the scenario has both kinds.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub stairs_tilt_sweep: Option<StairsResult>,
+    /// The cloud's distances to the true surfaces; `None` for an empty cloud.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub surface_error: Option<SurfaceError>,
 }

@@ -104,6 +104,14 @@ impl SensingReport {
             out.push_str("stairs from the tilt sweep:\n");
             out.push_str(&stairs.table());
         }
+        if let Some(e) = &self.surface_error {
+            let _ = writeln!(
+                out,
+                "cloud against the true surfaces: {} points, rms {:.1} mm, p95 {:.1} mm, max \
+                 {:.1} mm, {:.1} % within 10 mm",
+                e.points, e.rms_mm, e.p95_mm, e.max_mm, e.within_10mm_pct
+            );
+        }
         out
     }
 }

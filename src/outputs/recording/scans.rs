@@ -108,24 +108,26 @@ impl<'a> ScanRecorder<'a> {
     }
 }
 
-/// The heights points are coloured over: the scene's lowest and highest box faces (and the
-/// ground), m.
+/// The heights points are coloured over: the scene's lowest and highest box faces, mesh
+/// vertices and height-map samples (and the ground), m.
 fn height_range_m(scenario: &Scenario) -> (f64, f64) {
-    scenario
-        .scene
-        .boxes
-        .iter()
-        .fold((0.0_f64, 0.3_f64), |(low, high), b| {
-            let [roll, pitch, yaw] = b.rpy_deg.map(f64::to_radians);
-            let rotation = nalgebra::Rotation3::from_euler_angles(roll, pitch, yaw);
-            // The box's vertical half extent: its axes' z components times its half sizes.
-            let half_z: f64 = (0..3)
-                .map(|i| rotation[(2, i)].abs() * b.size_m[i] / 2.0)
-                .sum();
-            (
-                low.min(b.center_m[2] - half_z),
-                high.max(b.center_m[2] + half_z),
-            )
+    let scene = &scenario.scene;
+    let boxes = scene.boxes.iter().map(|b| {
+        let [roll, pitch, yaw] = b.rpy_deg.map(f64::to_radians);
+        let rotation = nalgebra::Rotation3::from_euler_angles(roll, pitch, yaw);
+        // The box's vertical half extent: its axes' z components times its half sizes.
+        let half_z: f64 = (0..3)
+            .map(|i| rotation[(2, i)].abs() * b.size_m[i] / 2.0)
+            .sum();
+        (b.center_m[2] - half_z, b.center_m[2] + half_z)
+    });
+    let meshes = scene.meshes.iter().map(|m| m.z_range_m());
+    let heightmaps = scene.heightmaps.iter().map(|h| h.z_range_m());
+    boxes
+        .chain(meshes)
+        .chain(heightmaps)
+        .fold((0.0_f64, 0.3_f64), |(low, high), (z_low, z_high)| {
+            (low.min(z_low), high.max(z_high))
         })
 }
 

@@ -1,8 +1,8 @@
-//! The scene as the viewer shows it: the world frame (z up), the scenario's boxes by name
-//! and the ground as a grid, all static.
+//! The scene as the viewer shows it: the world frame (z up), the scenario's boxes, meshes
+//! and height maps by name, and the ground as a grid, all static.
 
 use crawler_sim::scenario::Scenario;
-use nalgebra::UnitQuaternion;
+use nalgebra::{Point3, UnitQuaternion, Vector3};
 
 use super::rr;
 use super::{Recording, colors};
@@ -47,9 +47,59 @@ impl Recording {
                 .with_labels([obstacle.name.as_str()]),
             );
         }
+        let scene = &scenario.scene;
+        let meshes = scene
+            .meshes
+            .iter()
+            .map(|m| (&m.name, m.vertices_m.clone(), m.triangles.clone(), m.dark));
+        let heightmaps = scene
+            .heightmaps
+            .iter()
+            .map(|h| (&h.name, h.vertices_m(), h.triangles(), h.dark));
+        for (name, vertices, triangles, dark) in meshes.chain(heightmaps) {
+            for p in &vertices {
+                for i in 0..3 {
+                    low[i] = low[i].min(p[i]);
+                    high[i] = high[i].max(p[i]);
+                }
+            }
+            self.log_mesh(name, &vertices, &triangles, dark);
+        }
         if scenario.scene.ground.enabled {
             self.log_ground(low, high, scenario.scene.ground.dark);
         }
+    }
+
+    /// A triangle mesh (world frame) as a `Mesh3D`, with area-weighted vertex normals so
+    /// the viewer shades it.
+    fn log_mesh(&self, name: &str, vertices_m: &[Point3<f64>], triangles: &[[u32; 3]], dark: bool) {
+        let mut normals = vec![Vector3::<f64>::zeros(); vertices_m.len()];
+        for t in triangles {
+            let [a, b, c] = t.map(|i| vertices_m[i as usize]);
+            let area_normal = (b - a).cross(&(c - a));
+            for &i in t {
+                normals[i as usize] += area_normal;
+            }
+        }
+        let colour = if dark {
+            colors::SCENE_DARK
+        } else {
+            colors::SCENE
+        };
+        self.log_static(
+            format!("{WORLD}/scene/{name}"),
+            &rr::Mesh3D::new(
+                vertices_m
+                    .iter()
+                    .map(|p| [p.x as f32, p.y as f32, p.z as f32]),
+            )
+            .with_triangle_indices(triangles.iter().map(|&[a, b, c]| [a, b, c]))
+            .with_vertex_normals(normals.iter().map(|n| {
+                let n = n.try_normalize(1e-12).unwrap_or_else(Vector3::z);
+                [n.x as f32, n.y as f32, n.z as f32]
+            }))
+            .with_albedo_factor(colour),
+        );
     }
 
     /// The ground plane z = 0 as a grid over the scene's extent and a metre around it.

@@ -1,0 +1,400 @@
+//! A seeded rubble pile: boxes and rocks (convex hulls of seeded random points) dropped as
+//! dynamic bodies in a small rapier world of their own, left to settle for a fixed
+//! simulated time, then frozen as the scene's ordinary boxes and meshes. Rapier stepped on
+//! one thread is deterministic, so one seed gives one pile, bit for bit.
+
+use nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion, Vector3};
+use rand::{RngExt, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use rapier3d::parry::transformation::try_convex_hull;
+use rapier3d::prelude::*;
+use serde::Deserialize;
+
+use super::BoxObstacle;
+use super::check_finite;
+use super::scene_mesh::SceneMesh;
+use crate::convert;
+
+/// A `[[scene.rubble]]` element: a pile generated from a seed.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RubbleElement {
+    /// A name: the pieces are `<name>_box<k>` and `<name>_rock<k>`.
+    pub name: String,
+    /// The seed: the same seed gives the same pile, bit for bit.
+    pub seed: u64,
+    /// Centre of the footprint the pieces are dropped over, world x and y, m.
+    pub center_m: [f64; 2],
+    /// The footprint's extent along world x and y, m.
+    pub footprint_m: [f64; 2],
+    /// How many boxes. Default 0.
+    #[serde(default)]
+    pub boxes: usize,
+    /// How many rocks. Default 0.
+    #[serde(default)]
+    pub rocks: usize,
+    /// Each box edge is drawn uniformly from this range, m. Default 0.05..0.20 (bricks to
+    /// breeze blocks at the robot's scale).
+    #[serde(default = "default_box_size")]
+    pub box_size_m: [f64; 2],
+    /// Each rock's diameter is drawn uniformly from this range, m. Default 0.05..0.15.
+    #[serde(default = "default_rock_size")]
+    pub rock_size_m: [f64; 2],
+    /// Random points each rock is the convex hull of. Default 12 (angular stones with
+    /// 10..20 faces).
+    #[serde(default = "default_rock_points")]
+    pub rock_points: usize,
+    /// Simulated time the pieces settle for before they are frozen, s. Default 3: a drop
+    /// of the default pile's height comes to rest in under 2 s.
+    #[serde(default = "default_settle_s")]
+    pub settle_s: f64,
+    /// Friction coefficient of every piece, while settling and after. Default 0.8.
+    #[serde(default = "super::scene::default_friction")]
+    pub friction: f64,
+    /// Whether the pieces are dark (see `scene.box.dark`). Default false.
+    #[serde(default)]
+    pub dark: bool,
+}
+
+fn default_box_size() -> [f64; 2] {
+    [0.05, 0.2]
+}
+fn default_rock_size() -> [f64; 2] {
+    [0.05, 0.15]
+}
+fn default_rock_points() -> usize {
+    12
+}
+fn default_settle_s() -> f64 {
+    3.0
+}
+
+/// Most pieces one pile may have: the settling world stays small.
+pub const MAX_RUBBLE_PIECES: usize = 500;
+/// Time step of the settling world, s.
+const SETTLE_STEP_S: f64 = 1.0 / 120.0;
+/// Density of every piece, kg/m^3 (concrete); only the ratio between pieces matters.
+const DENSITY_KG_M3: f32 = 2400.0;
+
+/// A piece as drawn: a box's half extents, or a rock's hull (vertices and triangles) in
+/// its own frame.
+enum Piece {
+    Box([f64; 3]),
+    Rock((Vec<Vector>, Vec<[u32; 3]>)),
+}
+
+/// The pile as the scene keeps it.
+#[derive(Debug, Clone)]
+pub struct Rubble {
+    /// The settled boxes.
+    pub boxes: Vec<BoxObstacle>,
+    /// The settled rocks, in the world.
+    pub rocks: Vec<SceneMesh>,
+    /// The fastest piece's speed when frozen, m/s: near zero for a settled pile.
+    pub residual_speed_mps: f64,
+}
+
+impl RubbleElement {
+    pub(super) fn validate(&self, field: &dyn Fn(&str) -> String) -> Result<(), (String, String)> {
+        check_finite(&field("center_m"), &self.center_m)?;
+        if !self.footprint_m.iter().all(|s| s.is_finite() && *s > 0.0) {
+            return Err((
+                field("footprint_m"),
+                format!("{:?} must be two positive lengths", self.footprint_m),
+            ));
+        }
+        for (name, [low, high]) in [
+            ("box_size_m", self.box_size_m),
+            ("rock_size_m", self.rock_size_m),
+        ] {
+            if !(low.is_finite() && high.is_finite() && low > 0.0 && low <= high) {
+                return Err((
+                    field(name),
+                    format!("[{low}, {high}] must be a range of positive lengths, low first"),
+                ));
+            }
+        }
+        if self.boxes + self.rocks == 0 || self.boxes + self.rocks > MAX_RUBBLE_PIECES {
+            return Err((
+                field("boxes"),
+                format!(
+                    "{} boxes and {} rocks: a pile has 1..={MAX_RUBBLE_PIECES} pieces",
+                    self.boxes, self.rocks
+                ),
+            ));
+        }
+        if self.rocks > 0 && !(4..=256).contains(&self.rock_points) {
+            return Err((
+                field("rock_points"),
+                format!(
+                    "{} must be 4..=256 (a hull needs 4 points)",
+                    self.rock_points
+                ),
+            ));
+        }
+        if !(self.settle_s.is_finite() && (0.0..=60.0).contains(&self.settle_s)) {
+            return Err((
+                field("settle_s"),
+                format!("{} must be 0..=60 s", self.settle_s),
+            ));
+        }
+        super::scene::check_friction(&field("friction"), self.friction)
+    }
+
+    /// Drops the pieces onto the ground plane z = 0 (and `obstacles`, the scene's boxes),
+    /// lets them settle and freezes them.
+    pub fn generate(&self, obstacles: &[BoxObstacle]) -> Result<Rubble, String> {
+        let mut rng = ChaCha8Rng::seed_from_u64(self.seed);
+        let mut bodies = RigidBodySet::new();
+        let mut colliders = ColliderSet::new();
+        colliders.insert(
+            ColliderBuilder::halfspace(nalgebra::Unit::new_unchecked(Vector::Z))
+                .friction(self.friction as f32)
+                .build(),
+        );
+        for obstacle in obstacles {
+            let pose = obstacle.world_from_box();
+            let [hx, hy, hz] = obstacle.size_m.map(|s| (s / 2.0) as f32);
+            colliders.insert(
+                ColliderBuilder::cuboid(hx, hy, hz)
+                    .position(convert::pose_from_isometry(&pose))
+                    .friction(obstacle.friction as f32)
+                    .build(),
+            );
+        }
+        // Pieces are dropped one above the other over the footprint, each from its own
+        // random point and orientation, in layers that do not overlap.
+        let [cx, cy] = self.center_m;
+        let [fx, fy] = self.footprint_m;
+        let mut drop_z_m = 0.0;
+        let mut pieces = Vec::with_capacity(self.boxes + self.rocks);
+        for k in 0..self.boxes + self.rocks {
+            let is_box = k < self.boxes;
+            let (builder, radius_m, piece) = if is_box {
+                let [low, high] = self.box_size_m;
+                let half: [f64; 3] = std::array::from_fn(|_| draw(&mut rng, low, high) / 2.0);
+                let radius = half.iter().map(|h| h * h).sum::<f64>().sqrt();
+                let [hx, hy, hz] = half.map(|h| h as f32);
+                (
+                    ColliderBuilder::cuboid(hx, hy, hz),
+                    radius,
+                    Piece::Box(half),
+                )
+            } else {
+                let [low, high] = self.rock_size_m;
+                let radius = draw(&mut rng, low, high) / 2.0;
+                let points = rock_points(&mut rng, radius, self.rock_points);
+                let hull = try_convex_hull(&points)
+                    .map_err(|err| format!("rock {k}: its points have no convex hull: {err:?}"))?;
+                let builder = ColliderBuilder::convex_hull(&hull.0)
+                    .ok_or_else(|| format!("rock {k}: its points have no convex hull"))?;
+                (builder, radius, Piece::Rock(hull))
+            };
+            drop_z_m += radius_m;
+            let x = cx + draw(&mut rng, -fx / 2.0, fx / 2.0);
+            let y = cy + draw(&mut rng, -fy / 2.0, fy / 2.0);
+            let rotation = random_rotation(&mut rng);
+            let pose = Isometry3::from_parts(Translation3::new(x, y, drop_z_m), rotation);
+            drop_z_m += radius_m + 0.01;
+            let body = bodies.insert(
+                RigidBodyBuilder::dynamic()
+                    .pose(convert::pose_from_isometry(&pose))
+                    .build(),
+            );
+            let collider = builder
+                .density(DENSITY_KG_M3)
+                .friction(self.friction as f32)
+                .build();
+            colliders.insert_with_parent(collider, body, &mut bodies);
+            pieces.push((body, piece));
+        }
+        settle(&mut bodies, &mut colliders, self.settle_s);
+
+        let mut rubble = Rubble {
+            boxes: Vec::new(),
+            rocks: Vec::new(),
+            residual_speed_mps: 0.0,
+        };
+        for (k, (body, piece)) in pieces.into_iter().enumerate() {
+            let Some(body) = bodies.get(body) else {
+                continue;
+            };
+            rubble.residual_speed_mps = rubble
+                .residual_speed_mps
+                .max(f64::from(body.linvel().length()));
+            let world_from_piece = convert::isometry_from_pose(body.position());
+            match piece {
+                Piece::Box(half) => {
+                    let (roll, pitch, yaw) = world_from_piece.rotation.euler_angles();
+                    rubble.boxes.push(BoxObstacle {
+                        name: format!("{}_box{k}", self.name),
+                        size_m: half.map(|h| 2.0 * h),
+                        center_m: world_from_piece.translation.vector.into(),
+                        rpy_deg: [roll, pitch, yaw].map(f64::to_degrees),
+                        friction: self.friction,
+                        dark: self.dark,
+                    });
+                }
+                Piece::Rock((hull_points, triangles)) => {
+                    let vertices_m = hull_points
+                        .iter()
+                        .map(|p| world_from_piece * Point3::from(convert::vector3(*p)))
+                        .collect();
+                    let name = format!("{}_rock{}", self.name, k - self.boxes);
+                    let rock = SceneMesh::new(
+                        name.clone(),
+                        vertices_m,
+                        triangles,
+                        Vec::new(),
+                        (self.friction, self.dark),
+                    )
+                    .map_err(|err| format!("{name}: {err}"))?;
+                    rubble.rocks.push(rock);
+                }
+            }
+        }
+        Ok(rubble)
+    }
+}
+
+/// Steps the settling world for `duration_s`, on one thread.
+fn settle(bodies: &mut RigidBodySet, colliders: &mut ColliderSet, duration_s: f64) {
+    let params = IntegrationParameters {
+        dt: SETTLE_STEP_S as f32,
+        ..IntegrationParameters::default()
+    };
+    let mut pipeline = PhysicsPipeline::new();
+    let mut islands = IslandManager::new();
+    let mut broad_phase = BroadPhaseBvh::new();
+    let mut narrow_phase = NarrowPhase::new();
+    let mut impulse_joints = ImpulseJointSet::new();
+    let mut multibody_joints = MultibodyJointSet::new();
+    let mut soft_bodies = SoftBodySet::new();
+    let mut ccd = CCDSolver::new();
+    let steps = (duration_s / SETTLE_STEP_S).round() as usize;
+    for _ in 0..steps {
+        pipeline.step(
+            Vector::new(0.0, 0.0, -9.81),
+            &params,
+            &mut islands,
+            &mut broad_phase,
+            &mut narrow_phase,
+            bodies,
+            colliders,
+            &mut impulse_joints,
+            &mut multibody_joints,
+            &mut soft_bodies,
+            &mut ccd,
+            &(),
+            &(),
+        );
+    }
+}
+
+/// Uniform in `low..=high` (exactly `low` for an empty range).
+fn draw(rng: &mut ChaCha8Rng, low: f64, high: f64) -> f64 {
+    if high > low {
+        rng.random_range(low..=high)
+    } else {
+        low
+    }
+}
+
+/// A uniformly random orientation (a normalised Gaussian quaternion would need a normal
+/// sampler; Shoemake's three uniforms give the same distribution).
+fn random_rotation(rng: &mut ChaCha8Rng) -> UnitQuaternion<f64> {
+    let (u1, u2, u3): (f64, f64, f64) = (rng.random(), rng.random(), rng.random());
+    let tau = std::f64::consts::TAU;
+    let (a, b) = ((1.0 - u1).sqrt(), u1.sqrt());
+    UnitQuaternion::from_quaternion(nalgebra::Quaternion::new(
+        b * (tau * u3).cos(),
+        a * (tau * u2).sin(),
+        a * (tau * u2).cos(),
+        b * (tau * u3).sin(),
+    ))
+}
+
+/// `count` points on a rock of about `radius_m`: directions uniform on the sphere, each
+/// at 60..100 % of the radius, squashed by up to a half along the rock's own z (stones lie
+/// flat more often than not).
+fn rock_points(rng: &mut ChaCha8Rng, radius_m: f64, count: usize) -> Vec<Vector> {
+    let squash = draw(rng, 0.5, 1.0);
+    (0..count)
+        .map(|_| {
+            let z: f64 = draw(rng, -1.0, 1.0);
+            let azimuth = draw(rng, 0.0, std::f64::consts::TAU);
+            let ring = (1.0 - z * z).sqrt();
+            let r = radius_m * draw(rng, 0.6, 1.0);
+            let p = Vector3::new(ring * azimuth.cos(), ring * azimuth.sin(), z * squash) * r;
+            Vector::new(p.x as f32, p.y as f32, p.z as f32)
+        })
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn pile(seed: u64) -> RubbleElement {
+        RubbleElement {
+            name: "pile".into(),
+            seed,
+            center_m: [1.0, 0.0],
+            footprint_m: [0.4, 0.4],
+            boxes: 6,
+            rocks: 6,
+            box_size_m: default_box_size(),
+            rock_size_m: default_rock_size(),
+            rock_points: default_rock_points(),
+            settle_s: default_settle_s(),
+            friction: 0.8,
+            dark: false,
+        }
+    }
+
+    fn fingerprint(rubble: &Rubble) -> Vec<u64> {
+        let boxes = rubble
+            .boxes
+            .iter()
+            .flat_map(|b| b.center_m.into_iter().chain(b.rpy_deg).chain(b.size_m));
+        let rocks = rubble
+            .rocks
+            .iter()
+            .flat_map(|r| r.vertices_m.iter().flat_map(|p| [p.x, p.y, p.z]));
+        boxes.chain(rocks).map(f64::to_bits).collect()
+    }
+
+    #[test]
+    fn one_seed_gives_one_pile_bit_for_bit_and_another_seed_another() {
+        let first = pile(7).generate(&[]).expect("generates");
+        let again = pile(7).generate(&[]).expect("generates");
+        let other = pile(8).generate(&[]).expect("generates");
+        assert_eq!(fingerprint(&first), fingerprint(&again));
+        assert_ne!(fingerprint(&first), fingerprint(&other));
+        assert_eq!((first.boxes.len(), first.rocks.len()), (6, 6));
+    }
+
+    #[test]
+    fn the_pile_settles_on_the_ground_near_its_footprint() {
+        let rubble = pile(3).generate(&[]).expect("generates");
+        assert!(
+            rubble.residual_speed_mps < 0.05,
+            "fastest piece still at {} m/s",
+            rubble.residual_speed_mps
+        );
+        for rock in &rubble.rocks {
+            let (low, high) = rock.z_range_m();
+            assert!(low > -0.005, "{} sinks to z = {low} m", rock.name);
+            assert!(
+                high < 0.6,
+                "{} rests at z up to {high} m: not piled",
+                rock.name
+            );
+        }
+        for b in &rubble.boxes {
+            let [x, y, z] = b.center_m;
+            assert!(z > 0.0 && z < 0.6, "{} at z = {z}", b.name);
+            assert!((x - 1.0).hypot(y) < 0.8, "{} rolled to ({x}, {y})", b.name);
+        }
+    }
+}
