@@ -171,7 +171,8 @@ fn print_scene(scenario: &crawler_sim::scenario::Scenario, out: &mut String) {
         say!(
             out,
             "  rubble '{}' (seed {}): {} boxes, {} rocks settled {:.1} s over {:.2} x {:.2} m \
-             at ({:.2}, {:.2}); top z {:.3} m, fastest piece {:.4} m/s when frozen",
+             at ({:.2}, {:.2}); {} resting on others, top z {:.3} m, within {:.2} m of the centre, \
+             fastest piece {:.4} m/s when frozen",
             element.name,
             element.seed,
             pile.boxes,
@@ -181,7 +182,9 @@ fn print_scene(scenario: &crawler_sim::scenario::Scenario, out: &mut String) {
             element.footprint_m[1],
             element.center_m[0],
             element.center_m[1],
+            pile.stacked,
             pile.top_z_m,
+            pile.reach_m,
             pile.residual_speed_mps
         );
     }

@@ -79,17 +79,17 @@ impl MeshFile {
             format,
             message,
         };
+        if !["obj", "stl", "ply"].contains(&extension.as_str()) {
+            return Err(SceneFileError::UnknownFormat {
+                path: path.to_owned(),
+                extension,
+            });
+        }
         let mut reader = BufReader::new(std::fs::File::open(path).map_err(io)?);
         let mesh = match extension.as_str() {
             "obj" => Self::from_obj(&mut reader).map_err(|m| parse("OBJ", m))?,
             "stl" => Self::from_stl(&mut reader).map_err(|m| parse("STL", m))?,
-            "ply" => Self::from_ply(&mut reader).map_err(|m| parse("PLY", m))?,
-            _ => {
-                return Err(SceneFileError::UnknownFormat {
-                    path: path.to_owned(),
-                    extension,
-                });
-            }
+            _ => Self::from_ply(&mut reader).map_err(|m| parse("PLY", m))?,
         };
         mesh.check().map_err(|detail| SceneFileError::Content {
             path: path.to_owned(),
@@ -118,7 +118,7 @@ impl MeshFile {
                     .mesh
                     .positions
                     .chunks_exact(3)
-                    .map(|p| [p[0] as f64, p[1] as f64, p[2] as f64]),
+                    .map(|p| [f64::from(p[0]), f64::from(p[1]), f64::from(p[2])]),
             );
             let first = mesh.triangles.len() as u32;
             mesh.triangles.extend(

@@ -208,4 +208,6 @@ pub(crate) fn check_finite(field: &str, values: &[f64]) -> Result<(), (String, S
 }
 
 #[cfg(test)]
+mod scene_element_tests;
+#[cfg(test)]
 mod tests;

@@ -44,8 +44,8 @@ pub struct RubbleElement {
     /// 10..20 faces).
     #[serde(default = "default_rock_points")]
     pub rock_points: usize,
-    /// Simulated time the pieces settle for before they are frozen, s. Default 3: a drop
-    /// of the default pile's height comes to rest in under 2 s.
+    /// Simulated time the pile settles for after the last piece is poured, before it is
+    /// frozen, s. Default 3 (the piles tried came to rest, every body asleep, within 2).
     #[serde(default = "default_settle_s")]
     pub settle_s: f64,
     /// Friction coefficient of every piece, while settling and after. Default 0.8.
@@ -73,6 +73,11 @@ fn default_settle_s() -> f64 {
 pub const MAX_RUBBLE_PIECES: usize = 500;
 /// Time step of the settling world, s.
 const SETTLE_STEP_S: f64 = 1.0 / 120.0;
+/// Time each poured piece is given to land before the next, s: a piece let go 1 cm above
+/// the pile lands in about 0.1 s and mostly stops rolling within 0.4.
+const DROP_INTERVAL_S: f64 = 0.4;
+/// How far above the pile so far (its bounding sphere's bottom) a piece is let go, m.
+const DROP_CLEARANCE_M: f64 = 0.01;
 /// Density of every piece, kg/m^3 (concrete); only the ratio between pieces matters.
 const DENSITY_KG_M3: f32 = 2400.0;
 
@@ -145,7 +150,7 @@ impl RubbleElement {
     /// lets them settle and freezes them.
     pub fn generate(&self, obstacles: &[BoxObstacle]) -> Result<Rubble, String> {
         let mut rng = ChaCha8Rng::seed_from_u64(self.seed);
-        let mut bodies = RigidBodySet::new();
+        let bodies = RigidBodySet::new();
         let mut colliders = ColliderSet::new();
         colliders.insert(
             ColliderBuilder::halfspace(nalgebra::Unit::new_unchecked(Vector::Z))
@@ -162,15 +167,10 @@ impl RubbleElement {
                     .build(),
             );
         }
-        // Pieces are dropped one above the other over the footprint, each from its own
-        // random point and orientation, in layers that do not overlap.
-        let [cx, cy] = self.center_m;
-        let [fx, fy] = self.footprint_m;
-        let mut drop_z_m = 0.0;
-        let mut pieces = Vec::with_capacity(self.boxes + self.rocks);
+        // The pieces' shapes first, then where each is dropped from.
+        let mut shapes = Vec::with_capacity(self.boxes + self.rocks);
         for k in 0..self.boxes + self.rocks {
-            let is_box = k < self.boxes;
-            let (builder, radius_m, piece) = if is_box {
+            shapes.push(if k < self.boxes {
                 let [low, high] = self.box_size_m;
                 let half: [f64; 3] = std::array::from_fn(|_| draw(&mut rng, low, high) / 2.0);
                 let radius = half.iter().map(|h| h * h).sum::<f64>().sqrt();
@@ -189,14 +189,33 @@ impl RubbleElement {
                 let builder = ColliderBuilder::convex_hull(&hull.0)
                     .ok_or_else(|| format!("rock {k}: its points have no convex hull"))?;
                 (builder, radius, Piece::Rock(hull))
+            });
+        }
+        // Poured: one piece at a time, in a seeded random order, each let go at a random
+        // point of the footprint just above the pile so far and given DROP_INTERVAL_S to
+        // land before the next. (Dropped all at once from a column, the pieces fell metres
+        // and scattered; poured, they heap up as rubble does.)
+        let [cx, cy] = self.center_m;
+        let [fx, fy] = self.footprint_m;
+        let mut order: Vec<usize> = (0..shapes.len()).collect();
+        for i in (1..order.len()).rev() {
+            order.swap(i, rng.random_range(0..=i));
+        }
+        let mut world = SettlingWorld::new(bodies, colliders);
+        let mut shapes: Vec<Option<_>> = shapes.into_iter().map(Some).collect();
+        let mut pieces: Vec<Option<(RigidBodyHandle, Piece)>> =
+            (0..shapes.len()).map(|_| None).collect();
+        for k in order {
+            let Some((builder, radius_m, piece)) = shapes[k].take() else {
+                continue;
             };
-            drop_z_m += radius_m;
+            let top_m = world.top_z_m();
             let x = cx + draw(&mut rng, -fx / 2.0, fx / 2.0);
             let y = cy + draw(&mut rng, -fy / 2.0, fy / 2.0);
             let rotation = random_rotation(&mut rng);
-            let pose = Isometry3::from_parts(Translation3::new(x, y, drop_z_m), rotation);
-            drop_z_m += radius_m + 0.01;
-            let body = bodies.insert(
+            let z = top_m + radius_m + DROP_CLEARANCE_M;
+            let pose = Isometry3::from_parts(Translation3::new(x, y, z), rotation);
+            let body = world.bodies.insert(
                 RigidBodyBuilder::dynamic()
                     .pose(convert::pose_from_isometry(&pose))
                     .build(),
@@ -205,17 +224,22 @@ impl RubbleElement {
                 .density(DENSITY_KG_M3)
                 .friction(self.friction as f32)
                 .build();
-            colliders.insert_with_parent(collider, body, &mut bodies);
-            pieces.push((body, piece));
+            world
+                .colliders
+                .insert_with_parent(collider, body, &mut world.bodies);
+            pieces[k] = Some((body, piece));
+            world.run(DROP_INTERVAL_S);
         }
-        settle(&mut bodies, &mut colliders, self.settle_s);
+        world.run(self.settle_s);
+        let bodies = world.bodies;
+        let pieces = pieces.into_iter().flatten();
 
         let mut rubble = Rubble {
             boxes: Vec::new(),
             rocks: Vec::new(),
             residual_speed_mps: 0.0,
         };
-        for (k, (body, piece)) in pieces.into_iter().enumerate() {
+        for (k, (body, piece)) in pieces.enumerate() {
             let Some(body) = bodies.get(body) else {
                 continue;
             };
@@ -257,37 +281,71 @@ impl RubbleElement {
     }
 }
 
-/// Steps the settling world for `duration_s`, on one thread.
-fn settle(bodies: &mut RigidBodySet, colliders: &mut ColliderSet, duration_s: f64) {
-    let params = IntegrationParameters {
-        dt: SETTLE_STEP_S as f32,
-        ..IntegrationParameters::default()
-    };
-    let mut pipeline = PhysicsPipeline::new();
-    let mut islands = IslandManager::new();
-    let mut broad_phase = BroadPhaseBvh::new();
-    let mut narrow_phase = NarrowPhase::new();
-    let mut impulse_joints = ImpulseJointSet::new();
-    let mut multibody_joints = MultibodyJointSet::new();
-    let mut soft_bodies = SoftBodySet::new();
-    let mut ccd = CCDSolver::new();
-    let steps = (duration_s / SETTLE_STEP_S).round() as usize;
-    for _ in 0..steps {
-        pipeline.step(
-            Vector::new(0.0, 0.0, -9.81),
-            &params,
-            &mut islands,
-            &mut broad_phase,
-            &mut narrow_phase,
+/// The pile's own rapier world: the ground, the scene's boxes, and the pieces so far,
+/// stepped on one thread.
+struct SettlingWorld {
+    bodies: RigidBodySet,
+    colliders: ColliderSet,
+    params: IntegrationParameters,
+    pipeline: PhysicsPipeline,
+    islands: IslandManager,
+    broad_phase: BroadPhaseBvh,
+    narrow_phase: NarrowPhase,
+    impulse_joints: ImpulseJointSet,
+    multibody_joints: MultibodyJointSet,
+    soft_bodies: SoftBodySet,
+    ccd: CCDSolver,
+}
+
+impl SettlingWorld {
+    fn new(bodies: RigidBodySet, colliders: ColliderSet) -> Self {
+        Self {
             bodies,
             colliders,
-            &mut impulse_joints,
-            &mut multibody_joints,
-            &mut soft_bodies,
-            &mut ccd,
-            &(),
-            &(),
-        );
+            params: IntegrationParameters {
+                dt: SETTLE_STEP_S as f32,
+                ..IntegrationParameters::default()
+            },
+            pipeline: PhysicsPipeline::new(),
+            islands: IslandManager::new(),
+            broad_phase: BroadPhaseBvh::new(),
+            narrow_phase: NarrowPhase::new(),
+            impulse_joints: ImpulseJointSet::new(),
+            multibody_joints: MultibodyJointSet::new(),
+            soft_bodies: SoftBodySet::new(),
+            ccd: CCDSolver::new(),
+        }
+    }
+
+    /// The highest point of any piece so far, m (0 before the first).
+    fn top_z_m(&self) -> f64 {
+        self.colliders
+            .iter()
+            .filter(|(_, c)| c.parent().is_some())
+            .map(|(_, c)| f64::from(c.compute_aabb().maxs.z))
+            .fold(0.0, f64::max)
+    }
+
+    /// Steps for `duration_s`.
+    fn run(&mut self, duration_s: f64) {
+        let steps = (duration_s / SETTLE_STEP_S).round() as usize;
+        for _ in 0..steps {
+            self.pipeline.step(
+                Vector::new(0.0, 0.0, -9.81),
+                &self.params,
+                &mut self.islands,
+                &mut self.broad_phase,
+                &mut self.narrow_phase,
+                &mut self.bodies,
+                &mut self.colliders,
+                &mut self.impulse_joints,
+                &mut self.multibody_joints,
+                &mut self.soft_bodies,
+                &mut self.ccd,
+                &(),
+                &(),
+            );
+        }
     }
 }
 

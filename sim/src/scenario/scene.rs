@@ -61,6 +61,11 @@ pub struct RubblePile {
     pub residual_speed_mps: f64,
     /// The highest point of any piece, m.
     pub top_z_m: f64,
+    /// Pieces whose lowest point is 1 cm or more above the ground: resting on others.
+    pub stacked: usize,
+    /// The farthest any piece's centre came to rest from the footprint's centre,
+    /// horizontally, m.
+    pub reach_m: f64,
 }
 
 /// The infinite ground plane at world z = 0.
@@ -136,6 +141,24 @@ impl BoxObstacle {
             UnitQuaternion::from_euler_angles(roll, pitch, yaw),
         )
     }
+}
+
+/// The farthest a piece's centre (a rock's: its vertices' mean) lies from `center_m`,
+/// horizontally, m.
+fn reach_m(rubble: &super::Rubble, [cx, cy]: [f64; 2]) -> f64 {
+    let boxes = rubble.boxes.iter().map(|b| [b.center_m[0], b.center_m[1]]);
+    let rocks = rubble.rocks.iter().map(|r| {
+        let n = r.vertices_m.len().max(1) as f64;
+        let sum = r
+            .vertices_m
+            .iter()
+            .fold([0.0, 0.0], |[x, y], p| [x + p.x, y + p.y]);
+        [sum[0] / n, sum[1] / n]
+    });
+    boxes
+        .chain(rocks)
+        .map(|[x, y]| (x - cx).hypot(y - cy))
+        .fold(0.0, f64::max)
 }
 
 /// A scene element that could not be loaded: the field and what is wrong.
@@ -263,20 +286,21 @@ impl Scene {
                     detail,
                 )
             })?;
-            let box_tops = rubble.boxes.iter().map(|b| {
+            let box_ranges = rubble.boxes.iter().map(|b| {
                 let half = b.size_m.map(|s| s / 2.0);
                 let rotation = b.world_from_box().rotation.to_rotation_matrix();
-                b.center_m[2]
-                    + (0..3)
-                        .map(|i| rotation[(2, i)].abs() * half[i])
-                        .sum::<f64>()
+                let half_z: f64 = (0..3).map(|i| rotation[(2, i)].abs() * half[i]).sum();
+                (b.center_m[2] - half_z, b.center_m[2] + half_z)
             });
-            let rock_tops = rubble.rocks.iter().map(|r| r.z_range_m().1);
+            let rock_ranges = rubble.rocks.iter().map(SceneMesh::z_range_m);
+            let ranges: Vec<(f64, f64)> = box_ranges.chain(rock_ranges).collect();
             self.rubble_piles.push(RubblePile {
                 boxes: rubble.boxes.len(),
                 rocks: rubble.rocks.len(),
                 residual_speed_mps: rubble.residual_speed_mps,
-                top_z_m: box_tops.chain(rock_tops).fold(0.0, f64::max),
+                top_z_m: ranges.iter().map(|r| r.1).fold(0.0, f64::max),
+                stacked: ranges.iter().filter(|r| r.0 >= 0.01).count(),
+                reach_m: reach_m(&rubble, element.center_m),
             });
             rubble_boxes.extend(rubble.boxes);
             self.meshes.extend(rubble.rocks);

@@ -185,7 +185,11 @@ pub fn planar_face(
         centroid += (a.coords + b.coords + c.coords) / 3.0 * area;
     }
     let Some(normal) = Unit::try_new(normal_sum, 1e-12) else {
-        return Err("its triangles have no area, or face opposite ways".to_owned());
+        return Err(
+            "it is not planar: its triangles have no area or face every way (a closed solid \
+             is not one flat face)"
+                .to_owned(),
+        );
     };
     let centroid = Point3::from(centroid / area_sum);
     let off_m = triangles
