@@ -2,7 +2,7 @@
 """Writes the small test meshes and height map under scenarios/meshes/ (committed; run
 again only to change them): a chamfered block as an OBJ with one named group per face, a
 wedge as an ASCII STL, a pyramid as an ASCII PLY, and a 33 x 33 16-bit grayscale PNG of
-two mounds. Every solid is convex, so each triangle is wound counter-clockwise seen from
+two mounds (and tests/data/rgb.png, a colour image a height map must refuse). Every solid is convex, so each triangle is wound counter-clockwise seen from
 outside by turning it to face away from the solid's centroid. Standard library only."""
 import math
 import os
@@ -112,6 +112,19 @@ def pyramid_ply():
     return "\n".join(lines) + "\n"
 
 
+def png_file(width, height, depth, color, rows):
+    """A PNG of raw sample rows (bytes each), filter 0."""
+    raw = b"".join(b"\x00" + row for row in rows)
+
+    def chunk(kind, data):
+        body = kind + data
+        return struct.pack(">I", len(data)) + body + struct.pack(">I", zlib.crc32(body))
+
+    header = struct.pack(">IIBBBBB", width, height, depth, color, 0, 0, 0)
+    return (b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", header)
+            + chunk(b"IDAT", zlib.compress(raw, 9)) + chunk(b"IEND", b""))
+
+
 def mounds_png(size=33, metres_per_count=1e-4, extent_m=1.6):
     """Two mounds (0.12 m and 0.06 m high) over a 1.6 m square, as 16-bit counts; row 0 is
     the +y edge."""
@@ -125,15 +138,8 @@ def mounds_png(size=33, metres_per_count=1e-4, extent_m=1.6):
             h += 0.06 * math.exp(-((x + 0.35) ** 2 + (y - 0.35) ** 2) / 0.02)
             row.append(int(round(h / metres_per_count)))
         rows.append(row)
-    raw = b"".join(b"\x00" + b"".join(struct.pack(">H", c) for c in row) for row in rows)
-
-    def chunk(kind, data):
-        body = kind + data
-        return struct.pack(">I", len(data)) + body + struct.pack(">I", zlib.crc32(body))
-
-    header = struct.pack(">IIBBBBB", size, size, 16, 0, 0, 0, 0)
-    return (b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", header)
-            + chunk(b"IDAT", zlib.compress(raw, 9)) + chunk(b"IEND", b""))
+    samples = [b"".join(struct.pack(">H", c) for c in row) for row in rows]
+    return png_file(size, size, 16, 0, samples)
 
 
 def main():
@@ -144,6 +150,11 @@ def main():
             f.write(text)
     with open(os.path.join(OUT, "mounds.png"), "wb") as f:
         f.write(mounds_png())
+    # A colour image, which a height map must not be (tests/scene_files.rs).
+    data = os.path.join(os.path.dirname(OUT), "..", "tests", "data")
+    os.makedirs(data, exist_ok=True)
+    with open(os.path.join(data, "rgb.png"), "wb") as f:
+        f.write(png_file(2, 2, 8, 2, [bytes(6), bytes(6)]))
 
 
 if __name__ == "__main__":

@@ -65,9 +65,13 @@ pub fn face_grids(scenario: &Scenario, region: &Region) -> Vec<FaceGrid> {
         .into_iter()
         .filter_map(|face| {
             let rect = scene.face(&face)?;
+            // A mesh group's rectangle bounds its triangles: only the points on them count.
             let points = grid_on(&rect, region)
                 .into_iter()
-                .filter(|(p, _)| free(&(p + rect.normal.into_inner() * EXPOSURE_OFFSET_M)))
+                .filter(|(p, _)| {
+                    scene.face_contains(&face, p)
+                        && free(&(p + rect.normal.into_inner() * EXPOSURE_OFFSET_M))
+                })
                 .collect::<Vec<_>>();
             Some(FaceGrid { face, rect, points })
         })

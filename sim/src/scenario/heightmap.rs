@@ -159,8 +159,9 @@ pub fn read_gray_png(path: &Path) -> Result<Vec<Vec<u16>>, SceneFileError> {
             return Err(SceneFileError::Content {
                 path: path.to_owned(),
                 detail: format!(
-                    "a {depth:?}-bit {color:?} image: a height map must be 16-bit or 8-bit \
-                     grayscale"
+                    "a {color:?} image of {} bits a sample: a height map must be 16-bit or \
+                     8-bit grayscale",
+                    depth as u8
                 ),
             });
         }

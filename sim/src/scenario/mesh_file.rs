@@ -129,7 +129,8 @@ impl MeshFile {
                     .map(|t| [t[0] + offset, t[1] + offset, t[2] + offset]),
             );
             let added = first..mesh.triangles.len() as u32;
-            if model.name.is_empty() || added.is_empty() {
+            // tobj names faces before any `g` or `o` "unnamed_object": not a group.
+            if model.name.is_empty() || model.name == "unnamed_object" || added.is_empty() {
                 continue;
             }
             match mesh.groups.iter_mut().find(|(name, _)| *name == model.name) {
@@ -213,10 +214,11 @@ impl MeshFile {
     /// `Ok` for a mesh with triangles, finite vertices and indices in range.
     pub fn check(&self) -> Result<(), String> {
         if self.triangles.is_empty() {
-            return Err(format!(
-                "no triangles ({} vertices): an empty mesh",
-                self.vertices.len()
-            ));
+            return Err(
+                "no triangles: an empty mesh (faces are `f` lines in OBJ, facets in STL, \
+                        `face` elements in PLY)"
+                    .to_owned(),
+            );
         }
         if let Some((i, v)) = self
             .vertices

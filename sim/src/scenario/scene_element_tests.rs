@@ -51,6 +51,12 @@ fn an_obj_group_is_a_face_with_its_plane() {
     let s = std::f64::consts::FRAC_1_SQRT_2;
     assert!((chamfer.normal.into_inner() - nalgebra::Vector3::new(-s, 0.0, s)).norm() < 1e-9);
     assert_eq!(face("mesh:block"), None, "the whole block is not flat");
+    // The left side is a pentagon: its rectangle's corner that the chamfer cuts off is
+    // not on the face.
+    let left = FaceRef::parse("mesh:block/left").expect("parses");
+    let on = |x: f64, z: f64| scene.face_contains(&left, &nalgebra::Point3::new(x, 0.3, z));
+    assert!(on(0.9, 0.1) && on(1.1, 0.25) && on(0.8, 0.15));
+    assert!(!on(0.81, 0.24), "the chamfered corner");
     let refs = scene.face_refs();
     assert!(refs.contains(&FaceRef::parse("mesh:block/top").expect("parses")));
     assert_eq!(

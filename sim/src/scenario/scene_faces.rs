@@ -125,6 +125,30 @@ impl Scene {
             .map_err(|why| format!("face '{face}' is used as a flat face, but {why}"))
     }
 
+    /// Whether `point_m` (on the face's plane) lies on the face itself, not only in its
+    /// rectangle: inside one of a mesh group's triangles, seen along the normal. Box
+    /// sides, the ground and (flat, so rectangular) height maps fill their rectangles.
+    pub fn face_contains(&self, face: &FaceRef, point_m: &Point3<f64>) -> bool {
+        let FaceRef::Mesh { mesh, group } = face else {
+            return true;
+        };
+        let Some(found) = self.meshes.iter().find(|m| &m.name == mesh) else {
+            return false;
+        };
+        let Some(triangles) = found.group_triangles(group.as_deref()) else {
+            return false;
+        };
+        triangles.iter().any(|t| {
+            let [a, b, c] = t.map(|i| found.vertices_m[i as usize]);
+            let normal = (b - a).cross(&(c - a));
+            // Inside when the point is on the inner side of each edge, seen along the
+            // triangle's normal (with a micrometre of slack for points on an edge).
+            [(a, b), (b, c), (c, a)]
+                .iter()
+                .all(|(p, q)| (q - p).cross(&(point_m - p)).dot(&normal) >= -1e-6 * normal.norm())
+        })
+    }
+
     /// Every flat face of the scene: the ground (if there is one), each box's six sides,
     /// then each planar mesh group (or planar mesh without groups) and planar height map.
     pub fn face_refs(&self) -> Vec<FaceRef> {
