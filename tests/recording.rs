@@ -55,6 +55,25 @@ fn assert_common(
         let scene_box = entity(entities, &format!("world/scene/{}", obstacle.name));
         assert_eq!(scene_box.static_rows, 1, "{name}: box {}", obstacle.name);
     }
+    let meshes = scenario
+        .scene
+        .meshes
+        .iter()
+        .map(|m| (&m.name, m.vertices_m.len()));
+    let heightmaps = scenario
+        .scene
+        .heightmaps
+        .iter()
+        .map(|h| (&h.name, h.vertices_m().len()));
+    for (element, vertices) in meshes.chain(heightmaps) {
+        let mesh = entity(entities, &format!("world/scene/{element}"));
+        assert_eq!(mesh.static_rows, 1, "{name}: mesh {element}");
+        assert_eq!(
+            instances(mesh, "Mesh3D:vertex_positions"),
+            vertices,
+            "{name}: mesh {element}'s vertices"
+        );
+    }
     let links = urdf_links();
     assert!(links.len() >= 8, "the crawler has 8 links: {links:?}");
     for link in &links {
@@ -130,6 +149,16 @@ fn each_static_experiment_records_its_scans_links_and_reference_points() {
             );
             assert_eq!(instances(logged, "Points3D:labels"), references.len());
         }
+    }
+}
+
+#[test]
+fn mesh_height_map_and_rubble_scenes_record_each_element_as_a_mesh() {
+    for name in ["meshes", "terrain", "rubble"] {
+        let dir = temp_files(&[]);
+        let (report, entities, has_layout) =
+            run_recorded(&format!("scenarios/{name}.toml"), dir.path());
+        assert_common(name, &report, &entities, has_layout);
     }
 }
 
