@@ -344,13 +344,13 @@ mod tests {
     #[test]
     fn rows_of_unequal_length_are_refused_by_row() {
         let bad = element(vec![vec![0.0, 0.1, 0.2], vec![0.0, 0.1]]);
-        let (field, detail) = bad.validate(&|f| f.to_owned()).unwrap_err();
+        let (field, detail) = bad.validate(&|f| f.to_owned()).expect_err("an error");
         assert_eq!(field, "heights_m");
         assert!(detail.contains("row 1 has 2 heights"), "{detail}");
         let nan = element(vec![vec![0.0, 0.1], vec![f64::NAN, 0.1]]);
         assert!(
             nan.validate(&|f| f.to_owned())
-                .unwrap_err()
+                .expect_err("an error")
                 .1
                 .contains("finite")
         );

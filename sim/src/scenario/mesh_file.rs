@@ -118,7 +118,7 @@ impl MeshFile {
                     .mesh
                     .positions
                     .chunks_exact(3)
-                    .map(|p| [f64::from(p[0]), f64::from(p[1]), f64::from(p[2])]),
+                    .map(|p| [p[0], p[1], p[2]]),
             );
             let first = mesh.triangles.len() as u32;
             mesh.triangles.extend(
@@ -309,13 +309,18 @@ g wall\nf 1 5 6\nf 1 6 2\n";
     #[test]
     fn bad_meshes_say_what_is_wrong() {
         let empty = MeshFile::from_obj(&mut Cursor::new("v 0 0 0\n")).expect("parses");
-        assert!(empty.check().unwrap_err().contains("no triangles"));
+        assert!(
+            empty
+                .check()
+                .expect_err("an error")
+                .contains("no triangles")
+        );
         let nan = MeshFile {
             vertices: vec![[0.0, f64::NAN, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]],
             triangles: vec![[0, 1, 2]],
             groups: Vec::new(),
         };
-        assert!(nan.check().unwrap_err().contains("vertex 0"));
+        assert!(nan.check().expect_err("an error").contains("vertex 0"));
         let out_of_range = MeshFile {
             vertices: vec![[0.0; 3], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]],
             triangles: vec![[0, 1, 7]],
@@ -324,11 +329,11 @@ g wall\nf 1 5 6\nf 1 6 2\n";
         assert!(
             out_of_range
                 .check()
-                .unwrap_err()
+                .expect_err("an error")
                 .contains("only 3 vertices")
         );
         let ply = "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nend_header\n0\n";
-        let message = MeshFile::from_ply(&mut Cursor::new(ply)).unwrap_err();
+        let message = MeshFile::from_ply(&mut Cursor::new(ply)).expect_err("an error");
         assert!(message.contains("no number 'y'"), "{message}");
         assert!(MeshFile::from_ply(&mut Cursor::new("not a ply")).is_err());
     }

@@ -70,13 +70,13 @@ fn an_obj_group_is_a_face_with_its_plane() {
 fn a_face_that_is_not_flat_is_refused_where_a_plane_is_needed() {
     let reference = "[[reference]]\nname = \"a\"\nposition_m = [0.8, 0.0, 0.0]\n\
                      faces = [\"ground\", \"mesh:block\"]\n";
-    let message = scenario(&format!("{BLOCK}{reference}")).unwrap_err();
+    let message = scenario(&format!("{BLOCK}{reference}")).expect_err("an error");
     names(
         &message,
         &["reference[0] ('a').faces", "mesh:block", "not planar"],
     );
     let reference = reference.replace("mesh:block\"", "mesh:block/frnt\"");
-    let message = scenario(&format!("{BLOCK}{reference}")).unwrap_err();
+    let message = scenario(&format!("{BLOCK}{reference}")).expect_err("an error");
     names(&message, &["no group 'frnt'", "front, left"]);
 }
 
@@ -97,7 +97,7 @@ fn a_box_named_mesh_keeps_its_sides() {
 
 #[test]
 fn a_missing_mesh_file_names_the_field_and_the_resolved_path() {
-    let message = scenario(&BLOCK.replace("block.obj", "nope.obj")).unwrap_err();
+    let message = scenario(&BLOCK.replace("block.obj", "nope.obj")).expect_err("an error");
     names(
         &message,
         &[
@@ -107,11 +107,11 @@ fn a_missing_mesh_file_names_the_field_and_the_resolved_path() {
             "relative to",
         ],
     );
-    let message = scenario(&BLOCK.replace("block.obj", "block.dae")).unwrap_err();
+    let message = scenario(&BLOCK.replace("block.obj", "block.dae")).expect_err("an error");
     names(&message, &["unknown mesh format 'dae'"]);
-    let message = scenario(&format!("{BLOCK}scale = [1.0, 0.0, 1.0]\n")).unwrap_err();
+    let message = scenario(&format!("{BLOCK}scale = [1.0, 0.0, 1.0]\n")).expect_err("an error");
     names(&message, &["scene.mesh[0] ('block').scale", "positive"]);
-    let message = scenario(&BLOCK.replace("0.95", "nan")).unwrap_err();
+    let message = scenario(&BLOCK.replace("0.95", "nan")).expect_err("an error");
     names(&message, &["scene.mesh[0] ('block').position_m", "finite"]);
 }
 
@@ -119,7 +119,8 @@ fn a_missing_mesh_file_names_the_field_and_the_resolved_path() {
 fn a_height_map_names_the_row_that_is_short() {
     let map = "[[scene.heightmap]]\nname = \"hill\"\nsize_x_m = 1.0\nsize_y_m = 1.0\n\
                center_m = [1.0, 0.0, 0.0]\n";
-    let message = scenario(&format!("{map}heights_m = [[0.0, 0.1], [0.0]]\n")).unwrap_err();
+    let message =
+        scenario(&format!("{map}heights_m = [[0.0, 0.1], [0.0]]\n")).expect_err("an error");
     names(
         &message,
         &[
@@ -127,12 +128,12 @@ fn a_height_map_names_the_row_that_is_short() {
             "row 1 has 1 heights",
         ],
     );
-    let message = scenario(&format!("{map}png = \"meshes/mounds.png\"\n")).unwrap_err();
+    let message = scenario(&format!("{map}png = \"meshes/mounds.png\"\n")).expect_err("an error");
     names(
         &message,
         &["('hill').height_scale_m", "required with `png`"],
     );
-    let message = scenario(map).unwrap_err();
+    let message = scenario(map).expect_err("an error");
     names(&message, &["('hill').heights_m", "missing"]);
     let flat = scenario(&format!("{map}heights_m = [[0.1, 0.1], [0.1, 0.1]]\n")).expect("loads");
     let face = flat
@@ -182,11 +183,11 @@ fn a_png_height_map_is_16_bit_or_8_bit_gray_and_nothing_else() {
         png::BitDepth::Eight,
         &[0; 12],
     );
-    let message = read_gray_png(&rgb).unwrap_err().to_string();
+    let message = read_gray_png(&rgb).expect_err("an error").to_string();
     names(&message, &["rgb.png", "Rgb", "16-bit or 8-bit grayscale"]);
     let not_png = sixteen.with_file_name("not.png");
     std::fs::write(&not_png, "text").expect("written");
-    let message = read_gray_png(&not_png).unwrap_err().to_string();
+    let message = read_gray_png(&not_png).expect_err("an error").to_string();
     names(&message, &["not a valid PNG file"]);
     let _ = std::fs::remove_dir_all(sixteen.parent().unwrap_or(Path::new("/nonexistent")));
 }
@@ -212,7 +213,8 @@ fn a_rubble_scenario_gives_the_same_scene_each_time_it_is_read() {
     let again = scenario(rubble).expect("loads");
     assert_eq!((first.scene.boxes.len(), first.scene.meshes.len()), (5, 4));
     assert_eq!(bits(&first), bits(&again));
-    let message = scenario(&rubble.replace("boxes = 5", "box_size_m = [0.2, 0.1]")).unwrap_err();
+    let message =
+        scenario(&rubble.replace("boxes = 5", "box_size_m = [0.2, 0.1]")).expect_err("an error");
     names(
         &message,
         &["scene.rubble[0] ('pile').box_size_m", "low first"],

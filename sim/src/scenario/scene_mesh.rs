@@ -248,7 +248,7 @@ mod tests {
         let halves = [face.half_u_m, face.half_v_m];
         assert!((halves[0] - s).abs() < 1e-12 && (halves[1] - 1.0).abs() < 1e-12);
         vertices[2].z += 0.01;
-        let message = planar_face(&vertices, &triangles).unwrap_err();
+        let message = planar_face(&vertices, &triangles).expect_err("an error");
         assert!(message.contains("not planar"), "{message}");
     }
 }
