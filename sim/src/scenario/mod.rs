@@ -16,6 +16,7 @@ mod mesh_file;
 mod physics;
 mod robot_start;
 mod rubble;
+mod rubble_world;
 mod scene;
 mod scene_faces;
 mod scene_mesh;
