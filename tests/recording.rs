@@ -158,7 +158,9 @@ fn each_static_experiment_records_its_scans_links_and_reference_points() {
 
 #[test]
 fn each_recording_opens_framed_on_its_experiment() {
-    for name in ["stairs", "valley", "cave", "corridor"] {
+    for name in [
+        "stairs", "valley", "cave", "corridor", "meshes", "terrain", "rubble",
+    ] {
         let dir = temp_files(&[]);
         let rrd = dir.path().join("run.rrd");
         let outcome = twin([
@@ -193,6 +195,10 @@ fn each_recording_opens_framed_on_its_experiment() {
                 "{name}: {}",
                 reference.name
             );
+        }
+        for pile in &scenario.scene.rubble {
+            let [x, y] = pile.center_m;
+            assert!(inside([x, y, 0.0].into()), "{name}: the pile {}", pile.name);
         }
         let radius_m = (framing.high_m - framing.low_m).norm() / 2.0;
         let distance_m = (framing.eye_m - framing.target_m).norm();

@@ -1,7 +1,7 @@
 //! Where the recording's 3D view opens: on the experiment, not on the whole scene. The
 //! region is the robot at its start, what the run measures (reference points, stairs, a
-//! comparison's region, a mapping drive's path), or, with none of those, the sensor's
-//! working range ahead of the robot; the eye looks at its centre from behind the robot,
+//! comparison's region, a mapping drive's path), or, with none of those, the terrain
+//! within the sensor's reach (meshes, height maps, rubble), or else the reach ahead; the eye looks at its centre from behind the robot,
 //! to its left and above, far enough to hold it all.
 
 use crawler_sim::scenario::{FaceRef, Scenario, SceneFace};
@@ -11,7 +11,7 @@ use nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion, Vector3};
 /// it (x back/forward, y right/left, z down/up).
 const ROBOT_LOW_M: [f64; 3] = [-0.3, -0.25, 0.0];
 const ROBOT_HIGH_M: [f64; 3] = [0.3, 0.25, 0.6];
-/// How far ahead the region reaches when the scenario names nothing to measure, m: the
+/// How far the region reaches when the scenario names nothing to measure, m: the
 /// URG-04LX's accurate range (1 % of the distance up to 4 m; the twin's scenes lie
 /// within 2 m).
 const SENSED_AHEAD_M: f64 = 2.0;
@@ -75,11 +75,32 @@ impl Framing {
             );
         }
         if region == robot_only {
-            region.add_box(
-                &world_from_start,
-                [0.0, -SENSED_AHEAD_M / 2.0, 0.0],
-                [SENSED_AHEAD_M, SENSED_AHEAD_M / 2.0, ROBOT_HIGH_M[2]],
-            );
+            // Nothing named to measure: the terrain in the sensor's reach (meshes, height
+            // maps, rubble), else the reach ahead.
+            let reach = Vector3::repeat(SENSED_AHEAD_M);
+            let start = Point3::from(start.position_m);
+            let (near, far) = (start - reach, start + reach);
+            let scene = &scenario.scene;
+            let rubble_boxes =
+                &scene.boxes[scene.boxes.len().saturating_sub(scene.rubble_box_count)..];
+            let terrain = scene
+                .meshes
+                .iter()
+                .flat_map(|mesh| mesh.vertices_m.iter().copied())
+                .chain(scene.heightmaps.iter().flat_map(|map| map.vertices_m()))
+                .chain(rubble_boxes.iter().map(|b| Point3::from(b.center_m)));
+            for point in terrain {
+                if (0..3).all(|i| point[i] >= near[i] && point[i] <= far[i]) {
+                    region.add(point);
+                }
+            }
+            if region == robot_only {
+                region.add_box(
+                    &world_from_start,
+                    [0.0, -SENSED_AHEAD_M / 2.0, 0.0],
+                    [SENSED_AHEAD_M, SENSED_AHEAD_M / 2.0, ROBOT_HIGH_M[2]],
+                );
+            }
         }
         let (low_m, high_m) = (region.low, region.high);
         let target_m = nalgebra::center(&low_m, &high_m);

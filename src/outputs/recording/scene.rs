@@ -18,7 +18,15 @@ impl Recording {
     pub fn log_scene(&self, scenario: &Scenario) {
         self.log_static(WORLD, &rr::ViewCoordinates::RIGHT_HAND_Z_UP());
         let (mut low, mut high) = (scenario.robot.position_m, scenario.robot.position_m);
-        for obstacle in &scenario.scene.boxes {
+        let scene = &scenario.scene;
+        // A rubble pile's pieces go unlabelled: their names would cover the pile.
+        let first_rubble_box = scene.boxes.len().saturating_sub(scene.rubble_box_count);
+        for (index, obstacle) in scene.boxes.iter().enumerate() {
+            let labels: &[&str] = if index < first_rubble_box {
+                &[obstacle.name.as_str()]
+            } else {
+                &[]
+            };
             let half: [f64; 3] = std::array::from_fn(|i| obstacle.size_m[i] / 2.0);
             let [roll, pitch, yaw] = obstacle.rpy_deg.map(f64::to_radians);
             let rotation = UnitQuaternion::from_euler_angles(roll, pitch, yaw);
@@ -44,10 +52,9 @@ impl Recording {
                     q.i as f32, q.j as f32, q.k as f32, q.w as f32,
                 ])])
                 .with_colors([colour])
-                .with_labels([obstacle.name.as_str()]),
+                .with_labels(labels.iter().copied()),
             );
         }
-        let scene = &scenario.scene;
         let meshes = scene
             .meshes
             .iter()
