@@ -12,6 +12,7 @@ use serde::Deserialize;
 
 use super::BoxObstacle;
 use super::check_finite;
+use super::heightmap::SceneHeightmap;
 use super::rubble_world::SettlingWorld;
 use super::scene_mesh::SceneMesh;
 use crate::convert;
@@ -145,9 +146,14 @@ impl RubbleElement {
         super::scene::check_friction(&field("friction"), self.friction)
     }
 
-    /// Drops the pieces onto the ground plane z = 0 (and `obstacles`, the scene's boxes),
-    /// lets them settle and freezes them.
-    pub fn generate(&self, obstacles: &[BoxObstacle]) -> Result<Rubble, String> {
+    /// Drops the pieces onto the ground plane z = 0 and the fixed scene (its boxes
+    /// `obstacles`, `meshes` and `heightmaps`), lets them settle and freezes them.
+    pub fn generate(
+        &self,
+        obstacles: &[BoxObstacle],
+        meshes: &[SceneMesh],
+        heightmaps: &[SceneHeightmap],
+    ) -> Result<Rubble, String> {
         let mut rng = ChaCha8Rng::seed_from_u64(self.seed);
         let bodies = RigidBodySet::new();
         let mut colliders = ColliderSet::new();
@@ -163,6 +169,22 @@ impl RubbleElement {
                 ColliderBuilder::cuboid(hx, hy, hz)
                     .position(convert::pose_from_isometry(&pose))
                     .friction(obstacle.friction as f32)
+                    .build(),
+            );
+        }
+        for mesh in meshes {
+            // Its shape is in the world frame already.
+            colliders.insert(
+                ColliderBuilder::new(mesh.shape().clone())
+                    .friction(mesh.friction as f32)
+                    .build(),
+            );
+        }
+        for map in heightmaps {
+            colliders.insert(
+                ColliderBuilder::new(map.shape().clone())
+                    .position(map.world_from_shape())
+                    .friction(map.friction as f32)
                     .build(),
             );
         }
@@ -201,6 +223,11 @@ impl RubbleElement {
             order.swap(i, rng.random_range(0..=i));
         }
         let mut world = SettlingWorld::new(bodies, colliders);
+        // Where the footprint's terrain tops out: the first pieces are let go above it.
+        let terrain_top_m = world.fixed_top_z_m(
+            [cx - fx / 2.0, cy - fy / 2.0],
+            [cx + fx / 2.0, cy + fy / 2.0],
+        );
         let mut shapes: Vec<Option<_>> = shapes.into_iter().map(Some).collect();
         let mut pieces: Vec<Option<(RigidBodyHandle, Piece)>> =
             (0..shapes.len()).map(|_| None).collect();
@@ -208,7 +235,7 @@ impl RubbleElement {
             let Some((builder, radius_m, piece)) = shapes[k].take() else {
                 continue;
             };
-            let top_m = world.top_z_m();
+            let top_m = world.top_z_m().max(terrain_top_m);
             let x = cx + draw(&mut rng, -fx / 2.0, fx / 2.0);
             let y = cy + draw(&mut rng, -fy / 2.0, fy / 2.0);
             let rotation = random_rotation(&mut rng);
@@ -355,9 +382,9 @@ mod tests {
 
     #[test]
     fn one_seed_gives_one_pile_bit_for_bit_and_another_seed_another() {
-        let first = pile(7).generate(&[]).expect("generates");
-        let again = pile(7).generate(&[]).expect("generates");
-        let other = pile(8).generate(&[]).expect("generates");
+        let first = pile(7).generate(&[], &[], &[]).expect("generates");
+        let again = pile(7).generate(&[], &[], &[]).expect("generates");
+        let other = pile(8).generate(&[], &[], &[]).expect("generates");
         assert_eq!(fingerprint(&first), fingerprint(&again));
         assert_ne!(fingerprint(&first), fingerprint(&other));
         assert_eq!((first.boxes.len(), first.rocks.len()), (6, 6));
@@ -365,7 +392,7 @@ mod tests {
 
     #[test]
     fn the_pile_settles_on_the_ground_near_its_footprint() {
-        let rubble = pile(3).generate(&[]).expect("generates");
+        let rubble = pile(3).generate(&[], &[], &[]).expect("generates");
         assert!(
             rubble.residual_speed_mps < 0.05,
             "fastest piece still at {} m/s",

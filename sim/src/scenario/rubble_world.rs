@@ -51,6 +51,24 @@ impl SettlingWorld {
             .fold(0.0, f64::max)
     }
 
+    /// The highest point of the fixed scene (boxes, meshes, height maps; the ground is 0)
+    /// over the world-frame rectangle `low..high` (x, y), m: what the first pieces poured
+    /// there land on, by bounding boxes.
+    pub(super) fn fixed_top_z_m(&self, low: [f64; 2], high: [f64; 2]) -> f64 {
+        self.colliders
+            .iter()
+            .filter(|(_, c)| c.parent().is_none() && c.shape().as_halfspace().is_none())
+            .map(|(_, c)| c.compute_aabb())
+            .filter(|aabb| {
+                f64::from(aabb.mins.x) <= high[0]
+                    && f64::from(aabb.maxs.x) >= low[0]
+                    && f64::from(aabb.mins.y) <= high[1]
+                    && f64::from(aabb.maxs.y) >= low[1]
+            })
+            .map(|aabb| f64::from(aabb.maxs.z))
+            .fold(0.0, f64::max)
+    }
+
     /// Steps for `duration_s`.
     pub(super) fn run(&mut self, duration_s: f64) {
         let steps = (duration_s / SETTLE_STEP_S).round() as usize;

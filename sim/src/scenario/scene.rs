@@ -277,15 +277,18 @@ impl Scene {
         self.boxes
             .truncate(self.boxes.len() - self.rubble_box_count);
         let fixed_boxes = self.boxes.clone();
+        let fixed_meshes = self.meshes.clone();
         let mut rubble_boxes = Vec::new();
         self.rubble_piles.clear();
         for (index, element) in self.rubble.iter().enumerate() {
-            let rubble = element.generate(&fixed_boxes).map_err(|detail| {
-                LoadError::Invalid(
-                    format!("scene.rubble[{index}] ('{}')", element.name),
-                    detail,
-                )
-            })?;
+            let rubble = element
+                .generate(&fixed_boxes, &fixed_meshes, &self.heightmaps)
+                .map_err(|detail| {
+                    LoadError::Invalid(
+                        format!("scene.rubble[{index}] ('{}')", element.name),
+                        detail,
+                    )
+                })?;
             let box_ranges = rubble.boxes.iter().map(|b| {
                 let half = b.size_m.map(|s| s / 2.0);
                 let rotation = b.world_from_box().rotation.to_rotation_matrix();

@@ -220,3 +220,88 @@ fn a_rubble_scenario_gives_the_same_scene_each_time_it_is_read() {
         &["scene.rubble[0] ('pile').box_size_m", "low first"],
     );
 }
+
+/// Each piece's lowest point, m: boxes by their rotated half extents, rocks by vertex.
+fn rubble_lows(scene: &Scene) -> Vec<(String, f64)> {
+    let boxes = scene.boxes[scene.boxes.len() - scene.rubble_box_count..]
+        .iter()
+        .map(|b| {
+            let rotation = b.world_from_box().rotation.to_rotation_matrix();
+            let half_z: f64 = (0..3)
+                .map(|i| rotation[(2, i)].abs() * b.size_m[i] / 2.0)
+                .sum();
+            (b.name.clone(), b.center_m[2] - half_z)
+        });
+    let rocks = scene
+        .meshes
+        .iter()
+        .filter(|m| m.name.contains("_rock"))
+        .map(|m| (m.name.clone(), m.z_range_m().0));
+    boxes.chain(rocks).collect()
+}
+
+/// A closed box mesh, `x` by `y` by `z` m, its base centred on the origin, faces wound
+/// counter-clockwise seen from outside.
+fn box_obj(x: f64, y: f64, z: f64) -> String {
+    let (hx, hy) = (x / 2.0, y / 2.0);
+    let mut text = String::new();
+    for (vx, vy, vz) in [
+        (-hx, -hy, 0.0),
+        (hx, -hy, 0.0),
+        (hx, hy, 0.0),
+        (-hx, hy, 0.0),
+        (-hx, -hy, z),
+        (hx, -hy, z),
+        (hx, hy, z),
+        (-hx, hy, z),
+    ] {
+        text += &format!("v {vx} {vy} {vz}\n");
+    }
+    for [a, b, c] in [
+        [1, 3, 2],
+        [1, 4, 3],
+        [5, 6, 7],
+        [5, 7, 8],
+        [1, 2, 6],
+        [1, 6, 5],
+        [2, 3, 7],
+        [2, 7, 6],
+        [3, 4, 8],
+        [3, 8, 7],
+        [4, 1, 5],
+        [4, 5, 8],
+    ] {
+        text += &format!("f {a} {b} {c}\n");
+    }
+    text
+}
+
+#[test]
+fn rubble_poured_onto_a_mesh_or_a_height_map_rests_on_it() {
+    let pile = "[[scene.rubble]]\nname = \"pile\"\nseed = 5\ncenter_m = [1.0, 0.0]\n\
+                footprint_m = [0.2, 0.2]\nboxes = 4\nrocks = 4\n";
+    // A plateau 0.15 m high and 1.2 m square under the footprint: a height map, and a
+    // closed box mesh.
+    let plateau = "[[scene.heightmap]]\nname = \"plateau\"\n\
+                   heights_m = [[0.15, 0.15], [0.15, 0.15]]\nsize_x_m = 1.2\nsize_y_m = 1.2\n\
+                   center_m = [1.0, 0.0, 0.0]\n";
+    let obj = std::env::temp_dir().join(format!("crawler-plateau-{}.obj", std::process::id()));
+    std::fs::write(&obj, box_obj(1.2, 1.2, 0.15)).expect("writes the mesh");
+    let block = format!(
+        "[[scene.mesh]]\nname = \"plateau\"\nfile = {:?}\nposition_m = [1.0, 0.0, 0.0]\n",
+        obj.display().to_string()
+    );
+    for (what, terrain) in [("height map", plateau.to_owned()), ("mesh", block)] {
+        let scenario = scenario(&format!("{terrain}{pile}"));
+        let scenario = scenario.unwrap_or_else(|err| panic!("{what}: {err}"));
+        let lows = rubble_lows(&scenario.scene);
+        assert_eq!(lows.len(), 8, "{what}: every piece");
+        let off: Vec<_> = lows.iter().filter(|(_, low)| *low < 0.145).collect();
+        println!("{what}: lows {lows:?}");
+        assert!(
+            off.is_empty(),
+            "{what}: pieces below the 0.15 m plateau: {off:?}"
+        );
+    }
+    let _ = std::fs::remove_file(&obj);
+}
