@@ -48,18 +48,7 @@ impl FaceGrid {
 /// points measured on it).
 pub fn face_grids(scenario: &Scenario, region: &Region) -> Vec<FaceGrid> {
     let scene = &scenario.scene;
-    let boxes: Vec<_> = scene
-        .boxes
-        .iter()
-        .filter_map(|b| scene.box_pose(&b.name))
-        .collect();
-    let free = |p: &Point3<f64>| {
-        (!scene.ground.enabled || p.z > 0.0)
-            && boxes.iter().all(|(pose, half)| {
-                let local = pose.inverse_transform_point(p);
-                (0..3).any(|i| local[i].abs() >= half[i])
-            })
-    };
+    let free = |p: &Point3<f64>| !scene.is_solid_at(p);
     scene
         .face_refs()
         .into_iter()

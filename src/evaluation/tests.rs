@@ -225,3 +225,32 @@ fn a_point_covers_the_face_it_lies_on_and_even_points_have_an_even_density() {
         "{whole}"
     );
 }
+
+#[test]
+fn a_mesh_resting_on_a_face_covers_what_it_rests_on() {
+    // A 1 x 1 m slab 0.1 m thick, and the chamfered block (0.3 x 0.6 m) standing on it.
+    let text = "name = \"t\"\n[robot]\nurdf = \"../urdf/crawler.urdf\"\n\
+                [[scene.box]]\nname = \"slab\"\nsize_m = [1.0, 1.0, 0.1]\ncenter_m = [1.0, 0.0, 0.05]\n\
+                [[scene.mesh]]\nname = \"block\"\nfile = \"meshes/block.obj\"\n\
+                position_m = [1.0, 0.0, 0.1]\n";
+    let source = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("scenarios/inline.toml");
+    let scenario =
+        crawler_sim::scenario::Scenario::from_toml_str(text, &source).expect("a valid scenario");
+    let region = crawler_sim::scenario::Region {
+        min: [0.4, -0.6, -0.01],
+        max: [1.6, 0.6, 0.5],
+    };
+    let grids = face_grids(&scenario, &region);
+    let area = |name: &str| {
+        grids
+            .iter()
+            .find(|g| g.face.to_string() == name)
+            .map_or(0.0, FaceGrid::area_m2)
+    };
+    // 1 m^2 less the block's 0.18 m^2 footprint, to a grid cell along its border.
+    let slab_top = area("slab:+z");
+    assert!(
+        (slab_top - 0.82).abs() < 0.02,
+        "the slab's exposed top: {slab_top} m^2"
+    );
+}

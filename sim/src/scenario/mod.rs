@@ -20,6 +20,7 @@ mod rubble_world;
 mod scene;
 mod scene_faces;
 mod scene_mesh;
+mod scene_solid;
 mod sensors;
 
 use std::path::{Path, PathBuf};
