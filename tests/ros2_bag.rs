@@ -190,3 +190,25 @@ fn a_run_that_fails_half_way_leaves_a_readable_bag_of_what_it_measured() {
     assert_eq!(scans, scans_taken, "every scan taken is in the bag");
     assert_eq!(clouds, scans_taken, "with its cloud");
 }
+
+#[test]
+fn writing_a_bag_does_not_change_the_run() {
+    let (dir, _bag) = run_with_bag("scenarios/valley.toml", &[]);
+    let plain = dir.path().join("plain");
+    let outcome = twin([
+        "run".as_ref(),
+        "scenarios/valley.toml".as_ref(),
+        "--out".as_ref(),
+        plain.as_os_str(),
+    ]);
+    assert!(outcome.success, "{}", outcome.stderr);
+    let scans = |path: &Path| std::fs::read(path.join("scans.jsonl")).expect("scans");
+    assert!(
+        scans(&plain) == scans(&dir.path().join("run")),
+        "the same scans, byte for byte"
+    );
+    assert_eq!(
+        common::report_without_wall_time(&plain),
+        common::report_without_wall_time(&dir.path().join("run"))
+    );
+}
