@@ -121,7 +121,7 @@ pub fn check(path: &Path, settle_s: f64) -> Result<String> {
 /// The scene's elements: counts, then a line per mesh, height map and rubble pile.
 fn print_scene(scenario: &crawler_sim::scenario::Scenario, out: &mut String) {
     let scene = &scenario.scene;
-    let fixed_boxes = scene.boxes.len() - scene.rubble_box_count;
+    let fixed_boxes = scene.first_rubble_box();
     say!(
         out,
         "scene      ground {}, {} boxes, {} meshes, {} height maps, {} rubble piles",

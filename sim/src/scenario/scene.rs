@@ -171,6 +171,17 @@ pub(super) enum LoadError {
 }
 
 impl Scene {
+    /// Where the rubble piles' boxes start in `boxes`: the boxes before it are the
+    /// scenario's own.
+    pub fn first_rubble_box(&self) -> usize {
+        self.boxes.len().saturating_sub(self.rubble_box_count)
+    }
+
+    /// The boxes the rubble piles made.
+    pub fn rubble_boxes(&self) -> &[BoxObstacle] {
+        &self.boxes[self.first_rubble_box()..]
+    }
+
     pub(super) fn validate(&self) -> Result<(), (String, String)> {
         if !(self.ground.friction.is_finite() && self.ground.friction >= 0.0) {
             return Err((

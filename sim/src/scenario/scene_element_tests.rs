@@ -223,15 +223,13 @@ fn a_rubble_scenario_gives_the_same_scene_each_time_it_is_read() {
 
 /// Each piece's lowest point, m: boxes by their rotated half extents, rocks by vertex.
 fn rubble_lows(scene: &Scene) -> Vec<(String, f64)> {
-    let boxes = scene.boxes[scene.boxes.len() - scene.rubble_box_count..]
-        .iter()
-        .map(|b| {
-            let rotation = b.world_from_box().rotation.to_rotation_matrix();
-            let half_z: f64 = (0..3)
-                .map(|i| rotation[(2, i)].abs() * b.size_m[i] / 2.0)
-                .sum();
-            (b.name.clone(), b.center_m[2] - half_z)
-        });
+    let boxes = scene.rubble_boxes().iter().map(|b| {
+        let rotation = b.world_from_box().rotation.to_rotation_matrix();
+        let half_z: f64 = (0..3)
+            .map(|i| rotation[(2, i)].abs() * b.size_m[i] / 2.0)
+            .sum();
+        (b.name.clone(), b.center_m[2] - half_z)
+    });
     let rocks = scene
         .meshes
         .iter()

@@ -81,8 +81,7 @@ impl Framing {
             let start = Point3::from(start.position_m);
             let (near, far) = (start - reach, start + reach);
             let scene = &scenario.scene;
-            let rubble_boxes =
-                &scene.boxes[scene.boxes.len().saturating_sub(scene.rubble_box_count)..];
+            let rubble_boxes = scene.rubble_boxes();
             let terrain = scene
                 .meshes
                 .iter()

@@ -20,7 +20,7 @@ impl Recording {
         let (mut low, mut high) = (scenario.robot.position_m, scenario.robot.position_m);
         let scene = &scenario.scene;
         // A rubble pile's pieces go unlabelled: their names would cover the pile.
-        let first_rubble_box = scene.boxes.len().saturating_sub(scene.rubble_box_count);
+        let first_rubble_box = scene.first_rubble_box();
         for (index, obstacle) in scene.boxes.iter().enumerate() {
             let labels: &[&str] = if index < first_rubble_box {
                 &[obstacle.name.as_str()]
