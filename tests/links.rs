@@ -92,19 +92,19 @@ fn each_link_delivers_the_scan_rate_its_bandwidth_allows() {
     }
 }
 
-/// A counter 80 ppm fast and 1 234 567 ms ahead, 10 streams of 99 scans (99 s of robot
+/// A counter 80 ppm fast and 1 234 567 ms ahead, 12 streams of 99 scans (119 s of robot
 /// time at 4x). The offset is the connect-time calibration's (the first scans); the drift
-/// the scans' delay floor's, fitted once they span a minute. Measured over three runs:
-/// the offset within 0.15..0.30 ms on a direct link and 0.07..0.48 ms over Bluetooth, the
-/// drift within 1.4..3.4 and 0.1..1.8 ppm, the last 30 s of scans within 0.83..1.45 and
-/// 0.87..0.93 ms. The bounds (1.5 ms, 15 ppm, 3 ms) leave room for a busy machine, whose
-/// late threads the server's pacing and the host's stamps both see, at 4x four times over.
+/// the scans' delay floor's, fitted once they span a minute, so the last 30 s are measured
+/// from 89 s on, well after. Measured over three runs: the offset within 0.40..0.46 ms on a
+/// direct link and 0.14..0.34 ms over Bluetooth, the drift within 0.5 and 2.3 ppm, the last
+/// 30 s of scans within 0.57..0.66 and 0.61..1.01 ms. The bounds (1.5 ms, 15 ppm, 3 ms)
+/// leave room for a busy machine, whose late threads the server's pacing and the host's
+/// stamps both see, at 4x four times over.
 #[test]
 fn the_driver_finds_the_sensors_drift_and_places_its_scans_against_the_servers_truth() {
     let _alone = ONE_AT_A_TIME
         .lock()
         .unwrap_or_else(std::sync::PoisonError::into_inner);
-    // The drift is fitted once the scans span a minute: the last 30 s are measured.
     for (link, last_scans) in [("direct", 300), ("bluetooth", 150)] {
         let dir = common::temp_files(&[]);
         let flat =
@@ -131,7 +131,7 @@ fn the_driver_finds_the_sensors_drift_and_places_its_scans_against_the_servers_t
             ],
         );
         let (mut urg, clock) = connect_urg(&server, 4.0);
-        let scans: Vec<_> = (0..10)
+        let scans: Vec<_> = (0..12)
             .flat_map(|_| urg.scan_stream(99).expect("MD"))
             .collect();
         let drift_ppm = urg.clock_sync().drift_ppm();

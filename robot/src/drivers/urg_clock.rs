@@ -25,11 +25,24 @@ const MIN_SPAN_MS: f64 = 60_000.0;
 /// Largest drift believed, parts per million: quartz is tens; beyond, the fit follows a
 /// change in the link's delay, not the crystal.
 const MAX_DRIFT_PPM: f64 = 500.0;
-/// A fitted drift is taken only when the floor of the delays is known this well, ppm: the
-/// gap between the lowest and second-lowest delay at each end of the window (how finely
-/// the scans sample the floor) over the window's span. Over a jittery link (Bluetooth's
-/// poll waits) a short run's scans do not pin the floor down, and a drift fitted from
-/// them is worse than none.
+/// The window is cut into this many blocks of scans, and the floor is fitted through the
+/// least delayed scan of each: ten points give the fit's scatter, and so its uncertainty,
+/// with eight degrees of freedom.
+const FLOOR_BLOCKS: usize = 10;
+/// Blocks kept at least when those whose floor rose are set aside: a stretch of a loaded
+/// host raises every delay in it, so its blocks' least delays sit above the others' line.
+const MIN_FLOOR_BLOCKS: usize = 6;
+/// A block's least delay is set aside when it sits above the floor's robust line by more
+/// than this many times the blocks' robust scatter (and more than [`FLOOR_NOISE_MS`]).
+const RISEN_FLOOR_SIGMAS: f64 = 3.0;
+/// The least scatter of the blocks' floors believed, ms: the 1 ms counter and the host's
+/// timer put at least this much between them.
+const FLOOR_NOISE_MS: f64 = 0.05;
+/// A fitted drift is taken only when its standard error is under this, ppm: the scatter of
+/// the blocks' least delays about the fitted floor over the blocks' spread in device time.
+/// Over a jittery link (Bluetooth's poll waits) a short run's blocks do not pin the floor
+/// down; while the host is loaded, some blocks' floors rise and scatter; in either case a
+/// drift fitted from them is worse than the last one taken.
 const MAX_DRIFT_UNCERTAINTY_PPM: f64 = 10.0;
 
 /// One `TM1` exchange: host time before the request, the device's answer, host time after
@@ -159,47 +172,136 @@ fn ms(t: Timestamp) -> f64 {
     t.as_nanos() as f64 * 1e-6
 }
 
-/// The slope of the delays' floor, and how uncertain it is: the line through the lowest
-/// pair (the least delayed scan) of the window's first third and of its last third, the
-/// thirds' lowest taken again after removing the slope so far (three rounds). The
-/// uncertainty is the gap between the lowest and second-lowest delay in each third (how
-/// finely the scans sample the floor there), summed, over the distance between the two
-/// pairs. `None` while the pairs span too little, or for a slope past any crystal's.
+/// The slope of the delays' floor and how uncertain it is. The slope is that of the pairs'
+/// lower convex hull (the floor under every pair, as Moon, Skelly and Towsley (1999)
+/// estimate a clock's skew from one-way delays) between the window's quarter points; a
+/// stretch of scans delayed by a loaded host lies above it and leaves it alone, unless it
+/// covers a quarter point. The uncertainty is the standard error of the least-squares line through the
+/// least delayed pair of each of [`FLOOR_BLOCKS`] blocks of the window (those whose floor
+/// rose set aside), each block's least taken after removing the hull's slope. `None` while
+/// the pairs span too little, or for a slope past any crystal's.
 fn floor_slope(pairs: &VecDeque<(f64, f64)>) -> Option<(f64, f64)> {
     let (first, last) = (pairs.front()?, pairs.back()?);
-    if last.0 - first.0 < MIN_SPAN_MS || pairs.len() < 6 {
+    if last.0 - first.0 < MIN_SPAN_MS || pairs.len() < 3 * FLOOR_BLOCKS {
         return None;
     }
-    let third = pairs.len() / 3;
-    // The lowest pair of `points` after removing `slope`, and the gap to the next lowest.
-    let lowest = |points: &mut dyn Iterator<Item = &(f64, f64)>, slope: f64| {
-        let mut best: Option<(f64, f64)> = None;
-        let (mut lowest, mut second) = (f64::INFINITY, f64::INFINITY);
-        for &(x, y) in points {
-            let residual = y - slope * x;
-            if residual < lowest {
-                second = lowest;
-                lowest = residual;
-                best = Some((x, y));
-            } else if residual < second {
-                second = residual;
-            }
-        }
-        best.map(|point| (point, second - lowest))
-    };
-    let mut slope = 0.0;
-    let mut uncertainty = f64::INFINITY;
-    for _ in 0..3 {
-        let (early, early_gap) = lowest(&mut pairs.iter().take(third), slope)?;
-        let (late, late_gap) = lowest(&mut pairs.iter().skip(pairs.len() - third), slope)?;
-        let span = late.0 - early.0;
-        if span <= 0.0 {
-            return None;
-        }
-        slope = (late.1 - early.1) / span;
-        uncertainty = (early_gap + late_gap) / span;
-    }
+    let slope = hull_slope(pairs)?;
+    let floor: Vec<(f64, f64)> = (0..FLOOR_BLOCKS)
+        .filter_map(|block| {
+            let start = block * pairs.len() / FLOOR_BLOCKS;
+            let end = (block + 1) * pairs.len() / FLOOR_BLOCKS;
+            pairs
+                .range(start..end)
+                .min_by(|a, b| (a.1 - slope * a.0).total_cmp(&(b.1 - slope * b.0)))
+                .copied()
+        })
+        .collect();
+    let (_, uncertainty) = floor_fit(floor)?;
     (slope.is_finite() && slope.abs() <= MAX_DRIFT_PPM * 1e-6).then_some((slope, uncertainty))
+}
+
+/// The slope of the lower convex hull of `pairs` (in increasing x) between the window's
+/// first and last quarter points: the secant through the hull's heights there.
+fn hull_slope(pairs: &VecDeque<(f64, f64)>) -> Option<f64> {
+    // z of (b - a) x (c - a): positive for a left turn.
+    let cross = |a: (f64, f64), b: (f64, f64), c: (f64, f64)| {
+        (b.0 - a.0) * (c.1 - a.1) - (b.1 - a.1) * (c.0 - a.0)
+    };
+    let mut hull: Vec<(f64, f64)> = Vec::new();
+    for &point in pairs {
+        match hull.last() {
+            // Device time runs back (a counter reset): the pairs before are the window.
+            Some(last) if last.0 > point.0 => break,
+            Some(last) if last.0 == point.0 => {
+                if last.1 <= point.1 {
+                    continue;
+                }
+                hull.pop();
+            }
+            _ => {}
+        }
+        while hull.len() >= 2 && cross(hull[hull.len() - 2], hull[hull.len() - 1], point) <= 0.0 {
+            hull.pop();
+        }
+        hull.push(point);
+    }
+    let (first, last) = (hull.first()?.0, hull.last()?.0);
+    let height = |x: f64| {
+        let edge = hull.windows(2).find(|edge| edge[1].0 >= x)?;
+        let (a, b) = (edge[0], edge[1]);
+        Some(a.1 + (b.1 - a.1) * (x - a.0) / (b.0 - a.0))
+    };
+    let (early, late) = (first + (last - first) / 4.0, last - (last - first) / 4.0);
+    (late > early).then_some((height(late)? - height(early)?) / (late - early))
+}
+
+/// The slope and standard error of the least-squares line through the blocks' least
+/// delays `floor`, those set aside that rise above the floor's robust line (the repeated
+/// median's) by more than [`RISEN_FLOOR_SIGMAS`] of its robust scatter, highest first, while
+/// more than [`MIN_FLOOR_BLOCKS`] remain.
+fn floor_fit(floor: Vec<(f64, f64)>) -> Option<(f64, f64)> {
+    let (slope, intercept) = repeated_median_line(&floor)?;
+    let rise = |p: &(f64, f64)| p.1 - intercept - slope * p.0;
+    let mut deviations: Vec<f64> = floor.iter().map(|p| rise(p).abs()).collect();
+    deviations.sort_by(f64::total_cmp);
+    // The median absolute deviation as a normal distribution's standard deviation.
+    let scatter = (1.4826 * deviations[deviations.len() / 2]).max(FLOOR_NOISE_MS);
+    let mut kept = floor;
+    kept.sort_by(|a, b| rise(a).total_cmp(&rise(b)));
+    while kept.len() > MIN_FLOOR_BLOCKS
+        && kept
+            .last()
+            .is_some_and(|p| rise(p) > RISEN_FLOOR_SIGMAS * scatter)
+    {
+        kept.pop();
+    }
+    least_squares_slope(&kept)
+}
+
+/// Siegel's repeated-median line through `points` (slope, intercept): the median over the
+/// points of the median slope to the others; it stands while fewer than half are off it.
+fn repeated_median_line(points: &[(f64, f64)]) -> Option<(f64, f64)> {
+    let median = |values: &mut Vec<f64>| {
+        values.sort_by(f64::total_cmp);
+        let n = values.len();
+        (n > 0).then(|| (values[(n - 1) / 2] + values[n / 2]) / 2.0)
+    };
+    let mut slopes: Vec<f64> = points
+        .iter()
+        .filter_map(|a| {
+            let mut to_others: Vec<f64> = points
+                .iter()
+                .filter(|b| b.0 != a.0)
+                .map(|b| (b.1 - a.1) / (b.0 - a.0))
+                .collect();
+            median(&mut to_others)
+        })
+        .collect();
+    let slope = median(&mut slopes)?;
+    let mut intercepts: Vec<f64> = points.iter().map(|p| p.1 - slope * p.0).collect();
+    Some((slope, median(&mut intercepts)?))
+}
+
+/// The least-squares slope through `points` and its standard error (from the residuals,
+/// with n - 2 degrees of freedom); `None` for fewer than three points or all at one x.
+fn least_squares_slope(points: &[(f64, f64)]) -> Option<(f64, f64)> {
+    if points.len() < 3 {
+        return None;
+    }
+    let n = points.len() as f64;
+    let mean_x = points.iter().map(|p| p.0).sum::<f64>() / n;
+    let mean_y = points.iter().map(|p| p.1).sum::<f64>() / n;
+    let sxx: f64 = points.iter().map(|p| (p.0 - mean_x).powi(2)).sum();
+    if sxx <= 0.0 {
+        return None;
+    }
+    let sxy: f64 = points.iter().map(|p| (p.0 - mean_x) * (p.1 - mean_y)).sum();
+    let slope = sxy / sxx;
+    let squares: f64 = points
+        .iter()
+        .map(|p| (p.1 - mean_y - slope * (p.0 - mean_x)).powi(2))
+        .sum();
+    Some((slope, (squares / (n - 2.0) / sxx).sqrt()))
 }
 
 #[cfg(test)]
@@ -292,6 +394,57 @@ mod tests {
         let long = drift_found_over_a_jittery_link(3000, 100.0, 50.0);
         println!("five minutes over the jittery link: drift {long:.1} ppm (true 50)");
         assert!((long - 50.0).abs() < 10.0, "{long} ppm");
+    }
+
+    /// Step 0's worst error, ms, over the scans from `judged_from_s` on, of a stream of
+    /// `count` scans at 10 Hz from a counter 80 ppm fast, each delayed 70.8 ms of sweep plus
+    /// up to 4 ms of the host's 1 ms timer at 4x, and 4 ms more, and up to 10 ms more,
+    /// while the host is loaded (robot time `loaded_s`).
+    fn worst_error_with_a_loaded_stretch(
+        count: u32,
+        loaded_s: std::ops::Range<f64>,
+        judged_from_s: f64,
+    ) -> (f64, f64) {
+        let mut rng = XorShift64::new(5);
+        let drift_ppm = 80.0;
+        let mut sync = DeviceClockSync::new();
+        sync.calibrate(&[TimeExchange {
+            sent: at(999_999.5),
+            device_ms: device_at(1_000_000.0, 0.0, drift_ppm),
+            received: at(1_000_000.5),
+        }]);
+        let mut worst_ms: f64 = 0.0;
+        for k in 0..count {
+            let host_step0 = 1_000_000.0 + 100.0 * f64::from(k) / (1.0 + drift_ppm * 1e-6);
+            let since_s = (host_step0 - 1_000_000.0) * 1e-3;
+            let load_ms = if loaded_s.contains(&since_s) {
+                4.0 + 10.0 * rng.uniform()
+            } else {
+                0.0
+            };
+            let arrival = host_step0 + 70.8 + 4.0 * rng.uniform() + load_ms;
+            let stamp = device_at(host_step0, 0.0, drift_ppm);
+            let estimate = sync.scan_arrived(stamp, at(arrival), 70.8);
+            if since_s >= judged_from_s {
+                worst_ms = worst_ms.max((ms(estimate) - host_step0).abs());
+            }
+        }
+        (worst_ms, sync.drift_ppm())
+    }
+
+    #[test]
+    fn a_stretch_of_a_loaded_host_is_not_taken_for_drift() {
+        // Loaded when the fit starts (the window's last blocks), and at the window's start.
+        for loaded_s in [60.0..75.0, 0.0..15.0, 30.0..40.0] {
+            let (worst_ms, drift_ppm) =
+                worst_error_with_a_loaded_stretch(1000, loaded_s.clone(), 61.0);
+            println!(
+                "host loaded over {loaded_s:?} s: drift {drift_ppm:.1} ppm, step 0 within \
+                 {worst_ms:.2} ms from 61 s on"
+            );
+            assert!(worst_ms < 1.0, "loaded over {loaded_s:?}: {worst_ms:.2} ms");
+            assert!((drift_ppm - 80.0).abs() < 5.0, "{drift_ppm:.1} ppm");
+        }
     }
 
     #[test]
