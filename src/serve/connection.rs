@@ -241,7 +241,8 @@ pub(super) fn session(
     // What the host's end has not taken yet: the device writes without blocking, so a
     // host that does not read cannot stall the twin.
     let mut unsent: Vec<u8> = Vec::new();
-    let mut reported_drops = 0;
+    // Dropped scans are reported at 1, 2, 4, 8, ...: a busy link drops every other one.
+    let mut next_drop_report = 1;
     while !stop.load(Ordering::SeqCst) {
         if link
             .started
@@ -265,11 +266,12 @@ pub(super) fn session(
                 urg.poll(twin);
                 // The device sends a scan only when its link is clear.
                 let due = urg.due(unsent.len() + replies.bytes);
-                if urg.dropped_frames() > reported_drops {
-                    reported_drops = urg.dropped_frames();
+                let dropped = urg.dropped_frames();
+                if dropped >= next_drop_report {
+                    next_drop_report = dropped * 2;
                     eprintln!(
-                        "urg: the link is not clear: {reported_drops} scans dropped so far \
-                         (the device does not queue them)"
+                        "urg: the link is not clear: {dropped} scans dropped so far (the \
+                         device does not queue them; next said at {next_drop_report})"
                     );
                 }
                 due
