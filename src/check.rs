@@ -116,24 +116,22 @@ pub fn check(path: &Path, settle_s: f64) -> Result<String> {
     Ok(out)
 }
 
-/// Prints each sweep of the plan with its joint ranges, after checking that the arm
-/// reaches every target with the body at the scenario's start tilt.
 /// The scene's elements: counts, then a line per mesh, height map and rubble pile.
 fn print_scene(scenario: &crawler_sim::scenario::Scenario, out: &mut String) {
     let scene = &scenario.scene;
     let fixed_boxes = scene.first_rubble_box();
     say!(
         out,
-        "scene      ground {}, {} boxes, {} meshes, {} height maps, {} rubble piles",
+        "scene      ground {}, {}, {}, {}, {}",
         if scene.ground.enabled {
             "plane z = 0"
         } else {
             "none"
         },
-        fixed_boxes,
-        scene.mesh_elements.len(),
-        scene.heightmaps.len(),
-        scene.rubble.len()
+        counted(fixed_boxes, "box", "boxes"),
+        counted(scene.mesh_elements.len(), "mesh", "meshes"),
+        counted(scene.heightmaps.len(), "height map", "height maps"),
+        counted(scene.rubble.len(), "rubble pile", "rubble piles")
     );
     for (element, mesh) in scene.mesh_elements.iter().zip(&scene.meshes) {
         let groups: Vec<&str> = mesh.groups.iter().map(|g| g.name.as_str()).collect();
@@ -190,6 +188,13 @@ fn print_scene(scenario: &crawler_sim::scenario::Scenario, out: &mut String) {
     }
 }
 
+/// `count` and the noun, singular or plural.
+fn counted(count: usize, one: &str, many: &str) -> String {
+    format!("{count} {}", if count == 1 { one } else { many })
+}
+
+/// Prints each sweep of the plan with its joint ranges, after checking that the arm
+/// reaches every target with the body at the scenario's start tilt.
 fn print_sensing_plan(loaded: &Loaded, out: &mut String) -> Result<()> {
     let plan = &loaded.scenario.sensing;
     if plan.sweeps.is_empty() {
