@@ -125,6 +125,8 @@ fn a_dropped_link_is_reconnected() {
     );
     let (report, stdout) = run_hw_with(VALLEY, &server, dir.path(), &IDEAL);
     assert!(count(&stdout, "reconnects") >= 1, "{stdout}");
+    // The twin's counter runs on across the drop: the calibration again continues it.
+    assert_eq!(count(&stdout, "counter restarts"), 0, "{stdout}");
     assert_clean_result(&report, "link drop");
 }
 

@@ -165,12 +165,13 @@ impl SessionRobot for Hardware {
         let stats = self.urg.stats();
         Some(format!(
             "urg {} scans, {} dropped scans, {} corrupted replies retried, {} timeouts, {} \
-             reconnects; base MCU {:?}; arm MCU {:?}",
+             reconnects, {} counter restarts; base MCU {:?}; arm MCU {:?}",
             stats.scans,
             stats.dropped_scans,
             stats.corrupted_replies,
             stats.timeouts,
             stats.reconnects,
+            self.urg.clock_sync().counter_restarts(),
             self.base.link().stats(),
             self.arm.link().stats()
         ))

@@ -91,6 +91,8 @@ pub struct DeviceClockSync {
     pairs: VecDeque<(f64, f64)>,
     /// Host time per device time, minus 1: the slope of arrival minus device time.
     slope: f64,
+    /// Calibrations that found the counter restarted.
+    restarts: u64,
 }
 
 impl DeviceClockSync {
@@ -105,34 +107,44 @@ impl DeviceClockSync {
     /// offsets all of them allow form an interval, narrowed at one end by the exchange that
     /// waited least on the way out and at the other by the one that waited least on the way
     /// back, and its middle is taken. Should the brackets not meet (a counter that jumped),
-    /// the exchange with the shortest round trip is taken alone, read at its middle.
-    /// Returns the shortest round trip, ms; `None` for no exchange.
+    /// the exchange with the shortest round trip is taken alone, read at its middle. A
+    /// counter that does not continue the one calibrated before (restarted) starts the
+    /// scans' pairs afresh. Returns the shortest round trip, ms; `None` for no exchange.
     pub fn calibrate(&mut self, exchanges: &[TimeExchange]) -> Option<f64> {
-        let best = exchanges
-            .iter()
-            .min_by_key(|e| e.received.saturating_since(e.sent))?;
-        // Host minus device time: (lowest, highest) each exchange allows.
-        let mut low = f64::NEG_INFINITY;
-        let mut high = f64::INFINITY;
-        let mut best_device = 0;
-        let mut last_device = 0;
-        for exchange in exchanges {
-            let device = self.unwrapped.next(exchange.device_ms);
-            low = low.max(ms(exchange.sent) - (device + 1) as f64);
-            high = high.min(ms(exchange.received) - device as f64);
-            if std::ptr::eq(exchange, best) {
-                best_device = device;
+        let mut unwrapped = self.unwrapped;
+        let (anchor, round_trip_ms) = bracket(&mut unwrapped, exchanges)?;
+        match self.anchor {
+            Some(before) if !self.same_counter(before, anchor) => {
+                // The counter restarted (a power cycle, `RS`), or this is another sensor:
+                // the scans so far are on another time base. The crystal's drift stays.
+                let mut fresh = Unwrapped::default();
+                let (anchor, _) = bracket(&mut fresh, exchanges)?;
+                self.unwrapped = fresh;
+                self.anchor = Some(anchor);
+                self.pairs.clear();
+                self.restarts += 1;
             }
-            last_device = device;
+            _ => {
+                self.unwrapped = unwrapped;
+                self.anchor = Some(anchor);
+            }
         }
-        let offset_ms = if low <= high {
-            (low + high) / 2.0
-        } else {
-            (ms(best.sent) + ms(best.received)) / 2.0 - best_device as f64 - 0.5
-        };
-        // A reading `d` was, on average, half a millisecond after the counter reached `d`.
-        self.anchor = Some((last_device, last_device as f64 + 0.5 + offset_ms));
-        Some(ms(best.received) - ms(best.sent))
+        Some(round_trip_ms)
+    }
+
+    /// Whether a new calibration's `anchor` continues the counter of the one `before`: its
+    /// host time is where the model so far puts it, within 50 ms and the largest drift
+    /// believed over the time between.
+    fn same_counter(&self, before: (i64, f64), anchor: (i64, f64)) -> bool {
+        let predicted_ms = before.1 + (anchor.0 - before.0) as f64 * (1.0 + self.slope);
+        let tolerance_ms = 50.0 + MAX_DRIFT_PPM * 1e-6 * (anchor.1 - before.1).abs();
+        (anchor.1 - predicted_ms).abs() <= tolerance_ms
+    }
+
+    /// How many calibrations found the counter restarted (or another sensor) since the
+    /// first.
+    pub fn counter_restarts(&self) -> u64 {
+        self.restarts
     }
 
     /// Takes a scan stamped `device_ms` that arrived at `arrival` (host time), having
@@ -170,6 +182,37 @@ impl DeviceClockSync {
 
 fn ms(t: Timestamp) -> f64 {
     t.as_nanos() as f64 * 1e-6
+}
+
+/// The anchor (the last exchange's device time, unwrapped by `unwrapped`, and its host
+/// time, ms) the exchanges give, bracketed (see [`DeviceClockSync::calibrate`]), and the
+/// shortest round trip, ms; `None` for no exchange.
+fn bracket(unwrapped: &mut Unwrapped, exchanges: &[TimeExchange]) -> Option<((i64, f64), f64)> {
+    let best = exchanges
+        .iter()
+        .min_by_key(|e| e.received.saturating_since(e.sent))?;
+    // Host minus device time: (lowest, highest) each exchange allows.
+    let mut low = f64::NEG_INFINITY;
+    let mut high = f64::INFINITY;
+    let mut best_device = 0;
+    let mut last_device = 0;
+    for exchange in exchanges {
+        let device = unwrapped.next(exchange.device_ms);
+        low = low.max(ms(exchange.sent) - (device + 1) as f64);
+        high = high.min(ms(exchange.received) - device as f64);
+        if std::ptr::eq(exchange, best) {
+            best_device = device;
+        }
+        last_device = device;
+    }
+    let offset_ms = if low <= high {
+        (low + high) / 2.0
+    } else {
+        (ms(best.sent) + ms(best.received)) / 2.0 - best_device as f64 - 0.5
+    };
+    // A reading `d` was, on average, half a millisecond after the counter reached `d`.
+    let anchor = (last_device, last_device as f64 + 0.5 + offset_ms);
+    Some((anchor, ms(best.received) - ms(best.sent)))
 }
 
 /// The slope of the delays' floor and how uncertain it is. The slope is that of the pairs'
@@ -445,6 +488,71 @@ mod tests {
             assert!(worst_ms < 1.0, "loaded over {loaded_s:?}: {worst_ms:.2} ms");
             assert!((drift_ppm - 80.0).abs() < 5.0, "{drift_ppm:.1} ppm");
         }
+    }
+
+    /// Ten `TM1` exchanges from host time `host_ms` on with a counter that reads `device`.
+    fn exchanges_at(host_ms: f64, device: impl Fn(f64) -> u32) -> Vec<TimeExchange> {
+        (0..10)
+            .map(|k| {
+                let sent = host_ms + 20.0 * f64::from(k);
+                TimeExchange {
+                    sent: at(sent),
+                    device_ms: device(sent + 0.4),
+                    received: at(sent + 0.8),
+                }
+            })
+            .collect()
+    }
+
+    #[test]
+    fn a_counter_restarted_between_connections_is_calibrated_afresh() {
+        let mut sync = DeviceClockSync::new();
+        // The first connection: 700 scans (the drift fitted), the counter 1 234 567 ms ahead
+        // and 80 ppm fast.
+        let first = |host: f64| device_at(host, 1_234_567.0, 80.0);
+        sync.calibrate(&exchanges_at(1_000_000.0, first));
+        for k in 0..700 {
+            let host_step0 = 1_000_400.0 + 100.0 * f64::from(k);
+            sync.scan_arrived(first(host_step0), at(host_step0 + 72.0), 70.8);
+        }
+        assert_eq!(sync.counter_restarts(), 0);
+        // A reconnect to the same counter keeps it.
+        sync.calibrate(&exchanges_at(1_080_000.0, first));
+        assert_eq!(sync.counter_restarts(), 0);
+        // Another sensor (or the same power-cycled): a counter from 0 at host time
+        // 1 100 000 ms, 30 ppm fast.
+        let second = |host: f64| device_at(host - 1_100_000.0, 0.0, 30.0);
+        sync.calibrate(&exchanges_at(1_100_500.0, second));
+        assert_eq!(sync.counter_restarts(), 1);
+        let mut first_minute_ms: f64 = 0.0;
+        let mut fitted_ms: f64 = 0.0;
+        for k in 0..900 {
+            let host_step0 = 1_101_000.0 + 100.0 * f64::from(k);
+            let estimate = sync.scan_arrived(second(host_step0), at(host_step0 + 72.0), 70.8);
+            let error_ms = (ms(estimate) - host_step0).abs();
+            if k < 600 {
+                first_minute_ms = first_minute_ms.max(error_ms);
+            } else {
+                fitted_ms = fitted_ms.max(error_ms);
+            }
+        }
+        println!(
+            "after the restart: step 0 within {first_minute_ms:.2} ms for a minute (the old \
+             drift), then {fitted_ms:.2} ms; drift {:.1} ppm (true 30)",
+            sync.drift_ppm()
+        );
+        // A minute on the first counter's 80 ppm puts step 0 3 ms off, then the drift is
+        // the new counter's.
+        assert!(
+            first_minute_ms < 3.5,
+            "{first_minute_ms:.2} ms in the first minute"
+        );
+        assert!(fitted_ms < 1.0, "{fitted_ms:.2} ms once fitted");
+        assert!(
+            (sync.drift_ppm() - 30.0).abs() < 3.0,
+            "{} ppm",
+            sync.drift_ppm()
+        );
     }
 
     #[test]
