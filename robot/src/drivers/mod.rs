@@ -5,6 +5,7 @@
 
 mod arm_mcu;
 mod base_mcu;
+mod delay_floor;
 mod exchange_clock;
 mod hardware;
 mod mcu_link;

@@ -11,6 +11,8 @@ use std::collections::VecDeque;
 
 use crate::time::Timestamp;
 
+use super::delay_floor;
+
 /// The counter wraps at this, ms.
 const WRAP_MS: i64 = 1 << 24;
 /// Scans whose (stamp, arrival) pairs the drift is fitted to: five minutes at 10 Hz. Over a
@@ -25,19 +27,6 @@ const MIN_SPAN_MS: f64 = 60_000.0;
 /// Largest drift believed, parts per million: quartz is tens; beyond, the fit follows a
 /// change in the link's delay, not the crystal.
 const MAX_DRIFT_PPM: f64 = 500.0;
-/// The window is cut into this many blocks of scans, and the floor is fitted through the
-/// least delayed scan of each: ten points give the fit's scatter, and so its uncertainty,
-/// with eight degrees of freedom.
-const FLOOR_BLOCKS: usize = 10;
-/// Blocks kept at least when those whose floor rose are set aside: a stretch of a loaded
-/// host raises every delay in it, so its blocks' least delays sit above the others' line.
-const MIN_FLOOR_BLOCKS: usize = 6;
-/// A block's least delay is set aside when it sits above the floor's robust line by more
-/// than this many times the blocks' robust scatter (and more than [`FLOOR_NOISE_MS`]).
-const RISEN_FLOOR_SIGMAS: f64 = 3.0;
-/// The least scatter of the blocks' floors believed, ms: the 1 ms counter and the host's
-/// timer put at least this much between them.
-const FLOOR_NOISE_MS: f64 = 0.05;
 /// A fitted drift is taken only when its standard error is under this, ppm: the scatter of
 /// the blocks' least delays about the fitted floor over the blocks' spread in device time.
 /// Over a jittery link (Bluetooth's poll waits) a short run's blocks do not pin the floor
@@ -160,7 +149,7 @@ impl DeviceClockSync {
         if self.pairs.len() > WINDOW {
             self.pairs.pop_front();
         }
-        if let Some((slope, uncertainty)) = floor_slope(&self.pairs)
+        if let Some((slope, uncertainty)) = drift_fit(&self.pairs)
             && uncertainty <= MAX_DRIFT_UNCERTAINTY_PPM * 1e-6
         {
             self.slope = slope;
@@ -215,136 +204,15 @@ fn bracket(unwrapped: &mut Unwrapped, exchanges: &[TimeExchange]) -> Option<((i6
     Some((anchor, ms(best.received) - ms(best.sent)))
 }
 
-/// The slope of the delays' floor and how uncertain it is. The slope is that of the pairs'
-/// lower convex hull (the floor under every pair, as Moon, Skelly and Towsley (1999)
-/// estimate a clock's skew from one-way delays) between the window's quarter points; a
-/// stretch of scans delayed by a loaded host lies above it and leaves it alone, unless it
-/// covers a quarter point. The uncertainty is the standard error of the least-squares line through the
-/// least delayed pair of each of [`FLOOR_BLOCKS`] blocks of the window (those whose floor
-/// rose set aside), each block's least taken after removing the hull's slope. `None` while
-/// the pairs span too little, or for a slope past any crystal's.
-fn floor_slope(pairs: &VecDeque<(f64, f64)>) -> Option<(f64, f64)> {
+/// The drift's fit to `pairs`: the slope of their delays' floor and its uncertainty, once
+/// they span [`MIN_SPAN_MS`]; `None` before, or for a slope past any crystal's.
+fn drift_fit(pairs: &VecDeque<(f64, f64)>) -> Option<(f64, f64)> {
     let (first, last) = (pairs.front()?, pairs.back()?);
-    if last.0 - first.0 < MIN_SPAN_MS || pairs.len() < 3 * FLOOR_BLOCKS {
+    if last.0 - first.0 < MIN_SPAN_MS {
         return None;
     }
-    let slope = hull_slope(pairs)?;
-    let floor: Vec<(f64, f64)> = (0..FLOOR_BLOCKS)
-        .filter_map(|block| {
-            let start = block * pairs.len() / FLOOR_BLOCKS;
-            let end = (block + 1) * pairs.len() / FLOOR_BLOCKS;
-            pairs
-                .range(start..end)
-                .min_by(|a, b| (a.1 - slope * a.0).total_cmp(&(b.1 - slope * b.0)))
-                .copied()
-        })
-        .collect();
-    let (_, uncertainty) = floor_fit(floor)?;
+    let (slope, uncertainty) = delay_floor::floor_slope(pairs)?;
     (slope.is_finite() && slope.abs() <= MAX_DRIFT_PPM * 1e-6).then_some((slope, uncertainty))
-}
-
-/// The slope of the lower convex hull of `pairs` (in increasing x) between the window's
-/// first and last quarter points: the secant through the hull's heights there.
-fn hull_slope(pairs: &VecDeque<(f64, f64)>) -> Option<f64> {
-    // z of (b - a) x (c - a): positive for a left turn.
-    let cross = |a: (f64, f64), b: (f64, f64), c: (f64, f64)| {
-        (b.0 - a.0) * (c.1 - a.1) - (b.1 - a.1) * (c.0 - a.0)
-    };
-    let mut hull: Vec<(f64, f64)> = Vec::new();
-    for &point in pairs {
-        match hull.last() {
-            // Device time runs back (a counter reset): the pairs before are the window.
-            Some(last) if last.0 > point.0 => break,
-            Some(last) if last.0 == point.0 => {
-                if last.1 <= point.1 {
-                    continue;
-                }
-                hull.pop();
-            }
-            _ => {}
-        }
-        while hull.len() >= 2 && cross(hull[hull.len() - 2], hull[hull.len() - 1], point) <= 0.0 {
-            hull.pop();
-        }
-        hull.push(point);
-    }
-    let (first, last) = (hull.first()?.0, hull.last()?.0);
-    let height = |x: f64| {
-        let edge = hull.windows(2).find(|edge| edge[1].0 >= x)?;
-        let (a, b) = (edge[0], edge[1]);
-        Some(a.1 + (b.1 - a.1) * (x - a.0) / (b.0 - a.0))
-    };
-    let (early, late) = (first + (last - first) / 4.0, last - (last - first) / 4.0);
-    (late > early).then_some((height(late)? - height(early)?) / (late - early))
-}
-
-/// The slope and standard error of the least-squares line through the blocks' least
-/// delays `floor`, those set aside that rise above the floor's robust line (the repeated
-/// median's) by more than [`RISEN_FLOOR_SIGMAS`] of its robust scatter, highest first, while
-/// more than [`MIN_FLOOR_BLOCKS`] remain.
-fn floor_fit(floor: Vec<(f64, f64)>) -> Option<(f64, f64)> {
-    let (slope, intercept) = repeated_median_line(&floor)?;
-    let rise = |p: &(f64, f64)| p.1 - intercept - slope * p.0;
-    let mut deviations: Vec<f64> = floor.iter().map(|p| rise(p).abs()).collect();
-    deviations.sort_by(f64::total_cmp);
-    // The median absolute deviation as a normal distribution's standard deviation.
-    let scatter = (1.4826 * deviations[deviations.len() / 2]).max(FLOOR_NOISE_MS);
-    let mut kept = floor;
-    kept.sort_by(|a, b| rise(a).total_cmp(&rise(b)));
-    while kept.len() > MIN_FLOOR_BLOCKS
-        && kept
-            .last()
-            .is_some_and(|p| rise(p) > RISEN_FLOOR_SIGMAS * scatter)
-    {
-        kept.pop();
-    }
-    least_squares_slope(&kept)
-}
-
-/// Siegel's repeated-median line through `points` (slope, intercept): the median over the
-/// points of the median slope to the others; it stands while fewer than half are off it.
-fn repeated_median_line(points: &[(f64, f64)]) -> Option<(f64, f64)> {
-    let median = |values: &mut Vec<f64>| {
-        values.sort_by(f64::total_cmp);
-        let n = values.len();
-        (n > 0).then(|| (values[(n - 1) / 2] + values[n / 2]) / 2.0)
-    };
-    let mut slopes: Vec<f64> = points
-        .iter()
-        .filter_map(|a| {
-            let mut to_others: Vec<f64> = points
-                .iter()
-                .filter(|b| b.0 != a.0)
-                .map(|b| (b.1 - a.1) / (b.0 - a.0))
-                .collect();
-            median(&mut to_others)
-        })
-        .collect();
-    let slope = median(&mut slopes)?;
-    let mut intercepts: Vec<f64> = points.iter().map(|p| p.1 - slope * p.0).collect();
-    Some((slope, median(&mut intercepts)?))
-}
-
-/// The least-squares slope through `points` and its standard error (from the residuals,
-/// with n - 2 degrees of freedom); `None` for fewer than three points or all at one x.
-fn least_squares_slope(points: &[(f64, f64)]) -> Option<(f64, f64)> {
-    if points.len() < 3 {
-        return None;
-    }
-    let n = points.len() as f64;
-    let mean_x = points.iter().map(|p| p.0).sum::<f64>() / n;
-    let mean_y = points.iter().map(|p| p.1).sum::<f64>() / n;
-    let sxx: f64 = points.iter().map(|p| (p.0 - mean_x).powi(2)).sum();
-    if sxx <= 0.0 {
-        return None;
-    }
-    let sxy: f64 = points.iter().map(|p| (p.0 - mean_x) * (p.1 - mean_y)).sum();
-    let slope = sxy / sxx;
-    let squares: f64 = points
-        .iter()
-        .map(|p| (p.1 - mean_y - slope * (p.0 - mean_x)).powi(2))
-        .sum();
-    Some((slope, (squares / (n - 2.0) / sxx).sqrt()))
 }
 
 #[cfg(test)]
