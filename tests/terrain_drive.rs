@@ -84,6 +84,21 @@ fn tessellated_floor_obj() -> String {
     text
 }
 
+/// Driving straight on `floor` (named `what`) goes at the ground plane's `flat_mps`
+/// within 3 %, 1 cm sideways, 2 mm up or down and 1 deg of heading.
+fn assert_drives_like_the_ground(what: &str, floor: &Scenario, flat_mps: f64) {
+    let (mps, sideways_m, rise_m, turn_deg) = drive(floor);
+    assert_within(
+        &format!("{what}: speed / ground speed"),
+        mps / flat_mps,
+        0.97,
+        1.03,
+    );
+    assert_within(&format!("{what}: sideways drift, m"), sideways_m, 0.0, 0.01);
+    assert_within(&format!("{what}: height change, m"), rise_m, -0.002, 0.002);
+    assert_within(&format!("{what}: heading change, deg"), turn_deg, -1.0, 1.0);
+}
+
 #[test]
 fn a_finely_triangulated_floor_drives_like_the_ground_plane() {
     let (flat_mps, _, _, _) = drive(&scenario("flat"));
@@ -92,16 +107,7 @@ fn a_finely_triangulated_floor_drives_like_the_ground_plane() {
         "[[scene.mesh]]\nname = \"floor\"\nfile = \"floor.obj\"\n",
         &[("floor.obj", &obj)],
     );
-    let (mesh_mps, sideways_m, rise_m, turn_deg) = drive(&on_mesh);
-    assert_within(
-        "mesh floor speed / ground speed",
-        mesh_mps / flat_mps,
-        0.97,
-        1.03,
-    );
-    assert_within("sideways drift on the mesh floor, m", sideways_m, 0.0, 0.01);
-    assert_within("height change on the mesh floor, m", rise_m, -0.002, 0.002);
-    assert_within("heading change on the mesh floor, deg", turn_deg, -1.0, 1.0);
+    assert_drives_like_the_ground("the mesh floor", &on_mesh, flat_mps);
     // The same floor as a 76 x 31 height map of zeros.
     let rows = vec![format!("[{}]", vec!["0.0"; 76].join(", ")); 31].join(", ");
     let (_dir, on_map) = scene_scenario(
@@ -111,16 +117,7 @@ fn a_finely_triangulated_floor_drives_like_the_ground_plane() {
         ),
         &[],
     );
-    let (map_mps, sideways_m, rise_m, turn_deg) = drive(&on_map);
-    assert_within(
-        "height-map floor speed / ground speed",
-        map_mps / flat_mps,
-        0.97,
-        1.03,
-    );
-    assert_within("sideways drift on the height map, m", sideways_m, 0.0, 0.01);
-    assert_within("height change on the height map, m", rise_m, -0.002, 0.002);
-    assert_within("heading change on the height map, deg", turn_deg, -1.0, 1.0);
+    assert_drives_like_the_ground("the height-map floor", &on_map, flat_mps);
 }
 
 #[test]

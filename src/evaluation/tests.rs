@@ -138,6 +138,12 @@ fn a_face_counts_only_for_points_seen_from_its_front() {
     );
 }
 
+/// The scenario `text`, read as if it were a file in `scenarios/` (its paths relative to it).
+fn inline_scenario(text: &str) -> crawler_sim::scenario::Scenario {
+    let source = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/inline.toml");
+    crawler_sim::scenario::Scenario::from_toml_str(text, &source).expect("a valid scenario")
+}
+
 /// A 0.4 m cube on the ground, judged in a region around it.
 fn cube_scene() -> (
     crawler_sim::scenario::Scenario,
@@ -145,9 +151,7 @@ fn cube_scene() -> (
 ) {
     let text = "name = \"cube\"\n[robot]\nurdf = \"../urdf/crawler.urdf\"\n\
                 [[scene.box]]\nname = \"cube\"\nsize_m = [0.4, 0.4, 0.4]\ncenter_m = [1.0, 0.0, 0.2]\n";
-    let source = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/cube.toml");
-    let scenario =
-        crawler_sim::scenario::Scenario::from_toml_str(text, &source).expect("a valid scenario");
+    let scenario = inline_scenario(text);
     let region = crawler_sim::scenario::Region {
         min: [0.6, -0.4, -0.01],
         max: [1.4, 0.4, 0.5],
@@ -233,9 +237,7 @@ fn a_mesh_resting_on_a_face_covers_what_it_rests_on() {
                 [[scene.box]]\nname = \"slab\"\nsize_m = [1.0, 1.0, 0.1]\ncenter_m = [1.0, 0.0, 0.05]\n\
                 [[scene.mesh]]\nname = \"block\"\nfile = \"meshes/block.obj\"\n\
                 position_m = [1.0, 0.0, 0.1]\n";
-    let source = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("scenarios/inline.toml");
-    let scenario =
-        crawler_sim::scenario::Scenario::from_toml_str(text, &source).expect("a valid scenario");
+    let scenario = inline_scenario(text);
     let region = crawler_sim::scenario::Region {
         min: [0.4, -0.6, -0.01],
         max: [1.6, 0.6, 0.5],
