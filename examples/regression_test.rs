@@ -11,13 +11,14 @@ fn main() -> Result<(), crawler_twin::Error> {
     cave_regression()
 }
 
-/// Three seeds of the cave with twice the datasheet's noise, and one run without noise.
+/// Three seeds of the cave with four times the measured range noise (about the datasheet's
+/// +-10 mm accuracy drawn as noise), and one run without noise.
 fn cave_regression() -> Result<(), crawler_twin::Error> {
     let base = Experiment::load("scenarios/cave.toml")?
         // The pipeline on the exact twin: no servo, calibration or range-bias errors.
         .with_profile(ProfileName::Ideal)?
-        // Twice the URG-04LX's datasheet sigma below 1 m.
-        .with_field("sensors.lrf.noise_sigma_near_mm", 20.0)?;
+        // Four times the URG-04LX's measured repeatability (2..4 mm within 1 m).
+        .with_field("sensors.lrf.noise_scale", 4.0)?;
     let mut worst_pct: f64 = 0.0;
     for seed in 0..3 {
         let outcome = base.clone().with_seed(seed).run_twin()?;

@@ -77,7 +77,7 @@ pub enum Error {
     /// A setting given to the library is out of range.
     #[error("{setting}: {detail}")]
     InvalidSetting {
-        /// The setting, as the user named it (`--seed`, `sensors.lrf.noise_sigma_near_mm`).
+        /// The setting, as the user named it (`--seed`, `sensors.lrf.noise_scale`).
         setting: String,
         /// What is wrong and what is allowed.
         detail: String,

@@ -171,7 +171,7 @@ enum Command {
         #[arg(long, value_name = "FILE")]
         json: Option<PathBuf>,
         /// Set a scenario field first, as FIELD=VALUE (a dotted path, a TOML value):
-        /// `--set profile.range_bias=false`. Repeatable.
+        /// `--set profile.incidence_bias=false`. Repeatable.
         #[arg(long = "set", value_name = "FIELD=VALUE")]
         settings: Vec<String>,
     },

@@ -124,7 +124,7 @@ fn a_failed_run_has_its_own_exit_status_and_a_bad_campaign_file_is_named() {
             "failing.toml",
             &format!(
                 "name = \"failing\"\nscenarios = [\"{root}/scenarios/valley.toml\"]\n\
-                 [grid]\n\"sensors.lrf.noise_sigma_near_mm\" = [5.0, 5000.0]\n"
+                 [grid]\n\"sensors.lrf.noise_scale\" = [1.0, 500.0]\n"
             ),
         ),
         ("bad.toml", "name = \"bad\"\nscenarios = []\n"),
@@ -134,11 +134,7 @@ fn a_failed_run_has_its_own_exit_status_and_a_bad_campaign_file_is_named() {
     let outcome = run(&failing, &out, &[]);
     assert_eq!(outcome.code, Some(3), "a run failed: {}", outcome.stderr);
     assert!(outcome.stdout.contains("1 done"), "{}", outcome.stdout);
-    assert!(
-        outcome.stderr.contains("noise_sigma_near_mm"),
-        "{}",
-        outcome.stderr
-    );
+    assert!(outcome.stderr.contains("noise_scale"), "{}", outcome.stderr);
     let (_, summary) = merged(&out);
     assert_eq!(summary["failed"], 1);
     let bad = dir.path().join("bad.toml").display().to_string();

@@ -148,18 +148,20 @@ fn the_real_profile_errs_and_the_ideal_one_does_not() {
 }
 
 #[test]
-fn a_range_offset_alone_lengthens_every_distance_from_the_sensor_by_itself() {
-    // A range offset d moves every point d further along its beam; a corner or edge point
-    // fitted from the faces around it moves d along its line of sight, so its distance
-    // from the sensor grows by d and nothing else changes.
+fn a_constant_range_offset_alone_lengthens_every_distance_from_the_sensor_by_itself() {
+    // The unit's offset and its warm-up drift (which moves by a few hundredths of a mm over
+    // the sweep) add d to every range: every point moves d further along its beam; a corner
+    // or edge point fitted from the faces around it moves d along its line of sight, so its
+    // distance from the sensor grows by d and nothing else changes.
     for seed in [1, 2] {
-        let report = valley_with(&[ErrorSource::RangeBias], seed);
+        let report = valley_with(&[ErrorSource::UnitOffset, ErrorSource::WarmupDrift], seed);
         let offset_mm = report
             .header
             .robot_errors
             .as_ref()
             .expect("errors")
-            .range_offset_m
+            .lrf
+            .constant_offset_m()
             * 1e3;
         for row in &report.reference_points {
             let moved_mm = row.from_sensor.signed_error_mm;
@@ -467,7 +469,8 @@ fn a_calibration_of_the_whole_real_robot_finds_its_range_offset_and_cuts_the_val
             .robot_errors
             .as_ref()
             .expect("errors")
-            .range_offset_m
+            .lrf
+            .constant_offset_m()
             * 1e3;
         let fitted_mm = outcome.fit.calibration.range_offset_m * 1e3;
         println!("seed {seed}: {:?}", outcome.fit);

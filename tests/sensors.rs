@@ -7,94 +7,26 @@ mod common;
 
 use std::time::Duration;
 
+use common::wall::{
+    GEOMETRY, beam_in_world, facing_wall, range_to_plane_x_mm, raw_at, scan, scenario_with,
+    step_at_deg, wall, world_from_laser,
+};
 use common::{assert_within, backend_with, inline_scenario, wait_s};
 use crawler_robot::devices::{
-    Accelerometer, ArmServos, Clock, LaserScan, RangeFinder, ScanGeometry, TrackDrive, TrackSpeeds,
+    Accelerometer, ArmServos, Clock, LaserScan, RangeFinder, TrackDrive, TrackSpeeds,
 };
 use crawler_robot::kinematics::ArmJoints;
-use crawler_sim::lrf::{LASER_LINK, LrfErrorCode};
-use crawler_sim::scenario::Scenario;
+use crawler_sim::lrf::LrfErrorCode;
+use crawler_sim::scenario::{Scenario, Surface};
 use crawler_sim::{LrfConfig, NoiseMode, SimBackend};
-use nalgebra::{Isometry3, UnitQuaternion, Vector3};
+use nalgebra::{UnitQuaternion, Vector3};
 
-const GEOMETRY: ScanGeometry = ScanGeometry::URG_04LX;
 const NO_RETURN: u16 = LrfErrorCode::NoReturn.code();
 const WEAK: u16 = LrfErrorCode::WeakReflection.code();
 
-/// The robot at the origin facing +x, sensor flat at its start pose, with `boxes` (TOML
-/// `[[scene.box]]` tables) around it.
-fn scenario_with(boxes: &str) -> Scenario {
-    inline_scenario(&format!(
-        "name = \"sensors\"\n[robot]\nurdf = \"../urdf/crawler.urdf\"\n{boxes}"
-    ))
-}
-
-/// A wall across the x axis, 12 m wide and 1.5 m high, whose near face is the plane
-/// `x = face_x_m`; in front of the robot for a positive `face_x_m`, behind it otherwise.
-fn wall(face_x_m: f64, dark: bool) -> String {
-    let thickness_m = 0.2;
-    let center_x_m = face_x_m + thickness_m / 2.0 * face_x_m.signum();
-    format!(
-        "[[scene.box]]\nname = \"wall\"\nsize_m = [{thickness_m}, 12.0, 1.5]\n\
-         center_m = [{center_x_m}, 0.0, 0.75]\ndark = {dark}\n"
-    )
-}
-
-/// The laser's ground-truth pose.
-fn world_from_laser(robot: &SimBackend) -> Isometry3<f64> {
-    robot
-        .world()
-        .world_from_link(LASER_LINK)
-        .expect("the crawler has a laser link")
-}
-
-/// The unit direction of beam `step` in the world.
-fn beam_in_world(pose: &Isometry3<f64>, step: u16) -> Vector3<f64> {
-    let angle_rad = GEOMETRY.angle_rad(step);
-    pose.rotation * Vector3::new(angle_rad.cos(), angle_rad.sin(), 0.0)
-}
-
-/// Exact range from `pose` along beam `step` to the plane `x = face_x_m`, mm (infinite
-/// when the beam points away from it).
-fn range_to_plane_x_mm(pose: &Isometry3<f64>, step: u16, face_x_m: f64) -> f64 {
-    let direction = beam_in_world(pose, step);
-    let range_m = (face_x_m - pose.translation.x) / direction.x;
-    if range_m > 0.0 {
-        range_m * 1e3
-    } else {
-        f64::INFINITY
-    }
-}
-
-/// The step closest to `angle_deg` in the laser frame.
-fn step_at_deg(angle_deg: f64) -> u16 {
-    let steps_per_deg = f64::from(GEOMETRY.steps_per_turn) / 360.0;
-    (f64::from(GEOMETRY.front_step) + angle_deg * steps_per_deg).round() as u16
-}
-
-fn raw_at(scan: &LaserScan, step: u16) -> u16 {
-    scan.ranges_mm[usize::from(step - GEOMETRY.first_step)]
-}
-
-fn scan(robot: &mut SimBackend) -> LaserScan {
-    robot.scan().unwrap_or_else(|err| panic!("scan: {err}"))
-}
-
-/// A settled robot (1 s after the start) in front of a wall `distance_m` ahead of its
-/// laser, and where that wall's face is.
-fn facing_wall(distance_m: f64, dark: bool, seed: u64, noise: NoiseMode) -> (SimBackend, f64) {
-    // The sensor's start pose is fixed by the URDF and the default arm angles; place the
-    // wall from it, then let the robot settle.
-    let probe = backend_with(&scenario_with(""), 0, NoiseMode::None);
-    let face_x_m = world_from_laser(&probe).translation.x + distance_m;
-    let mut robot = backend_with(&scenario_with(&wall(face_x_m, dark)), seed, noise);
-    wait_s(&mut robot, 1.0);
-    (robot, face_x_m)
-}
-
 #[test]
 fn the_front_beam_reads_the_wall_within_1_mm_and_a_beam_at_angle_a_reads_d_over_cos_a() {
-    let (mut robot, face_x_m) = facing_wall(1.2, false, 0, NoiseMode::None);
+    let (mut robot, face_x_m) = facing_wall(1.2, Surface::Matte, 0, NoiseMode::None);
     let scan = scan(&mut robot);
     let pose = world_from_laser(&robot);
     let d_mm = (face_x_m - pose.translation.x) * 1e3;
@@ -127,7 +59,7 @@ fn the_front_beam_reads_the_wall_within_1_mm_and_a_beam_at_angle_a_reads_d_over_
 fn with_nothing_in_range_every_beam_is_no_return_and_a_wall_at_6_m_too() {
     for (what, boxes) in [
         ("no wall", String::new()),
-        ("wall at 6 m", wall(6.14, false)),
+        ("wall at 6 m", wall(6.14, Surface::Matte)),
     ] {
         let mut robot = backend_with(&scenario_with(&boxes), 0, NoiseMode::Default);
         wait_s(&mut robot, 0.5);
@@ -151,7 +83,7 @@ fn with_nothing_in_range_every_beam_is_no_return_and_a_wall_at_6_m_too() {
 
 #[test]
 fn beams_past_the_grazing_limit_give_weak_reflection_codes() {
-    let (mut robot, face_x_m) = facing_wall(0.3, false, 0, NoiseMode::None);
+    let (mut robot, face_x_m) = facing_wall(0.3, Surface::Matte, 0, NoiseMode::None);
     let scan = scan(&mut robot);
     let pose = world_from_laser(&robot);
     let limit_deg = LrfConfig::default().grazing_limit_deg;
@@ -191,33 +123,39 @@ fn beams_past_the_grazing_limit_give_weak_reflection_codes() {
 }
 
 #[test]
-fn a_dark_wall_returns_only_within_its_range_and_gives_weak_reflection_beyond() {
-    let (mut robot, face_x_m) = facing_wall(0.6, true, 0, NoiseMode::None);
+fn a_dark_wall_returns_only_within_its_range_at_each_incidence_and_gives_weak_reflection_beyond() {
+    // A dark surface seen at incidence i returns to dark_max_range_m * sqrt(cos i): the
+    // wall 0.6 m ahead is seen by a beam at angle a at 0.6 / cos(a) m and incidence a, so
+    // it returns while r^1.5 < sqrt(0.6 m) m, out to 0.843 m (+-44.7 deg).
+    let (mut robot, face_x_m) = facing_wall(0.6, Surface::Dark, 0, NoiseMode::None);
     let scan = scan(&mut robot);
     let pose = world_from_laser(&robot);
+    let d_mm = (face_x_m - pose.translation.x) * 1e3;
     let dark_max_mm = LrfConfig::default().dark_max_range_m * 1e3;
     let (mut measured, mut weak) = (0, 0);
     for step in GEOMETRY.first_step..=GEOMETRY.last_step {
         let exact_mm = range_to_plane_x_mm(&pose, step, face_x_m);
+        let limit_mm = dark_max_mm * (d_mm / exact_mm).sqrt();
         let raw = raw_at(&scan, step);
-        if exact_mm < dark_max_mm - 10.0 {
+        if exact_mm < limit_mm - 10.0 {
             assert!(
                 (f64::from(raw) - exact_mm).abs() <= 1.0,
                 "step {step}: {raw} mm, exact {exact_mm:.1}"
             );
             measured += 1;
-        } else if exact_mm > dark_max_mm + 10.0 && exact_mm < 5500.0 {
+        } else if exact_mm > limit_mm + 10.0 && exact_mm < 5500.0 {
             assert_eq!(raw, WEAK, "step {step} at {exact_mm:.0} mm");
             weak += 1;
         }
     }
     println!(
-        "dark wall 0.6 m ahead: {measured} beams measured under {dark_max_mm} mm, {weak} \
-         weak-reflection beyond"
+        "dark wall 0.6 m ahead: {measured} beams measured within its range at their \
+         incidence, {weak} weak-reflection beyond"
     );
-    // Within 1 m the wall spans +-53 deg (about 300 beams); beyond, out to 5.5 m, 53..84 deg.
+    // Within 0.843 m the wall spans +-44.7 deg (about 254 beams); beyond, to 5.5 m,
+    // 45..84 deg on either side.
     assert!(
-        measured > 280 && weak > 150,
+        measured > 240 && weak > 200,
         "{measured} measured, {weak} weak"
     );
 }
@@ -225,7 +163,7 @@ fn a_dark_wall_returns_only_within_its_range_and_gives_weak_reflection_beyond() 
 /// Range errors (reading minus exact range) of the beams within 10 deg of the front, over
 /// `scans` scans of a wall `distance_m` ahead, mm.
 fn front_range_errors_mm(distance_m: f64, scans: usize, seed: u64) -> Vec<f64> {
-    let (mut robot, face_x_m) = facing_wall(distance_m, false, seed, NoiseMode::Default);
+    let (mut robot, face_x_m) = facing_wall(distance_m, Surface::Matte, seed, NoiseMode::Default);
     let (low, high) = (step_at_deg(-10.0), step_at_deg(10.0));
     let mut errors_mm = Vec::new();
     for _ in 0..scans {
@@ -248,8 +186,11 @@ fn mean_and_std(values: &[f64]) -> (f64, f64) {
 }
 
 #[test]
-fn range_noise_is_10_mm_at_half_a_metre_and_1_percent_at_2_m_without_bias() {
-    for (distance_m, sigma_mm) in [(0.5, 10.0), (2.0, 20.0)] {
+fn range_noise_is_the_measured_repeatability_at_half_a_metre_and_at_2_m_without_bias() {
+    // The measured table's standard deviation head-on: 2.5 mm at 0.5 m; 3.6 mm at 1.75 m,
+    // grown in proportion to 4.11 mm at 2 m; whole-millimetre rounding adds 1/12 mm^2.
+    for (distance_m, table_mm) in [(0.5, 2.5_f64), (2.0, 3.6 * 2.0 / 1.75)] {
+        let sigma_mm = (table_mm * table_mm + 1.0 / 12.0).sqrt();
         let errors_mm = front_range_errors_mm(distance_m, 40, 3);
         let (mean_mm, std_mm) = mean_and_std(&errors_mm);
         println!(
@@ -272,7 +213,7 @@ fn range_noise_is_10_mm_at_half_a_metre_and_1_percent_at_2_m_without_bias() {
 }
 
 fn three_scans(seed: u64) -> Vec<Vec<u16>> {
-    let (mut robot, _) = facing_wall(1.0, false, seed, NoiseMode::Default);
+    let (mut robot, _) = facing_wall(1.0, Surface::Matte, seed, NoiseMode::Default);
     (0..3).map(|_| scan(&mut robot).ranges_mm).collect()
 }
 
@@ -305,7 +246,7 @@ fn the_same_seed_gives_identical_scans_and_another_seed_different_ones() {
 fn backing_toward_a_wall_at_0_3_m_per_s_distorts_a_scan_by_the_motion_between_its_beams() {
     let (first, last) = (GEOMETRY.first_step, GEOMETRY.last_step);
     let face_x_m = -1.2;
-    let scenario = scenario_with(&wall(face_x_m, false));
+    let scenario = scenario_with(&wall(face_x_m, Surface::Matte));
     // Seconds from the front step (where the scan's ground truth is taken) to `step`.
     let since_front_s = |step: u16| {
         GEOMETRY.time_of_step(step).as_secs_f64()
@@ -424,7 +365,11 @@ fn the_robot_never_sees_its_own_body_with_the_sensor_pointed_down_at_it() {
 
 #[test]
 fn a_scan_is_stamped_on_a_multiple_of_100_ms_and_returns_after_its_sweep() {
-    let mut robot = backend_with(&scenario_with(&wall(1.0, false)), 0, NoiseMode::Default);
+    let mut robot = backend_with(
+        &scenario_with(&wall(1.0, Surface::Matte)),
+        0,
+        NoiseMode::Default,
+    );
     wait_s(&mut robot, 0.037);
     let called = robot.now();
     let first = scan(&mut robot);

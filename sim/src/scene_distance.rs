@@ -99,7 +99,8 @@ mod tests {
                 center_m: [5.0, 0.0, 1.0],
                 rpy_deg: [0.0, 0.0, 0.0],
                 friction: 0.8,
-                dark: false,
+                surface: Default::default(),
+                face_surface: Default::default(),
             }],
             ..Scene::default()
         };

@@ -144,7 +144,8 @@ fn body_boxes(
                 center_m: pose.translation.vector.into(),
                 rpy_deg: [roll, pitch, yaw].map(f64::to_degrees),
                 friction: 0.8,
-                dark: false,
+                surface: Default::default(),
+                face_surface: Default::default(),
             }
         })
         .collect()

@@ -21,7 +21,7 @@ use crate::session::Loaded;
 /// let valley = Experiment::load("scenarios/valley.toml")?
 ///     .with_profile(crawler_twin::ProfileName::Ideal)?
 ///     .with_seed(3);
-/// let quieter = valley.clone().with_field("sensors.lrf.noise_sigma_near_mm", 5.0)?;
+/// let quieter = valley.clone().with_field("sensors.lrf.noise_scale", 0.5)?;
 /// let exact = valley.with_noise(NoiseMode::None);
 /// for experiment in [quieter, exact] {
 ///     let outcome = experiment.run_twin()?;
@@ -91,7 +91,7 @@ impl Experiment {
     }
 
     /// The same experiment with the scenario field at the dotted `path` set to `value`
-    /// (`"sensors.lrf.noise_sigma_near_mm"`, `"sensing.sweep.0.x_m"`); the scenario is
+    /// (`"sensors.lrf.noise_scale"`, `"sensing.sweep.0.x_m"`); the scenario is
     /// checked again as if read from its file, so a bad value is an error naming it.
     pub fn with_field(mut self, path: &str, value: impl Into<toml::Value>) -> Result<Self> {
         set_field(&mut self.table, path, value.into())?;

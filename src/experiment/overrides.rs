@@ -1,4 +1,4 @@
-//! Setting any field of a scenario by its dotted path (`sensors.lrf.noise_sigma_near_mm`,
+//! Setting any field of a scenario by its dotted path (`sensors.lrf.noise_scale`,
 //! `sensing.sweep.0.pitch_deg.step`) before it is checked and run.
 
 use toml::{Table, Value};
@@ -95,10 +95,10 @@ mod tests {
 
     #[test]
     fn settings_parse_as_toml_values_or_words() {
-        let (field, value) = parse_setting("profile.range_bias=true").expect("bool");
+        let (field, value) = parse_setting("profile.incidence_bias=true").expect("bool");
         assert_eq!(
             (field.as_str(), value),
-            ("profile.range_bias", Value::Boolean(true))
+            ("profile.incidence_bias", Value::Boolean(true))
         );
         assert_eq!(
             parse_setting("a.b = 0.5").expect("float").1,

@@ -6,6 +6,7 @@
 pub mod hardware;
 pub mod python;
 pub mod recording;
+pub mod wall;
 
 use std::path::{Path, PathBuf};
 use std::time::Duration;

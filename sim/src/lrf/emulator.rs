@@ -61,7 +61,7 @@ impl LrfEmulator {
         Self::with_errors(scene, config, seed, noise, &RobotErrors::none())
     }
 
-    /// The same with `errors`' range offset, sensor mount and mixed pixels.
+    /// The same with `errors`' range errors, sensor mount and mixed pixels.
     pub fn with_errors(
         scene: &Scene,
         config: &LrfConfig,
@@ -102,7 +102,7 @@ impl LrfEmulator {
                     .unwrap_or_default(),
             ),
             caster: SceneRayCaster::from_scene(scene),
-            model: ReadingModel::new(config, &geometry).with_offset(errors.range_offset_m),
+            model: ReadingModel::new(config, &geometry).with_errors(errors.lrf),
             beams_in_laser,
             noise,
             laser_from_scan,
@@ -136,16 +136,16 @@ impl LrfEmulator {
         &self.model
     }
 
-    /// The exact raw readings (no noise, still whole millimetres and error codes) of all
-    /// 682 beams from one fixed pose: ray casting alone, with no physics. For benchmarks
-    /// and geometry checks.
+    /// The raw readings without noise (still whole millimetres, error codes and the unit's
+    /// systematic errors at the run's start) of all 682 beams from one fixed pose: ray
+    /// casting alone, with no physics. For benchmarks and geometry checks.
     pub fn cast_scan_at(&self, world_from_laser: &Isometry3<f64>) -> Vec<u16> {
         let pose = world_from_laser * self.laser_from_scan;
         let limit_m = self.model.cast_limit_m();
         (0..self.beams_in_laser.len())
             .map(|index| {
                 self.model
-                    .reading_mm(self.cast_beam(&pose, index, limit_m), None)
+                    .reading_mm(self.cast_beam(&pose, index, limit_m), None, 0.0)
             })
             .collect()
     }
@@ -159,23 +159,49 @@ impl LrfEmulator {
         (0..self.beams_in_laser.len())
             .map(|index| {
                 let hit = self.cast_beam(&pose, index, limit_m);
-                self.model.reading_mm(hit, self.noise.as_mut())
+                self.model.reading_mm(hit, self.noise.as_mut(), 0.0)
             })
             .collect()
     }
 
-    /// Beam `index` cast from the scan frame `pose` (world), its range mixed over the spot
-    /// when mixed pixels are modelled.
+    /// Beam `index` cast from the scan frame `pose` (world): mirrored on by a shiny surface
+    /// at high incidence, else its range mixed over the spot when mixed pixels are modelled.
     fn cast_beam(&self, pose: &Isometry3<f64>, index: usize, limit_m: f32) -> Option<RayHit> {
         let origin = rapier_vector(&pose.translation.vector);
         let beam = self.beams_in_laser.get(index)?;
-        let hit =
-            self.caster
-                .cast_ray_in_world(origin, rapier_vector(&(pose.rotation * beam)), limit_m);
+        let direction = rapier_vector(&(pose.rotation * beam));
+        let hit = self.caster.cast_ray_in_world(origin, direction, limit_m);
+        if let Some(first) = hit
+            && self.model.mirrors(&first)
+        {
+            return self.mirrored(origin, direction, first, limit_m);
+        }
         match &self.spot {
             Some(spot) => spot.mix(&self.caster, index, origin, &pose.rotation, hit, limit_m),
             None => hit,
         }
+    }
+
+    /// The beam that `first`, a shiny surface, mirrors on: what it meets next, at the whole
+    /// path's length (one reflection; the device cannot tell the path from a straight one).
+    fn mirrored(
+        &self,
+        origin: Vector,
+        direction: Vector,
+        first: RayHit,
+        limit_m: f32,
+    ) -> Option<RayHit> {
+        let normal = first.normal;
+        let reflected = direction - 2.0 * direction.dot(normal) * normal;
+        // Leave the surface by a tenth of a millimetre so the cast does not meet it again.
+        let start = origin + direction * first.range_m + normal * 1e-4;
+        let second =
+            self.caster
+                .cast_ray_in_world(start, reflected.normalize(), limit_m - first.range_m)?;
+        Some(RayHit {
+            range_m: first.range_m + second.range_m,
+            ..second
+        })
     }
 
     /// One scan, with the physics of `world` stepped through its sweep: waits for the next
@@ -226,7 +252,11 @@ impl LrfEmulator {
                 let pose =
                     interpolate_pose(&start_pose, start_time, &end_pose, end_time, beam_time);
                 let hit = self.cast_beam(&pose, index, limit_m);
-                ranges_mm.push(self.model.reading_mm(hit, self.noise.as_mut()));
+                ranges_mm.push(self.model.reading_mm(
+                    hit,
+                    self.noise.as_mut(),
+                    beam_time.as_secs_f64(),
+                ));
             }
             start_time = end_time;
             start_pose = end_pose;
@@ -281,7 +311,7 @@ mod tests {
 
     use super::*;
     use crate::lrf::LrfErrorCode;
-    use crate::scenario::BoxObstacle;
+    use crate::scenario::{BoxObstacle, Surface};
 
     /// A wall 6 m wide whose near face is the plane x = `face_x_m`.
     fn wall_scene(face_x_m: f64) -> Scene {
@@ -292,7 +322,8 @@ mod tests {
                 center_m: [face_x_m + 0.1, 0.0, 1.0],
                 rpy_deg: [0.0; 3],
                 friction: 0.8,
-                dark: false,
+                surface: Surface::Matte,
+                face_surface: Default::default(),
             }],
             ..Scene::default()
         }
@@ -319,7 +350,8 @@ mod tests {
             center_m: [x_m + 0.1, y_m, 0.0],
             rpy_deg: [0.0; 3],
             friction: 0.8,
-            dark: false,
+            surface: Surface::Matte,
+            face_surface: Default::default(),
         };
         let scene = Scene {
             boxes: vec![wall("near", 1.0, 0.5, 1.0), wall("far", 2.0, 0.0, 4.0)],

@@ -5,7 +5,7 @@
 //! possibly at 22 m; 1, 2 = reflected light has low intensity; 6, 10..17 = others; 7 =
 //! neighbouring steps have errors; 8 = intensity difference of the two waves; 9 = same step
 //! failed in the last two scans; 18 = strong reflective object; 19 = non-measurable step.
-//! The emulator models three situations and gives each the code whose meaning fits it:
+//! The emulator models four situations and gives each the code whose meaning fits it:
 
 /// Why a beam gave no distance, and the raw value the device reports for it.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -17,10 +17,14 @@ pub enum LrfErrorCode {
     /// urg_node) read it as "nothing in range".
     NoReturn,
     /// A surface is there, but its echo is too weak to measure: a grazing incidence past
-    /// `sensors.lrf.grazing_limit_deg`, or a surface marked `dark` farther than
-    /// `sensors.lrf.dark_max_range_m`. Code 1, "reflected light has low intensity" (code 2
+    /// `sensors.lrf.grazing_limit_deg`, a surface marked `dark` farther than
+    /// `sensors.lrf.dark_max_range_m` allows at its incidence, or a return the measured
+    /// incidence table lost (the `incidence_bias` error source). Code 1, "reflected light has low intensity" (code 2
     /// has the same meaning in the specification; the emulator uses 1 for every weak echo).
     WeakReflection,
+    /// A shiny surface seen nearly head-on: its mirror reflection goes straight back into the
+    /// receiver and saturates it. Code 18, "strong reflective object".
+    StrongReflection,
     /// A surface closer than DMIN (20 mm): the device measures it, but cannot report it as
     /// a distance. Code 19, "non-measurable step": the specification has no code for "too
     /// near" on the URG-04LX, and 19 is the generic "this step could not be measured".
@@ -33,6 +37,7 @@ impl LrfErrorCode {
         match self {
             Self::NoReturn => 0,
             Self::WeakReflection => 1,
+            Self::StrongReflection => 18,
             Self::TooClose => 19,
         }
     }
@@ -42,6 +47,7 @@ impl LrfErrorCode {
         match code {
             0 => Some(Self::NoReturn),
             1 => Some(Self::WeakReflection),
+            18 => Some(Self::StrongReflection),
             19 => Some(Self::TooClose),
             _ => None,
         }
@@ -57,6 +63,7 @@ mod tests {
         for error in [
             LrfErrorCode::NoReturn,
             LrfErrorCode::WeakReflection,
+            LrfErrorCode::StrongReflection,
             LrfErrorCode::TooClose,
         ] {
             assert!(error.code() < 20, "{error:?} -> {}", error.code());

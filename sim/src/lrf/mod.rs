@@ -18,11 +18,12 @@ mod spot;
 mod sweep;
 
 pub use crate::scenario::LrfConfig;
+pub use crate::scenario::Surface;
 pub use device_clock::{COUNTER_WRAP_MS, DeviceClock};
 pub(crate) use emulator::missing_laser_link;
 pub use emulator::{LASER_LINK, LrfEmulator};
 pub use error_code::LrfErrorCode;
 pub use reading_model::ReadingModel;
 pub use scan_truth::ScanTruth;
-pub use scene_caster::{RayHit, SceneRayCaster, Surface};
+pub use scene_caster::{RayHit, SceneRayCaster};
 pub use sweep::{SweepTiming, interpolate_pose};

@@ -1,14 +1,15 @@
 //! From a ray hit to the raw value the URG-04LX reports: the error model (which beams give
-//! error codes) and the range noise (Gaussian, sigma from the datasheet), then rounding
-//! to integer millimetres.
+//! error codes), the unit's systematic range errors and the per-reading noise, then
+//! rounding to integer millimetres.
 //!
 //! In order: no surface within the cast limit -> no return; a surface nearer than DMIN ->
-//! too close; a grazing incidence or a dark surface beyond its range -> weak reflection;
-//! otherwise the true range plus noise, rounded, and checked against DMIN and DMAX as the
-//! device checks its own measurement (so noise can push a wall at 5.59 m out of range).
-//! A real unit's range offset (the error profile's warm-up drift) is added to every range
-//! before the noise. Mixed pixels are the emulator's spot (`spot`); not modelled:
-//! specular surfaces.
+//! too close; a grazing incidence, a dark surface beyond its range at that incidence, or a
+//! return the measured incidence table lost -> weak reflection; a shiny surface nearly
+//! head-on -> strong reflection; otherwise the true range, plus the unit's systematic
+//! offset (unit offset, warm-up drift at the beam's time, distance and incidence terms:
+//! `profile::LrfErrors`), plus noise of the measured repeatability, rounded, and checked
+//! against DMIN and DMAX as the device checks its own measurement. Mixed pixels are the
+//! emulator's spot (`spot`) and a shiny surface's mirror path the emulator's second cast.
 
 use crawler_robot::devices::ScanGeometry;
 use rand::RngExt;
@@ -16,22 +17,26 @@ use rand_chacha::ChaCha8Rng;
 use rand_distr::StandardNormal;
 
 use super::error_code::LrfErrorCode;
-use super::scene_caster::{RayHit, Surface};
-use crate::scenario::LrfConfig;
+use super::scene_caster::RayHit;
+use crate::profile::LrfErrors;
+use crate::profile::measured_04lx::repeatability_sigma_m;
+use crate::scenario::{LrfConfig, Surface};
 
 /// Turns ray hits into raw readings.
 #[derive(Debug, Clone)]
 pub struct ReadingModel {
     min_range_mm: u16,
     max_range_mm: u16,
-    sigma_near_m: f64,
-    near_limit_m: f64,
-    sigma_fraction_far: f64,
+    noise_scale: f64,
     /// Cosine of the grazing limit: smaller cosines are too weak.
     cos_grazing_limit: f64,
     dark_max_range_m: f64,
-    /// Added to every true range, m (0 for the ideal device).
-    offset_m: f64,
+    /// Cosine of the shiny glare limit: larger cosines glare.
+    cos_shiny_glare: f64,
+    /// Cosine of the shiny mirror limit: smaller cosines mirror.
+    cos_shiny_mirror: f64,
+    /// The unit's systematic errors (none for the ideal device).
+    errors: LrfErrors,
 }
 
 impl ReadingModel {
@@ -40,42 +45,57 @@ impl ReadingModel {
         Self {
             min_range_mm: geometry.min_range_mm,
             max_range_mm: geometry.max_range_mm,
-            sigma_near_m: config.noise_sigma_near_mm * 1e-3,
-            near_limit_m: config.noise_near_limit_m,
-            sigma_fraction_far: config.noise_sigma_fraction_far,
+            noise_scale: config.noise_scale,
             cos_grazing_limit: config.grazing_limit_deg.to_radians().cos(),
             dark_max_range_m: config.dark_max_range_m,
-            offset_m: 0.0,
+            cos_shiny_glare: config.shiny_glare_deg.to_radians().cos(),
+            cos_shiny_mirror: config.shiny_mirror_deg.to_radians().cos(),
+            errors: LrfErrors::default(),
         }
     }
 
-    /// The same model reading every range `offset_m` long (negative: short).
-    pub fn with_offset(mut self, offset_m: f64) -> Self {
-        self.offset_m = offset_m;
+    /// The same model for a unit with `errors`.
+    pub fn with_errors(mut self, errors: LrfErrors) -> Self {
+        self.errors = errors;
         self
     }
 
-    /// Standard deviation of the range noise at `range_m`, m.
-    pub fn sigma_m(&self, range_m: f64) -> f64 {
-        if range_m <= self.near_limit_m {
-            self.sigma_near_m
-        } else {
-            self.sigma_fraction_far * range_m
-        }
+    /// The unit's systematic errors.
+    pub fn errors(&self) -> &LrfErrors {
+        &self.errors
     }
 
-    /// How far a ray must be cast so that a surface that noise can bring inside DMAX is
-    /// found: DMAX plus six standard deviations there, m.
+    /// Standard deviation of the range noise at `range_m` and `incidence_deg`, m.
+    pub fn sigma_m(&self, range_m: f64, incidence_deg: f64) -> f64 {
+        self.noise_scale * repeatability_sigma_m(range_m, incidence_deg)
+    }
+
+    /// How far a ray must be cast so that a surface that noise and the unit's errors can
+    /// bring inside DMAX is found: DMAX plus six standard deviations there and 0.1 m for the
+    /// systematic terms, m.
     pub fn cast_limit_m(&self) -> f32 {
         let max_range_m = f64::from(self.max_range_mm) * 1e-3;
-        (max_range_m + 6.0 * self.sigma_m(max_range_m)) as f32
+        (max_range_m + 6.0 * self.sigma_m(max_range_m, 0.0) + 0.1) as f32
     }
 
-    /// The raw value for `hit`: a distance in mm, or an error code. With `noise`, the
-    /// range gets a Gaussian error drawn from it; without, the reading is exact (still
-    /// rounded to whole millimetres).
-    pub fn reading_mm(&self, hit: Option<RayHit>, noise: Option<&mut ChaCha8Rng>) -> u16 {
-        match self.classify(hit, noise) {
+    /// Whether a hit on a shiny surface at this incidence mirrors the beam on.
+    pub fn mirrors(&self, hit: &RayHit) -> bool {
+        hit.surface == Surface::Shiny
+            && hit.range_m > 0.0
+            && f64::from(hit.cos_incidence) < self.cos_shiny_mirror
+    }
+
+    /// The raw value for `hit`, `since_start_s` into the run: a distance in mm, or an
+    /// error code. With `noise`, the range gets a Gaussian error drawn from it; without,
+    /// the reading is exact but for the unit's systematic errors (still rounded to whole
+    /// millimetres).
+    pub fn reading_mm(
+        &self,
+        hit: Option<RayHit>,
+        noise: Option<&mut ChaCha8Rng>,
+        since_start_s: f64,
+    ) -> u16 {
+        match self.classify(hit, noise, since_start_s) {
             Ok(range_mm) => range_mm,
             Err(error) => error.code(),
         }
@@ -85,6 +105,7 @@ impl ReadingModel {
         &self,
         hit: Option<RayHit>,
         noise: Option<&mut ChaCha8Rng>,
+        since_start_s: f64,
     ) -> Result<u16, LrfErrorCode> {
         let hit = hit.ok_or(LrfErrorCode::NoReturn)?;
         let true_range_m = f64::from(hit.range_m);
@@ -96,18 +117,31 @@ impl ReadingModel {
         if true_range_m < min_range_m {
             return Err(LrfErrorCode::TooClose);
         }
-        if f64::from(hit.cos_incidence) < self.cos_grazing_limit {
+        let cos = f64::from(hit.cos_incidence);
+        if cos < self.cos_grazing_limit {
             return Err(LrfErrorCode::WeakReflection);
         }
-        if hit.surface == Surface::Dark && true_range_m > self.dark_max_range_m {
+        let incidence_deg = cos.clamp(0.0, 1.0).acos().to_degrees();
+        match hit.surface {
+            Surface::Dark if true_range_m > self.dark_max_range_m * cos.sqrt() => {
+                return Err(LrfErrorCode::WeakReflection);
+            }
+            Surface::Shiny if cos > self.cos_shiny_glare => {
+                return Err(LrfErrorCode::StrongReflection);
+            }
+            _ => {}
+        }
+        if self.errors.loses_return(true_range_m, incidence_deg) {
             return Err(LrfErrorCode::WeakReflection);
         }
         let measured_m = true_range_m
-            + self.offset_m
+            + self
+                .errors
+                .offset_m(true_range_m, incidence_deg, since_start_s)
             + match noise {
                 Some(rng) => {
                     let standard: f64 = rng.sample(StandardNormal);
-                    standard * self.sigma_m(true_range_m)
+                    standard * self.sigma_m(true_range_m, incidence_deg)
                 }
                 None => 0.0,
             };
@@ -126,6 +160,7 @@ impl ReadingModel {
 #[cfg(test)]
 mod tests {
     use rand::SeedableRng;
+    use rapier3d::math::Vector;
 
     use super::*;
 
@@ -137,6 +172,7 @@ mod tests {
         Some(RayHit {
             range_m,
             cos_incidence: incidence_deg.to_radians().cos(),
+            normal: Vector::Z,
             surface,
         })
     }
@@ -146,48 +182,53 @@ mod tests {
         let m = model();
         let cases = [
             (None, 0, "no surface"),
-            (hit(5.7, 0.0, Surface::Bright), 0, "beyond DMAX"),
-            (hit(0.01, 0.0, Surface::Bright), 19, "closer than DMIN"),
-            (hit(0.0, 90.0, Surface::Bright), 19, "inside a solid"),
-            (hit(f32::NAN, 0.0, Surface::Bright), 0, "a degenerate hit"),
-            (hit(2.0, 80.5, Surface::Bright), 1, "grazing"),
-            (
-                hit(2.0, 79.5, Surface::Bright),
-                2000,
-                "steep but measurable",
-            ),
+            (hit(5.7, 0.0, Surface::Matte), 0, "beyond DMAX"),
+            (hit(0.01, 0.0, Surface::Matte), 19, "closer than DMIN"),
+            (hit(0.0, 90.0, Surface::Matte), 19, "inside a solid"),
+            (hit(f32::NAN, 0.0, Surface::Matte), 0, "a degenerate hit"),
+            (hit(2.0, 80.5, Surface::Matte), 1, "grazing"),
+            (hit(2.0, 79.5, Surface::Matte), 2000, "steep but measurable"),
             (hit(1.2, 0.0, Surface::Dark), 1, "dark beyond its range"),
             (hit(0.9, 0.0, Surface::Dark), 900, "dark within its range"),
-            (hit(0.0204, 0.0, Surface::Bright), 20, "DMIN"),
-            (hit(5.6, 0.0, Surface::Bright), 5600, "DMAX"),
-            (hit(1.2344, 0.0, Surface::Bright), 1234, "rounded down"),
-            (hit(1.2346, 0.0, Surface::Bright), 1235, "rounded up"),
+            // sqrt(cos 60 deg) = 0.707: a dark surface at 60 deg returns to 0.707 m.
+            (hit(0.69, 60.0, Surface::Dark), 690, "dark at 60 deg, near"),
+            (hit(0.72, 60.0, Surface::Dark), 1, "dark at 60 deg, beyond"),
+            (hit(1.0, 2.0, Surface::Shiny), 18, "shiny head-on glares"),
+            (hit(1.0, 20.0, Surface::Shiny), 1000, "shiny off its glare"),
+            (hit(0.0204, 0.0, Surface::Matte), 20, "DMIN"),
+            (hit(5.6, 0.0, Surface::Matte), 5600, "DMAX"),
+            (hit(1.2344, 0.0, Surface::Matte), 1234, "rounded down"),
+            (hit(1.2346, 0.0, Surface::Matte), 1235, "rounded up"),
         ];
         for (hit, expected, what) in cases {
-            let raw = m.reading_mm(hit, None);
+            let raw = m.reading_mm(hit, None, 0.0);
             assert_eq!(raw, expected, "{what}: {hit:?} read {raw}");
         }
     }
 
     #[test]
-    fn sigma_is_10_mm_to_1_m_and_1_percent_beyond() {
-        let m = model();
-        assert_eq!(m.sigma_m(0.5), 0.01);
-        assert_eq!(m.sigma_m(1.0), 0.01);
-        assert!((m.sigma_m(3.0) - 0.03).abs() < 1e-12);
-        let limit_m = m.cast_limit_m();
-        assert!((limit_m - 5.936).abs() < 1e-4, "cast limit {limit_m} m");
+    fn the_cast_limit_covers_dmax_and_its_errors() {
+        let limit_m = model().cast_limit_m();
+        assert!(limit_m > 5.7 && limit_m < 5.8, "cast limit {limit_m} m");
     }
 
     #[test]
-    fn noisy_readings_have_the_datasheet_spread_and_no_bias() {
+    fn noisy_readings_have_the_measured_repeatability_and_no_bias() {
         let m = model();
         let mut rng = ChaCha8Rng::seed_from_u64(7);
-        for (range_m, sigma_mm) in [(0.5_f32, 10.0), (3.0, 30.0)] {
+        // The table's cells: 0.5 m head-on 2.5 mm, 1.5 m at 60 deg 4.0 mm, 1.0 m at 80 deg
+        // 4.3 mm (rounding to 1 mm adds 1/12 mm^2 of variance).
+        for (range_m, incidence_deg, sigma_mm) in
+            [(0.5_f32, 0.0, 2.5), (1.5, 60.0, 4.0), (1.0, 79.9, 4.3)]
+        {
             let n = 20_000;
             let errors_mm: Vec<f64> = (0..n)
                 .map(|_| {
-                    let raw = m.reading_mm(hit(range_m, 0.0, Surface::Bright), Some(&mut rng));
+                    let raw = m.reading_mm(
+                        hit(range_m, incidence_deg, Surface::Matte),
+                        Some(&mut rng),
+                        0.0,
+                    );
                     f64::from(raw) - f64::from(range_m) * 1e3
                 })
                 .collect();
@@ -195,15 +236,32 @@ mod tests {
             let std_mm = (errors_mm.iter().map(|e| (e - mean_mm).powi(2)).sum::<f64>()
                 / (n - 1) as f64)
                 .sqrt();
-            println!("{range_m} m: mean error {mean_mm:.3} mm, std {std_mm:.3} mm");
+            let expected_mm = (sigma_mm * sigma_mm + 1.0 / 12.0_f64).sqrt();
+            println!(
+                "{range_m} m at {incidence_deg} deg: mean {mean_mm:.3} mm, std {std_mm:.3} mm"
+            );
             assert!(
-                mean_mm.abs() < 0.5,
+                mean_mm.abs() < 0.2,
                 "mean error {mean_mm} mm at {range_m} m"
             );
             assert!(
-                (std_mm / sigma_mm - 1.0).abs() < 0.03,
-                "std {std_mm} mm at {range_m} m, expected {sigma_mm}"
+                (std_mm / expected_mm - 1.0).abs() < 0.04,
+                "std {std_mm} mm at {range_m} m, expected {expected_mm}"
             );
         }
+    }
+
+    #[test]
+    fn the_units_errors_move_the_reading_and_lose_what_the_table_lost() {
+        let errors = LrfErrors {
+            unit_offset_m: 0.002,
+            incidence_bias: true,
+            ..LrfErrors::default()
+        };
+        let m = model().with_errors(errors);
+        // 0.60 m at 60 deg: the table's -17.9 mm, plus the unit's 2 mm.
+        assert_eq!(m.reading_mm(hit(0.6, 60.0, Surface::Matte), None, 0.0), 584);
+        assert_eq!(m.reading_mm(hit(0.6, 0.0, Surface::Matte), None, 0.0), 602);
+        assert_eq!(m.reading_mm(hit(1.5, 79.0, Surface::Matte), None, 0.0), 1);
     }
 }

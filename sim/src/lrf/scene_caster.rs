@@ -16,22 +16,7 @@ use rapier3d::parry::query::Ray;
 use rapier3d::parry::shape::{Cuboid, SharedShape};
 
 use crate::convert;
-use crate::scenario::Scene;
-
-/// How a surface reflects the laser.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Surface {
-    /// A bright, diffuse surface (the datasheet's white paper, painted walls, wood).
-    Bright,
-    /// A surface the scenario marks `dark`: it returns only at short range.
-    Dark,
-}
-
-impl Surface {
-    fn of(dark: bool) -> Self {
-        if dark { Self::Dark } else { Self::Bright }
-    }
-}
+use crate::scenario::{Scene, Surface};
 
 /// Where a ray met the scene.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -41,6 +26,9 @@ pub struct RayHit {
     /// Cosine of the angle between the ray and the surface normal, 0..=1 (1 head-on; 0
     /// when the origin is inside a solid and there is no normal).
     pub cos_incidence: f32,
+    /// The surface's unit normal, world frame, on the side the ray came from (zero when
+    /// the origin is inside a solid).
+    pub normal: Vector,
     /// How the surface reflects.
     pub surface: Surface,
 }
@@ -73,7 +61,8 @@ struct SceneBox {
     center: Vector,
     half_extents: Vector,
     box_from_world: Option<Rotation>,
-    surface: Surface,
+    /// Each face's surface, in `BOX_FACE_KEYS` order (+x, -x, +y, -y, +z, -z).
+    faces: [Surface; 6],
 }
 
 impl SceneBox {
@@ -104,7 +93,8 @@ impl SceneBox {
             return Some(RayHit {
                 range_m: 0.0,
                 cos_incidence: 0.0,
-                surface: self.surface,
+                normal: Vector::ZERO,
+                surface: self.faces[0],
             });
         }
         let axis = if entries.x == entry_m {
@@ -114,10 +104,19 @@ impl SceneBox {
         } else {
             2
         };
+        // Entering while moving along +axis is through the -axis face.
+        let from_below = direction[axis] > 0.0;
+        let mut normal_in_box = Vector::ZERO;
+        normal_in_box[axis] = if from_below { -1.0 } else { 1.0 };
+        let normal = match self.box_from_world {
+            Some(rotation) => rotation.inverse() * normal_in_box,
+            None => normal_in_box,
+        };
         Some(RayHit {
             range_m: entry_m,
             cos_incidence: direction[axis].abs().min(1.0),
-            surface: self.surface,
+            normal,
+            surface: self.faces[2 * axis + usize::from(from_below)],
         })
     }
 }
@@ -137,9 +136,11 @@ impl SceneShape {
         let hit =
             self.shape
                 .cast_ray_and_get_normal(&self.world_from_shape, ray, max_range_m, true)?;
+        let cos = ray.dir.dot(hit.normal);
         Some(RayHit {
             range_m: hit.time_of_impact,
-            cos_incidence: ray.dir.dot(hit.normal).abs().min(1.0),
+            cos_incidence: cos.abs().min(1.0),
+            normal: if cos > 0.0 { -hit.normal } else { hit.normal },
             surface: self.surface,
         })
     }
@@ -179,7 +180,7 @@ impl SceneRayCaster {
                     center: pose.translation,
                     half_extents: Vector::new(hx, hy, hz),
                     box_from_world: (!level).then_some(pose.rotation.inverse()),
-                    surface: Surface::of(obstacle.dark),
+                    faces: obstacle.face_surface.resolve(obstacle.surface),
                 }
             })
             .collect();
@@ -193,12 +194,12 @@ impl SceneRayCaster {
         let meshes = scene.meshes.iter().map(|m| SceneShape {
             world_from_shape: Pose::IDENTITY,
             shape: m.shape().clone(),
-            surface: Surface::of(m.dark),
+            surface: m.surface,
         });
         let heightmaps = scene.heightmaps.iter().map(|h| SceneShape {
             world_from_shape: h.world_from_shape(),
             shape: h.shape().clone(),
-            surface: Surface::of(h.dark),
+            surface: h.surface,
         });
         let shapes: Vec<SceneShape> = meshes.chain(heightmaps).collect();
         let shape_leaves: Vec<Aabb> = shapes
@@ -206,10 +207,7 @@ impl SceneRayCaster {
             .map(|s| s.shape.compute_aabb(&s.world_from_shape))
             .collect();
         Self {
-            ground: scene
-                .ground
-                .enabled
-                .then_some(Surface::of(scene.ground.dark)),
+            ground: scene.ground.enabled.then_some(scene.ground.surface),
             boxes,
             bvh: Bvh::from_leaves(BvhBuildStrategy::Binned, &leaves),
             shapes,
@@ -273,6 +271,7 @@ impl SceneRayCaster {
             return Some(RayHit {
                 range_m: 0.0,
                 cos_incidence: 0.0,
+                normal: Vector::ZERO,
                 surface,
             });
         }
@@ -284,6 +283,7 @@ impl SceneRayCaster {
         (range_m <= max_range_m).then_some(RayHit {
             range_m,
             cos_incidence: down.min(1.0),
+            normal: Vector::Z,
             surface,
         })
     }
@@ -292,7 +292,7 @@ impl SceneRayCaster {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::scenario::{BoxObstacle, Scene};
+    use crate::scenario::{BoxObstacle, FaceSurfaces, Scene};
 
     fn wall(name: &str, center_m: [f64; 3], yaw_deg: f64, dark: bool) -> BoxObstacle {
         BoxObstacle {
@@ -301,7 +301,8 @@ mod tests {
             center_m,
             rpy_deg: [0.0, 0.0, yaw_deg],
             friction: 0.8,
-            dark,
+            surface: if dark { Surface::Dark } else { Surface::Matte },
+            face_surface: Default::default(),
         }
     }
 
@@ -364,6 +365,27 @@ mod tests {
             None,
             "the ground beyond the limit"
         );
+    }
+
+    #[test]
+    fn a_face_with_its_own_surface_is_told_apart_with_its_normal() {
+        let mut turned = wall("w", [2.0, 0.0, 1.0], 30.0, false);
+        turned.face_surface =
+            FaceSurfaces([("-x".to_owned(), Surface::Shiny)].into_iter().collect());
+        let caster = SceneRayCaster::from_scene(&scene(vec![turned]));
+        let hit = caster
+            .cast_ray_in_world(Vector::new(0.0, 0.0, 0.5), Vector::X, 10.0)
+            .expect("a hit");
+        assert_eq!(hit.surface, Surface::Shiny, "{hit:?}");
+        let yaw = 30f32.to_radians();
+        let expected = Vector::new(-yaw.cos(), -yaw.sin(), 0.0);
+        assert!((hit.normal - expected).length() < 1e-5, "{hit:?}");
+        // From behind, the +x face: the box's own surface.
+        let back = caster
+            .cast_ray_in_world(Vector::new(4.0, 0.0, 0.5), -Vector::X, 10.0)
+            .expect("a hit");
+        assert_eq!(back.surface, Surface::Matte, "{back:?}");
+        assert!(back.normal.dot(Vector::X) > 0.8, "{back:?}");
     }
 
     #[test]

@@ -6,7 +6,7 @@ use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
 
-use super::{ErrorProfile, ErrorSource, ProfileName};
+use super::{ErrorProfile, ErrorSource, LrfErrors, ProfileName};
 
 /// First ChaCha stream of the profile's draws (1 and 2 are the sensors' noise).
 const FIRST_STREAM: u64 = 16;
@@ -49,8 +49,8 @@ pub struct RobotErrors {
     pub servos: [ServoErrors; 3],
     /// The arm's geometry.
     pub kinematics: KinematicErrors,
-    /// Added to every range, m.
-    pub range_offset_m: f64,
+    /// The range finder's systematic range errors.
+    pub lrf: LrfErrors,
     /// Full divergence of the beam for mixed pixels, rad; `None`: one ray per beam.
     pub mixed_pixel_divergence_rad: Option<f64>,
     /// The accelerometer's axes against base_link (roll, pitch, yaw), rad.
@@ -117,10 +117,20 @@ impl ErrorProfile {
                     .map(|_| within(&mut rng, k.sensor_mount_deg.to_radians())),
             };
         }
-        if on(ErrorSource::RangeBias) {
-            let mut rng = stream(ErrorSource::RangeBias);
-            errors.range_offset_m = within(&mut rng, 0.5 * self.lrf.warmup_drift_pp_mm * 1e-3);
+        let lrf = &self.lrf;
+        if on(ErrorSource::WarmupDrift) {
+            let mut rng = stream(ErrorSource::WarmupDrift);
+            errors.lrf.warmup_offset_at_power_on_m =
+                within(&mut rng, 0.5 * lrf.warmup_drift_pp_mm * 1e-3);
+            errors.lrf.warmup_time_constant_s = lrf.warmup_settle_min * 60.0 / 3.0;
+            errors.lrf.warmup_elapsed_at_start_s = lrf.warmup_elapsed_min * 60.0;
         }
+        if on(ErrorSource::UnitOffset) {
+            let mut rng = stream(ErrorSource::UnitOffset);
+            errors.lrf.unit_offset_m = within(&mut rng, lrf.unit_offset_limit_mm * 1e-3);
+        }
+        errors.lrf.distance_bias = on(ErrorSource::DistanceBias);
+        errors.lrf.incidence_bias = on(ErrorSource::IncidenceBias);
         if on(ErrorSource::MixedPixels) {
             errors.mixed_pixel_divergence_rad = Some(self.lrf.spot_divergence_mrad * 1e-3);
         }

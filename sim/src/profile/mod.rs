@@ -8,12 +8,15 @@
 //! range finder and the accelerometer then carry.
 
 mod draw;
+mod lrf_errors;
+pub mod measured_04lx;
 mod params;
 mod perturb;
 
 use serde::{Deserialize, Serialize};
 
 pub use draw::{KinematicErrors, RobotErrors, ServoErrors};
+pub use lrf_errors::LrfErrors;
 pub use params::{AccelerometerErrorParams, KinematicParams, LrfErrorParams, ServoParams};
 pub use perturb::perturb_description;
 
@@ -71,25 +74,38 @@ pub enum ErrorSource {
     ServoZeroOffsets,
     /// This robot's link lengths, joint zeros and sensor mount off the description.
     KinematicErrors,
-    /// The URG-04LX's range offset (warm-up drift).
-    RangeBias,
+    /// The URG-04LX's warm-up drift: an offset of every range that settles with time
+    /// since power-on.
+    WarmupDrift,
     /// Beams straddling a depth edge read a range between the two surfaces.
     MixedPixels,
     /// The accelerometer's axes off base_link's.
     AccelerometerMisalignment,
+    /// This URG-04LX unit's constant range offset.
+    UnitOffset,
+    /// The head-on reading's error changing with distance.
+    DistanceBias,
+    /// Readings shortened (and at 80 deg beyond 0.9 m lengthened, then lost) by the
+    /// incidence angle, as measured.
+    IncidenceBias,
 }
 
 impl ErrorSource {
     /// Every source, in order.
-    pub const ALL: [Self; 8] = [
+    /// Every source, in order. A source's place here is its draw's random stream, so new
+    /// sources go at the end and the others keep their values.
+    pub const ALL: [Self; 11] = [
         Self::CommandedAngles,
         Self::ServoDeadband,
         Self::ServoBacklash,
         Self::ServoZeroOffsets,
         Self::KinematicErrors,
-        Self::RangeBias,
+        Self::WarmupDrift,
         Self::MixedPixels,
         Self::AccelerometerMisalignment,
+        Self::UnitOffset,
+        Self::DistanceBias,
+        Self::IncidenceBias,
     ];
 
     /// The scenario key of the source's switch.
@@ -100,9 +116,12 @@ impl ErrorSource {
             Self::ServoBacklash => "servo_backlash",
             Self::ServoZeroOffsets => "servo_zero_offsets",
             Self::KinematicErrors => "kinematic_errors",
-            Self::RangeBias => "range_bias",
+            Self::WarmupDrift => "warmup_drift",
             Self::MixedPixels => "mixed_pixels",
             Self::AccelerometerMisalignment => "accelerometer_misalignment",
+            Self::UnitOffset => "unit_offset",
+            Self::DistanceBias => "distance_bias",
+            Self::IncidenceBias => "incidence_bias",
         }
     }
 }
@@ -124,12 +143,18 @@ pub struct ErrorProfile {
     pub servo_zero_offsets: Option<bool>,
     /// Switch of [`ErrorSource::KinematicErrors`].
     pub kinematic_errors: Option<bool>,
-    /// Switch of [`ErrorSource::RangeBias`].
-    pub range_bias: Option<bool>,
+    /// Switch of [`ErrorSource::WarmupDrift`].
+    pub warmup_drift: Option<bool>,
     /// Switch of [`ErrorSource::MixedPixels`].
     pub mixed_pixels: Option<bool>,
     /// Switch of [`ErrorSource::AccelerometerMisalignment`].
     pub accelerometer_misalignment: Option<bool>,
+    /// Switch of [`ErrorSource::UnitOffset`].
+    pub unit_offset: Option<bool>,
+    /// Switch of [`ErrorSource::DistanceBias`].
+    pub distance_bias: Option<bool>,
+    /// Switch of [`ErrorSource::IncidenceBias`].
+    pub incidence_bias: Option<bool>,
     /// The servos' values.
     pub servo: ServoParams,
     /// The kinematic tolerances.
@@ -149,9 +174,12 @@ impl ErrorProfile {
             ErrorSource::ServoBacklash => self.servo_backlash,
             ErrorSource::ServoZeroOffsets => self.servo_zero_offsets,
             ErrorSource::KinematicErrors => self.kinematic_errors,
-            ErrorSource::RangeBias => self.range_bias,
+            ErrorSource::WarmupDrift => self.warmup_drift,
             ErrorSource::MixedPixels => self.mixed_pixels,
             ErrorSource::AccelerometerMisalignment => self.accelerometer_misalignment,
+            ErrorSource::UnitOffset => self.unit_offset,
+            ErrorSource::DistanceBias => self.distance_bias,
+            ErrorSource::IncidenceBias => self.incidence_bias,
         };
         switch.unwrap_or(self.name == ProfileName::Real)
     }

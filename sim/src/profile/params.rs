@@ -107,17 +107,33 @@ impl KinematicParams {
     }
 }
 
-/// The URG-04LX's systematic errors.
+/// The URG-04LX's systematic errors. The incidence table and the distance slope are
+/// measurements (`lrf::measured_04lx`), switched as sources, not tuned here.
 #[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct LrfErrorParams {
-    /// Peak-to-peak range drift while the sensor warms up, mm; a run sees a constant
-    /// offset drawn uniformly within +- half of it. Default 15: Lee and Ehsani, "Comparison
-    /// of two 2D laser scanners for sensing object distances, shapes, and surface
-    /// patterns", Computers and Electronics in Agriculture 60 (2008): the URG-04LX's
-    /// readings fluctuated 10-20 mm peak to peak over time and took 70 min to settle (a
-    /// paper experiment is minutes after power-on); 15 is the middle of that span.
+    /// Peak-to-peak range drift while the sensor warms up, mm: at power-on every range is
+    /// off by an amount drawn uniformly within +- half of it, which then settles. Default
+    /// 15: Lee and Ehsani, "Comparison of two 2D laser scanners for sensing object
+    /// distances, shapes, and surface patterns", Computers and Electronics in Agriculture
+    /// 60 (2008): the URG-04LX's readings fluctuated 10-20 mm peak to peak and took 70 min
+    /// to settle; 15 is the middle of that span.
     pub warmup_drift_pp_mm: f64,
+    /// Time the drift takes to settle, min: the settling is taken as exponential, settled
+    /// at 5 % of its start (three time constants). Default 70 (Lee and Ehsani, above). The
+    /// curve's shape is not published for the URG-04LX: exponential is an assumption.
+    pub warmup_settle_min: f64,
+    /// Time from power-on to the run's start, min. Default 5: the paper does not say; a
+    /// laboratory run a few minutes after switching the robot on (at 5 min the drift is
+    /// 81 % of its start; a run minutes long sees it move by a few tenths of a mm).
+    pub warmup_elapsed_min: f64,
+    /// This unit's constant range offset, +- mm (uniform within). Default 3.1: what the
+    /// datasheet's accuracy at normal incidence (+-10 mm for 60..1000 mm) leaves after the
+    /// measured distance term (+-6.8 mm at the table's ends, `DISTANCE_SLOPE_MM_PER_M`),
+    /// so a settled unit's systematic error at normal incidence stays within the datasheet
+    /// (+-1 % beyond 1 m follows). The datasheet's figure is read as the bound of the
+    /// systematic error: the repeatability (1.5..3.6 mm at 0 deg) is drawn per reading.
+    pub unit_offset_limit_mm: f64,
     /// Full divergence of the beam, mrad: the spot a beam averages over, for mixed pixels.
     /// Default 10: the URG-04LX's spot of about 10 mrad, under 20 mm at 2 m (Hokuyo, as
     /// collected in the project's device reference).
@@ -128,6 +144,9 @@ impl Default for LrfErrorParams {
     fn default() -> Self {
         Self {
             warmup_drift_pp_mm: 15.0,
+            warmup_settle_min: 70.0,
+            warmup_elapsed_min: 5.0,
+            unit_offset_limit_mm: 3.1,
             spot_divergence_mrad: 10.0,
         }
     }
@@ -139,6 +158,14 @@ impl LrfErrorParams {
             prefix,
             &[
                 ("warmup_drift_pp_mm", self.warmup_drift_pp_mm, 0.0, 500.0),
+                ("warmup_settle_min", self.warmup_settle_min, 1e-3, 10_000.0),
+                ("warmup_elapsed_min", self.warmup_elapsed_min, 0.0, 1e6),
+                (
+                    "unit_offset_limit_mm",
+                    self.unit_offset_limit_mm,
+                    0.0,
+                    500.0,
+                ),
                 (
                     "spot_divergence_mrad",
                     self.spot_divergence_mrad,

@@ -30,7 +30,10 @@ fn ideal_draws_nothing_and_real_draws_within_the_tolerances() {
             .iter()
             .all(|a| a.abs() <= 0.5_f64.to_radians())
     );
-    assert!(errors.range_offset_m.abs() <= 7.5e-3);
+    assert!(errors.lrf.warmup_offset_at_power_on_m.abs() <= 7.5e-3);
+    assert!((errors.lrf.warmup_time_constant_s - 1400.0).abs() < 1e-9);
+    assert!(errors.lrf.unit_offset_m.abs() <= 3.1e-3 && errors.lrf.unit_offset_m != 0.0);
+    assert!(errors.lrf.distance_bias && errors.lrf.incidence_bias);
     assert_eq!(errors.mixed_pixel_divergence_rad, Some(0.01));
     assert!(
         errors
@@ -52,14 +55,19 @@ fn a_switch_overrides_the_profile_and_leaves_the_other_draws_alone() {
     .draw(9);
     assert_eq!(without_kinematics.kinematics, KinematicErrors::default());
     assert_eq!(without_kinematics.servos, all.servos);
-    assert_eq!(without_kinematics.range_offset_m, all.range_offset_m);
-    let bias_alone = ErrorProfile {
-        range_bias: Some(true),
+    assert_eq!(without_kinematics.lrf, all.lrf);
+    let drift_alone = ErrorProfile {
+        warmup_drift: Some(true),
         ..ErrorProfile::default()
     }
     .draw(9);
-    assert_eq!(bias_alone.sources, vec![ErrorSource::RangeBias]);
-    assert_eq!(bias_alone.range_offset_m, all.range_offset_m);
+    assert_eq!(drift_alone.sources, vec![ErrorSource::WarmupDrift]);
+    assert_eq!(
+        drift_alone.lrf.warmup_offset_at_power_on_m,
+        all.lrf.warmup_offset_at_power_on_m
+    );
+    assert_eq!(drift_alone.lrf.unit_offset_m, 0.0);
+    let bias_alone = drift_alone;
     assert_eq!(bias_alone.servos, [ServoErrors::default(); 3]);
 }
 
@@ -72,4 +80,27 @@ fn names_parse_and_bad_values_are_named() {
     let (field, detail) = profile.validate().expect_err("negative");
     assert_eq!(field, "profile.servo.deadband_deg");
     assert!(detail.contains("-1"), "{detail}");
+}
+
+#[test]
+fn a_settled_units_error_at_normal_incidence_is_within_the_datasheets_accuracy() {
+    // The worst unit the defaults allow: the largest offset and the distance term at its
+    // largest, against +-10 mm for 60..1000 mm and +-1 % of the range to 4095 mm.
+    let params = LrfErrorParams::default();
+    let unit_mm = params.unit_offset_limit_mm;
+    for range_mm in (60..=4095).step_by(5) {
+        let range_m = f64::from(range_mm) * 1e-3;
+        let distance_mm = measured_04lx::distance_bias_m(range_m).abs() * 1e3;
+        let worst_mm = unit_mm + distance_mm;
+        let accuracy_mm = if range_mm <= 1000 {
+            10.0
+        } else {
+            0.01 * f64::from(range_mm)
+        };
+        assert!(
+            worst_mm <= accuracy_mm,
+            "at {range_mm} mm a settled unit may be {worst_mm:.2} mm off, the datasheet \
+             allows {accuracy_mm:.1}"
+        );
+    }
 }

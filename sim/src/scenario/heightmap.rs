@@ -12,6 +12,7 @@ use serde::Deserialize;
 
 use super::check_finite;
 use super::mesh_file::SceneFileError;
+use super::surface::Surface;
 
 /// Largest grid a height map may have, samples: 4 million (a 2048 x 2048 image).
 pub const MAX_HEIGHTMAP_SAMPLES: usize = 1 << 22;
@@ -48,9 +49,9 @@ pub struct HeightmapElement {
     /// Friction coefficient. Default 0.8.
     #[serde(default = "super::scene::default_friction")]
     pub friction: f64,
-    /// Whether the surface is dark (see `scene.box.dark`). Default false.
+    /// How it reflects the laser (see `scene.box.surface`). Default `matte`.
     #[serde(default)]
-    pub dark: bool,
+    pub surface: Surface,
 }
 
 impl HeightmapElement {
@@ -207,8 +208,8 @@ pub struct SceneHeightmap {
     pub world_from_map: Isometry3<f64>,
     /// Friction coefficient.
     pub friction: f64,
-    /// Whether the surface is dark.
-    pub dark: bool,
+    /// How it reflects the laser.
+    pub surface: Surface,
     shape: SharedShape,
     world_from_shape: Pose,
 }
@@ -246,7 +247,7 @@ impl SceneHeightmap {
             size_m: [element.size_x_m, element.size_y_m],
             world_from_map,
             friction: element.friction,
-            dark: element.dark,
+            surface: element.surface,
             shape,
             world_from_shape: crate::convert::pose_from_isometry(
                 &(world_from_map * map_from_shape),
@@ -337,7 +338,7 @@ mod tests {
             png: None,
             height_scale_m: None,
             friction: 0.8,
-            dark: false,
+            surface: Surface::Matte,
         }
     }
 

@@ -11,20 +11,18 @@ pub const COUNTER_WRAP_MS: u64 = 1 << 24;
 ///
 /// The step geometry, the 20..5600 mm reporting limits and the 100 ms sweep are the
 /// device's (`ScanGeometry::URG_04LX`) and not configurable; what is configured here is
-/// what depends on the unit and the scene: noise, and when a return is too weak.
+/// what depends on the unit and the scene: noise, and when a return is too weak. A unit's
+/// systematic errors (offset, warm-up, distance and incidence terms) are the error
+/// profile's (`[profile]`), drawn per robot.
 #[derive(Debug, Clone, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct LrfConfig {
-    /// Standard deviation of the range noise up to `noise_near_limit_m`, mm. Default 10:
-    /// the datasheet's accuracy of +-10 mm for 60..1000 mm, read as one standard deviation.
-    pub noise_sigma_near_mm: f64,
-    /// Range up to which the noise is `noise_sigma_near_mm`, m. Default 1.0 (the
-    /// datasheet's boundary between its two accuracy statements).
-    pub noise_near_limit_m: f64,
-    /// Standard deviation of the range noise beyond `noise_near_limit_m`, as a fraction of
-    /// the range. Default 0.01: the datasheet's +-1 % of range for 1000..4095 mm (continuous
-    /// with the near value at 1 m).
-    pub noise_sigma_fraction_far: f64,
+    /// Scale of the per-reading noise, whose standard deviation is the measured
+    /// repeatability of a 04LX-family sensor by distance and incidence (1.5..3.6 mm head-on
+    /// over 0.25..1.75 m, 3.2..5.1 mm at 80 deg; `profile::measured_04lx`). Default 1. The
+    /// datasheet's +-10 mm / 1 % is accuracy, made mostly of the systematic terms, and is
+    /// not drawn as noise.
+    pub noise_scale: f64,
     /// Angle between the beam and the surface normal past which the return is too weak to
     /// measure and the device reports weak reflection (code 1), deg. Default 80. A diffuse
     /// surface returns power in proportion to the cosine of the incidence angle, and the
@@ -32,12 +30,26 @@ pub struct LrfConfig {
     /// head-on one and the spot 5.8 times longer, where Kneip et al. (2009) and Okubo et al.
     /// (2009) see the URG-04LX's readings drop out.
     pub grazing_limit_deg: f64,
-    /// Farthest range at which a surface the scenario marks `dark` still returns, m; beyond,
-    /// the device reports weak reflection (code 1). Default 1.0: the datasheet's 4.095 m is
-    /// for white paper (reflectance about 0.9); returned power falls as reflectance / r^2,
-    /// so a dark surface of about 1/16 of that reflectance (0.05-0.06, black paint or
-    /// rubber) gives the same signal at a quarter of the range.
+    /// Farthest range at which a `dark` surface seen head-on still returns, m; at
+    /// incidence i it returns to `dark_max_range_m * sqrt(cos i)`, and beyond the device
+    /// reports weak reflection (code 1). Default 1.0: the datasheet's 4.095 m is for white
+    /// paper (reflectance about 0.9); a diffuse surface returns power in proportion to
+    /// reflectance x cos(i) / r^2, so a dark surface of about 1/16 of that reflectance
+    /// (0.05-0.06, black paint or rubber) gives the same signal at a quarter of the range,
+    /// and at an angle nearer still.
     pub dark_max_range_m: f64,
+    /// Incidence below which a `shiny` surface sends its mirror reflection straight back
+    /// into the receiver and the device reports a strong reflective object (code 18), deg.
+    /// Default 3. No measured figure exists for the URG-04LX (Kneip et al., 2009, report
+    /// faulty readings on shiny surfaces without numbers): the value is the width of a
+    /// polished surface's specular lobe, an assumption.
+    pub shiny_glare_deg: f64,
+    /// Incidence beyond which a `shiny` surface acts as a mirror: the beam goes on to what
+    /// the surface reflects, and the reading is the whole path (a point behind the shiny
+    /// surface, or no return). Default 45. No measured figure exists (Kneip et al., 2009:
+    /// faulty readings on shiny surfaces at high incidence): the middle of the range of
+    /// incidences, an assumption. Between the two the surface reads as a matte one.
+    pub shiny_mirror_deg: f64,
     /// The device counter's reading when the run starts, ms (0..2^24). Default 0. A unit
     /// powered up an arbitrary time before reads anything; set it near 2^24 to see the
     /// counter wrap.
@@ -56,11 +68,11 @@ pub struct LrfConfig {
 impl Default for LrfConfig {
     fn default() -> Self {
         Self {
-            noise_sigma_near_mm: 10.0,
-            noise_near_limit_m: 1.0,
-            noise_sigma_fraction_far: 0.01,
+            noise_scale: 1.0,
             grazing_limit_deg: 80.0,
             dark_max_range_m: 1.0,
+            shiny_glare_deg: 3.0,
+            shiny_mirror_deg: 45.0,
             clock_offset_ms: 0.0,
             clock_drift_ppm: 0.0,
             mirror_phase_ms: 0.0,
@@ -73,16 +85,11 @@ impl LrfConfig {
     pub(crate) fn validate(&self, prefix: &str) -> Result<(), (String, String)> {
         // (field, value, lowest allowed, highest allowed), both ends included.
         let ranges = [
-            ("noise_sigma_near_mm", self.noise_sigma_near_mm, 0.0, 1000.0),
-            ("noise_near_limit_m", self.noise_near_limit_m, 0.0, 10.0),
-            (
-                "noise_sigma_fraction_far",
-                self.noise_sigma_fraction_far,
-                0.0,
-                0.5,
-            ),
+            ("noise_scale", self.noise_scale, 0.0, 100.0),
             ("grazing_limit_deg", self.grazing_limit_deg, 0.0, 90.0),
             ("dark_max_range_m", self.dark_max_range_m, 0.0, 100.0),
+            ("shiny_glare_deg", self.shiny_glare_deg, 0.0, 90.0),
+            ("shiny_mirror_deg", self.shiny_mirror_deg, 0.0, 90.0),
             (
                 "clock_offset_ms",
                 self.clock_offset_ms,
@@ -101,10 +108,9 @@ mod tests {
     use super::*;
 
     #[test]
-    fn defaults_follow_the_datasheet_and_validate() {
+    fn defaults_are_the_measured_noise_and_validate() {
         let config = LrfConfig::default();
-        assert_eq!(config.noise_sigma_near_mm, 10.0);
-        assert_eq!(config.noise_sigma_fraction_far, 0.01);
+        assert_eq!(config.noise_scale, 1.0);
         assert_eq!(config.validate("sensors.lrf"), Ok(()));
     }
 
@@ -118,11 +124,11 @@ mod tests {
         assert_eq!(field, "sensors.lrf.grazing_limit_deg");
         assert!(detail.contains("[0, 90]"), "{detail}");
         let config = LrfConfig {
-            noise_sigma_near_mm: f64::NAN,
+            noise_scale: f64::NAN,
             ..LrfConfig::default()
         };
         let (field, _) = config.validate("sensors.lrf").expect_err("NaN");
-        assert_eq!(field, "sensors.lrf.noise_sigma_near_mm");
+        assert_eq!(field, "sensors.lrf.noise_scale");
         let config = LrfConfig {
             mirror_phase_ms: 100.0,
             ..LrfConfig::default()

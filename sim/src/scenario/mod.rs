@@ -22,6 +22,7 @@ mod scene_faces;
 mod scene_mesh;
 mod scene_solid;
 mod sensors;
+mod surface;
 
 use std::path::{Path, PathBuf};
 
@@ -45,6 +46,7 @@ pub use scene::{BoxObstacle, Ground, RubblePile, Scene};
 pub use scene_faces::SceneFace;
 pub use scene_mesh::{MeshElement, MeshGroup, PLANAR_TOLERANCE_M, SceneMesh, planar_face};
 pub use sensors::SensorsConfig;
+pub use surface::{BOX_FACE_KEYS, FaceSurfaces, Surface};
 
 /// A scenario as read from its file, with the robot description path resolved.
 #[derive(Debug, Clone, Deserialize)]

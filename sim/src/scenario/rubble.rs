@@ -15,6 +15,7 @@ use super::check_finite;
 use super::heightmap::SceneHeightmap;
 use super::rubble_world::SettlingWorld;
 use super::scene_mesh::SceneMesh;
+use super::surface::{FaceSurfaces, Surface};
 use crate::convert;
 
 /// A `[[scene.rubble]]` element: a pile generated from a seed.
@@ -53,9 +54,9 @@ pub struct RubbleElement {
     /// Friction coefficient of every piece, while settling and after. Default 0.8.
     #[serde(default = "super::scene::default_friction")]
     pub friction: f64,
-    /// Whether the pieces are dark (see `scene.box.dark`). Default false.
+    /// How the pieces reflect the laser (see `scene.box.surface`). Default `matte`.
     #[serde(default)]
-    pub dark: bool,
+    pub surface: Surface,
 }
 
 fn default_box_size() -> [f64; 2] {
@@ -282,7 +283,8 @@ impl RubbleElement {
                         center_m: world_from_piece.translation.vector.into(),
                         rpy_deg: [roll, pitch, yaw].map(f64::to_degrees),
                         friction: self.friction,
-                        dark: self.dark,
+                        surface: self.surface,
+                        face_surface: FaceSurfaces::default(),
                     });
                 }
                 Piece::Rock((hull_points, triangles)) => {
@@ -296,7 +298,7 @@ impl RubbleElement {
                         vertices_m,
                         triangles,
                         Vec::new(),
-                        (self.friction, self.dark),
+                        (self.friction, self.surface),
                     )
                     .map_err(|err| format!("{name}: {err}"))?;
                     rubble.rocks.push(rock);
@@ -364,7 +366,7 @@ mod tests {
             rock_points: default_rock_points(),
             settle_s: default_settle_s(),
             friction: 0.8,
-            dark: false,
+            surface: Surface::Matte,
         }
     }
 

@@ -14,13 +14,14 @@ use super::heightmap::{HeightmapElement, SceneHeightmap};
 use super::mesh_file::{MeshFile, SceneFileError};
 use super::rubble::RubbleElement;
 use super::scene_mesh::{MeshElement, MeshGroup, SceneMesh};
+use super::surface::{FaceSurfaces, Surface};
 
 /// Everything in the world that is not the robot. Scenes are data: every shape the robot
 /// meets is listed here.
 #[derive(Debug, Clone, Deserialize, Default)]
 #[serde(deny_unknown_fields)]
 pub struct Scene {
-    /// The ground plane z = 0. Default: present, friction 0.8, not dark.
+    /// The ground plane z = 0. Default: present, friction 0.8, matte.
     #[serde(default)]
     pub ground: Ground,
     /// Boxes: walls, steps, slopes, obstacles.
@@ -76,10 +77,9 @@ pub struct Ground {
     pub enabled: bool,
     /// Friction coefficient. Default 0.8 (rubber on concrete or wood).
     pub friction: f64,
-    /// Whether the surface is dark (black rubber, asphalt, dark carpet): the emulated
-    /// URG-04LX gets a return from it only up to `sensors.lrf.dark_max_range_m` and reports
-    /// a weak-reflection error beyond. Default false (a bright, diffuse floor).
-    pub dark: bool,
+    /// How the floor reflects the laser ([`Surface`]). Default `matte` (a bright, diffuse
+    /// floor); `dark` for black rubber, asphalt or dark carpet.
+    pub surface: Surface,
 }
 
 impl Default for Ground {
@@ -87,7 +87,7 @@ impl Default for Ground {
         Self {
             enabled: true,
             friction: 0.8,
-            dark: false,
+            surface: Surface::Matte,
         }
     }
 }
@@ -108,12 +108,14 @@ pub struct BoxObstacle {
     /// Friction coefficient. Default 0.8.
     #[serde(default = "default_friction")]
     pub friction: f64,
-    /// Whether the surface is dark (black paint, rubber, absorbent foam): the emulated
-    /// URG-04LX gets a return from it only up to `sensors.lrf.dark_max_range_m` and reports
-    /// a weak-reflection error beyond. Default false (a bright, diffuse surface such as
-    /// white paper or painted wood, as the datasheet's ranges are stated for).
+    /// How its faces reflect the laser ([`Surface`]). Default `matte` (a bright, diffuse
+    /// surface such as white paper or painted wood, as the datasheet's ranges are stated
+    /// for).
     #[serde(default)]
-    pub dark: bool,
+    pub surface: Surface,
+    /// Faces with a surface of their own, by face (`{ "-x" = "shiny" }`). Default none.
+    #[serde(default)]
+    pub face_surface: FaceSurfaces,
 }
 
 pub(super) fn default_friction() -> f64 {
@@ -200,6 +202,7 @@ impl Scene {
                 ));
             }
             check_friction(&field("friction"), obstacle.friction)?;
+            obstacle.face_surface.validate(&field("face_surface"))?;
         }
         for (index, element) in self.mesh_elements.iter().enumerate() {
             element.validate(&|name| format!("scene.mesh[{index}] ('{}').{name}", element.name))?;
@@ -270,7 +273,7 @@ impl Scene {
                 vertices_m,
                 file.triangles,
                 groups,
-                (element.friction, element.dark),
+                (element.friction, element.surface),
             )
             .map_err(|detail| LoadError::Invalid(field("file"), detail))?;
             self.meshes.push(mesh);

@@ -10,6 +10,7 @@ use serde::Deserialize;
 
 use super::check_finite;
 use super::scene_faces::SceneFace;
+use super::surface::Surface;
 
 /// A `[[scene.mesh]]` element: a mesh file placed in the world.
 #[derive(Debug, Clone, Deserialize)]
@@ -34,9 +35,9 @@ pub struct MeshElement {
     /// Friction coefficient. Default 0.8.
     #[serde(default = "super::scene::default_friction")]
     pub friction: f64,
-    /// Whether the surface is dark (see `scene.box.dark`). Default false.
+    /// How it reflects the laser (see `scene.box.surface`). Default `matte`.
     #[serde(default)]
-    pub dark: bool,
+    pub surface: Surface,
 }
 
 fn unit_scale() -> [f64; 3] {
@@ -89,8 +90,8 @@ pub struct SceneMesh {
     pub groups: Vec<MeshGroup>,
     /// Friction coefficient.
     pub friction: f64,
-    /// Whether the surface is dark.
-    pub dark: bool,
+    /// How it reflects the laser.
+    pub surface: Surface,
     /// The mesh as parry's triangle mesh (world frame, its own BVH), shared by the physics,
     /// the laser and the truth distances.
     shape: SharedShape,
@@ -109,7 +110,7 @@ impl SceneMesh {
         vertices_m: Vec<Point3<f64>>,
         triangles: Vec<[u32; 3]>,
         groups: Vec<MeshGroup>,
-        surface: (f64, bool),
+        surface: (f64, Surface),
     ) -> Result<Self, String> {
         let vertices: Vec<Vector> = vertices_m
             .iter()
@@ -118,14 +119,14 @@ impl SceneMesh {
         let flags = TriMeshFlags::FIX_INTERNAL_EDGES | TriMeshFlags::DELETE_DEGENERATE_TRIANGLES;
         let shape = SharedShape::trimesh_with_flags(vertices, triangles.clone(), flags)
             .map_err(|err| format!("not a usable triangle mesh: {err}"))?;
-        let (friction, dark) = surface;
+        let (friction, surface) = surface;
         Ok(Self {
             name,
             vertices_m,
             triangles,
             groups,
             friction,
-            dark,
+            surface,
             shape,
         })
     }

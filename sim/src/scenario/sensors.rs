@@ -9,7 +9,7 @@ use super::{AccelerometerConfig, LrfConfig};
 #[derive(Debug, Clone, Deserialize, Default)]
 #[serde(deny_unknown_fields, default)]
 pub struct SensorsConfig {
-    /// The URG-04LX's noise and error model. Default: the datasheet's noise, an 80 deg
+    /// The URG-04LX's noise and error model. Default: the measured repeatability, an 80 deg
     /// grazing limit, dark surfaces returning to 1 m.
     pub lrf: LrfConfig,
     /// The accelerometer's noise and bias. Default: an ADXL335-class MEMS part.
@@ -27,7 +27,7 @@ impl SensorsConfig {
 mod tests {
     use std::path::PathBuf;
 
-    use crate::scenario::Scenario;
+    use crate::scenario::{Scenario, Surface};
 
     fn parse(extra: &str) -> Result<Scenario, String> {
         let source = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../scenarios/inline.toml");
@@ -39,19 +39,21 @@ mod tests {
     fn sensor_sections_and_dark_surfaces_are_read() {
         let scenario = parse(
             "[sensors.lrf]\ngrazing_limit_deg = 85.0\n[sensors.accelerometer]\n\
-             noise_sigma_mps2 = 0.05\n[scene.ground]\ndark = true\n[[scene.box]]\nname = \"b\"\n\
-             size_m = [1, 1, 1]\ncenter_m = [2, 0, 0.5]\ndark = true\n",
+             noise_sigma_mps2 = 0.05\n[scene.ground]\nsurface = \"dark\"\n[[scene.box]]\nname = \"b\"\n\
+             size_m = [1, 1, 1]\ncenter_m = [2, 0, 0.5]\nsurface = \"dark\"\n",
         )
         .expect("valid");
         assert_eq!(scenario.sensors.lrf.grazing_limit_deg, 85.0);
-        assert_eq!(
-            scenario.sensors.lrf.noise_sigma_near_mm, 10.0,
-            "default kept"
-        );
+        assert_eq!(scenario.sensors.lrf.noise_scale, 1.0, "default kept");
         assert_eq!(scenario.sensors.accelerometer.noise_sigma_mps2, 0.05);
-        assert!(scenario.scene.ground.dark && scenario.scene.boxes[0].dark);
+        assert_eq!(scenario.scene.ground.surface, Surface::Dark);
+        assert_eq!(scenario.scene.boxes[0].surface, Surface::Dark);
         let plain = parse("").expect("valid");
-        assert!(!plain.scene.ground.dark, "surfaces are bright by default");
+        assert_eq!(
+            plain.scene.ground.surface,
+            Surface::Matte,
+            "matte by default"
+        );
     }
 
     #[test]

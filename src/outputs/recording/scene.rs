@@ -1,7 +1,7 @@
 //! The scene as the viewer shows it: the world frame (z up), the scenario's boxes, meshes
 //! and height maps by name, and the ground as a grid, all static.
 
-use crawler_sim::scenario::Scenario;
+use crawler_sim::scenario::{Scenario, Surface};
 use nalgebra::{Point3, UnitQuaternion, Vector3};
 
 use super::rr;
@@ -31,7 +31,7 @@ impl Recording {
             let [roll, pitch, yaw] = obstacle.rpy_deg.map(f64::to_radians);
             let rotation = UnitQuaternion::from_euler_angles(roll, pitch, yaw);
             let q = rotation.quaternion();
-            let colour = if obstacle.dark {
+            let colour = if obstacle.surface == Surface::Dark {
                 colors::SCENE_DARK
             } else {
                 colors::SCENE
@@ -55,14 +55,22 @@ impl Recording {
                 .with_labels(labels.iter().copied()),
             );
         }
-        let meshes = scene
-            .meshes
-            .iter()
-            .map(|m| (&m.name, m.vertices_m.clone(), m.triangles.clone(), m.dark));
-        let heightmaps = scene
-            .heightmaps
-            .iter()
-            .map(|h| (&h.name, h.vertices_m(), h.triangles(), h.dark));
+        let meshes = scene.meshes.iter().map(|m| {
+            (
+                &m.name,
+                m.vertices_m.clone(),
+                m.triangles.clone(),
+                m.surface == Surface::Dark,
+            )
+        });
+        let heightmaps = scene.heightmaps.iter().map(|h| {
+            (
+                &h.name,
+                h.vertices_m(),
+                h.triangles(),
+                h.surface == Surface::Dark,
+            )
+        });
         for (name, vertices, triangles, dark) in meshes.chain(heightmaps) {
             for p in &vertices {
                 for i in 0..3 {
@@ -73,7 +81,7 @@ impl Recording {
             self.log_mesh(name, &vertices, &triangles, dark);
         }
         if scenario.scene.ground.enabled {
-            self.log_ground(low, high, scenario.scene.ground.dark);
+            self.log_ground(low, high, scenario.scene.ground.surface == Surface::Dark);
         }
     }
 
