@@ -1,11 +1,12 @@
-//! Each reference point of a scenario measured from the cloud two ways: by planes fitted
-//! to the faces that meet there and intersected, and read off the cloud as the paper
-//! appears to; its distances from the scenario's distance origin and from the sensor.
+//! Each reference point of a scenario measured from the cloud: by planes fitted to the
+//! faces that meet there and intersected, and read off the cloud as the paper appears to
+//! (the nearest cloud point, and the nearest point on each face); its distances from the
+//! scenario's distance origin and from the sensor, and which reading the paper's matches.
 
 use crawler_robot::cloud::PointCloud;
 use crawler_robot::evaluation::{
     Distances, Face, MeasureConfig, ReferenceFeature, ReferenceRow, measure_reference,
-    read_off_cloud,
+    read_off_cloud, read_on_face,
 };
 use crawler_sim::scenario::{ReferenceFaces, Scenario};
 use std::collections::HashMap;
@@ -14,12 +15,19 @@ use nalgebra::Point3;
 
 use super::shared_edges::{seen_points, without_shared_edges};
 use crate::error::{Error, Result};
-use crate::formats::report::{CloudPointResult, Excluded, ReferenceKind, ReferenceResult};
+use crate::formats::report::{
+    CloudPointResult, Excluded, FaceReading, ReferenceKind, ReferenceResult,
+};
 use crate::truth::MapTruth;
 
 /// How far from where the scene places a reference point the nearest cloud point may lie
 /// for it to be read off the cloud, m: beyond, no scan line passed near it.
 const CLOUD_POINT_SEARCH_RADIUS_M: f64 = 0.1;
+
+/// How far from the reference point the nearest point on one face may lie, m: on a face
+/// seen at a grazing angle the scan lines lie up to 150 mm apart (the valley's far wall
+/// from above), so its outermost line may end that far short of the corner.
+const FACE_READING_SEARCH_RADIUS_M: f64 = 0.25;
 
 /// A point the distances are measured from: where it truly is (world frame) and where the
 /// robot measures it (map frame).
@@ -119,33 +127,53 @@ pub fn evaluate_references(
             &measured_map,
         )
         .map_err(|err| evaluation_error(&spec.name, &err))?;
-        let cloud_point = read_off_cloud(&points, &nominal_map, CLOUD_POINT_SEARCH_RADIUS_M)
-            .map(|picked_map| {
-                let picked_world = truth.world_from_map * picked_map;
-                Distances::between(
-                    &spec.name,
-                    &origins.table.true_world,
-                    &true_world,
-                    &origins.table.measured_map,
-                    &picked_map,
-                )
-                .map(|distances| CloudPointResult {
-                    distances,
-                    position_error_mm: (picked_world - true_world).norm() * 1e3,
-                    measured_in_world_m: picked_world.coords.into(),
-                })
+        let picked = |picked_map: Point3<f64>| {
+            let picked_world = truth.world_from_map * picked_map;
+            Distances::between(
+                &spec.name,
+                &origins.table.true_world,
+                &true_world,
+                &origins.table.measured_map,
+                &picked_map,
+            )
+            .map(|distances| CloudPointResult {
+                distances,
+                position_error_mm: (picked_world - true_world).norm() * 1e3,
+                measured_in_world_m: picked_world.coords.into(),
             })
-            .transpose()
-            .map_err(|err| evaluation_error(&spec.name, &err))?;
+            .map_err(|err| evaluation_error(&spec.name, &err))
+        };
+        let cloud_point = read_off_cloud(&points, &nominal_map, CLOUD_POINT_SEARCH_RADIUS_M)
+            .map(picked)
+            .transpose()?;
         let sight_map = nominal_map - truth.map_point(&origins.sensor.true_world);
-        let incidence_deg = faces
+        let incidence_deg: Vec<f64> = faces
             .iter()
             .map(|face| {
                 let cos = (sight_map.dot(&face.normal()) / sight_map.norm()).abs();
                 cos.clamp(0.0, 1.0).acos().to_degrees()
             })
             .collect();
-        rows.push(ReferenceResult {
+        let face_names: Vec<String> = spec.faces.faces().iter().map(|f| f.to_string()).collect();
+        let mut face_readings = Vec::new();
+        for (index, name) in face_names.iter().enumerate() {
+            let read = read_on_face(
+                &points,
+                &faces,
+                index,
+                &nominal_map,
+                FACE_READING_SEARCH_RADIUS_M,
+                config.band_m,
+            );
+            if let Some(point) = read.map(picked).transpose()? {
+                face_readings.push(FaceReading {
+                    face: name.clone(),
+                    incidence_deg: incidence_deg[index],
+                    point,
+                });
+            }
+        }
+        let mut result = ReferenceResult {
             row,
             from_sensor,
             cloud_point,
@@ -155,7 +183,12 @@ pub fn evaluate_references(
             true_in_world_m: true_world.coords.into(),
             measured_in_world_m: (truth.world_from_map * measured_map).coords.into(),
             paper: spec.paper,
-        });
+            faces: face_names,
+            face_readings,
+            paper_match: None,
+        };
+        result.paper_match = spec.paper.as_ref().and_then(|p| result.nearest_to(p));
+        rows.push(result);
     }
     Ok((rows, excluded))
 }

@@ -10,9 +10,9 @@ use crawler_sim::scenario::PaperRow;
 use nalgebra::{Isometry3, Vector3};
 
 use super::report::{
-    CloudPointResult, Excluded, FaceError, MappingReport, MethodMetrics, ReferenceKind,
-    ReferenceResult, ScanDiagnostics, SensingReport, StairsResult, StepResult, Summary,
-    SurfaceError,
+    CloudPointResult, Excluded, FaceError, FaceReading, MappingReport, MethodMetrics, Reading,
+    ReferenceKind, ReferenceResult, ScanDiagnostics, SensingReport, StairsResult, StepResult,
+    Summary, SurfaceError,
 };
 use super::*;
 
@@ -206,6 +206,27 @@ fn sensing_report() -> SensingReport {
             measured_mm: 625.8,
             error_ratio_pct: 3.1,
         }),
+        faces: vec![
+            "ground".into(),
+            "far_block:-x".into(),
+            "left_block:-y".into(),
+        ],
+        face_readings: vec![FaceReading {
+            face: "far_block:-x".into(),
+            incidence_deg: 78.0,
+            point: CloudPointResult {
+                distances: Distances {
+                    actual_mm: 645.8,
+                    measured_mm: 620.0,
+                    error_mm: 25.8,
+                    signed_error_mm: -25.8,
+                    error_ratio_pct: Some(4.0),
+                },
+                position_error_mm: 70.0,
+                measured_in_world_m: [0.56, 0.29, 0.07],
+            },
+        }],
+        paper_match: Some(Reading::OnFace("far_block:-x".into())),
     }];
     SensingReport {
         header: header(NoiseLabel::DeviceWithServerTruth),

@@ -8,7 +8,7 @@ mod mapping;
 mod sensing;
 
 pub use mapping::{MappingStudy, MethodStudy, mapping_study};
-pub use sensing::{PointStudy, SeedStudy, seed_study};
+pub use sensing::{PointStudy, ReadingStudy, SeedStudy, seed_study};
 
 use crate::error::{Error, Result};
 use crate::evaluation::percentile;

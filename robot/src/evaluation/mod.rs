@@ -29,7 +29,7 @@ mod stairs;
 mod stairs_config;
 mod stairs_error;
 
-pub use cloud_point::read_off_cloud;
+pub use cloud_point::{read_off_cloud, read_on_face};
 pub use config_error::ConfigError;
 pub use error::EvaluationError;
 pub use face::{Face, FaceError};

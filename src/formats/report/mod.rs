@@ -11,7 +11,9 @@ mod table;
 
 pub use header::RunHeader;
 pub use mapping::{FaceError, MappingReport, MethodMetrics, ScanDiagnostics};
-pub use references::{CloudPointResult, Excluded, ReferenceKind, ReferenceResult};
+pub use references::{
+    CloudPointResult, Excluded, FaceReading, Reading, ReferenceKind, ReferenceResult,
+};
 pub use run_report::RunReport;
 pub use sensing::{SensingReport, Summary, SurfaceError};
 pub use stairs::{StairsResult, StepResult};

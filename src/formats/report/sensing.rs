@@ -23,6 +23,12 @@ pub struct Summary {
     /// Mean error ratio of the points read off the cloud, %.
     #[serde(default)]
     pub cloud_point_mean_error_ratio_pct: Option<f64>,
+    /// Largest error ratio of the points read on their most grazing face, %.
+    #[serde(default)]
+    pub grazing_face_max_error_ratio_pct: Option<f64>,
+    /// Mean error ratio of the points read on their most grazing face, %.
+    #[serde(default)]
+    pub grazing_face_mean_error_ratio_pct: Option<f64>,
     /// The paper's largest error ratio over the same letters, %.
     pub paper_max_error_ratio_pct: Option<f64>,
     /// The paper's mean error ratio over the same letters, %.
@@ -40,6 +46,10 @@ impl Summary {
             .iter()
             .filter_map(|r| r.cloud_point.as_ref()?.distances.error_ratio_pct)
             .collect();
+        let grazing: Vec<f64> = rows
+            .iter()
+            .filter_map(|r| r.grazing_face_reading()?.point.distances.error_ratio_pct)
+            .collect();
         let paper: Vec<f64> = rows
             .iter()
             .filter_map(|r| r.paper.map(|p| p.error_ratio_pct))
@@ -53,6 +63,8 @@ impl Summary {
             max_position_error_mm: max(&position),
             cloud_point_max_error_ratio_pct: max(&cloud),
             cloud_point_mean_error_ratio_pct: mean(&cloud),
+            grazing_face_max_error_ratio_pct: max(&grazing),
+            grazing_face_mean_error_ratio_pct: mean(&grazing),
             paper_max_error_ratio_pct: max(&paper),
             paper_mean_error_ratio_pct: mean(&paper),
         }

@@ -27,17 +27,19 @@ impl SensingReport {
                 Some([x, y, z]) => writeln!(
                     out,
                     "distances from ({x:.4}, {y:.4}, {z:.4}) m in base_link; planes: fitted \
-                     faces intersected; cloud: the point read off the cloud"
+                     faces intersected; cloud: the point read off the cloud; grazing face: \
+                     the nearest point on the most obliquely seen face"
                 ),
                 None => writeln!(
                     out,
                     "distances from the sensor; planes: fitted faces intersected; cloud: the \
-                     point read off the cloud"
+                     point read off the cloud; grazing face: the nearest point on the most \
+                     obliquely seen face"
                 ),
             };
             let _ = writeln!(
                 out,
-                "point  kind    actual mm  planes mm  error mm  ratio %  3D mm | cloud mm  ratio % | incidence deg | paper: actual  measured  ratio %"
+                "point  kind    actual mm  planes mm  error mm  ratio %  3D mm | cloud mm  ratio % | grazing face mm  ratio % | incidence deg | paper: actual  measured  ratio % | paper matches"
             );
             for row in &self.reference_points {
                 let paper = row.paper.map_or_else(
@@ -53,6 +55,17 @@ impl SensingReport {
                 let (cloud_mm, cloud_pct) = row.cloud_point.as_ref().map_or((None, None), |c| {
                     (Some(c.distances.measured_mm), c.distances.error_ratio_pct)
                 });
+                let grazing = row.grazing_face_reading();
+                let (grazing_mm, grazing_pct) = grazing.map_or((None, None), |g| {
+                    (
+                        Some(g.point.distances.measured_mm),
+                        g.point.distances.error_ratio_pct,
+                    )
+                });
+                let matches = row
+                    .paper_match
+                    .as_ref()
+                    .map_or_else(|| "-".to_owned(), ToString::to_string);
                 let incidence = row
                     .incidence_deg
                     .iter()
@@ -61,7 +74,7 @@ impl SensingReport {
                     .join("/");
                 let _ = writeln!(
                     out,
-                    "{:<6} {:<7} {:9.1}  {:9.1}  {:8.1}  {:>7}  {:5.1} | {:>8}  {:>7} | {:>13} | {paper}",
+                    "{:<6} {:<7} {:9.1}  {:9.1}  {:8.1}  {:>7}  {:5.1} | {:>8}  {:>7} | {:>15}  {:>7} | {:>13} | {paper} | {matches}",
                     row.row.name,
                     row.feature.to_string(),
                     d.actual_mm,
@@ -71,17 +84,21 @@ impl SensingReport {
                     row.row.position_error_mm,
                     show(cloud_mm, 1),
                     show(cloud_pct, 2),
+                    show(grazing_mm, 1),
+                    show(grazing_pct, 2),
                     incidence
                 );
             }
             let s = &self.summary;
             let _ = writeln!(
                 out,
-                "error ratio: planes max {} %, mean {} %; cloud max {} %, mean {} % (paper: max {} %, mean {} %); largest 3D error {} mm",
+                "error ratio: planes max {} %, mean {} %; cloud max {} %, mean {} %; grazing face max {} %, mean {} % (paper: max {} %, mean {} %); largest 3D error {} mm",
                 show(s.max_error_ratio_pct, 2),
                 show(s.mean_error_ratio_pct, 2),
                 show(s.cloud_point_max_error_ratio_pct, 2),
                 show(s.cloud_point_mean_error_ratio_pct, 2),
+                show(s.grazing_face_max_error_ratio_pct, 2),
+                show(s.grazing_face_mean_error_ratio_pct, 2),
                 show(s.paper_max_error_ratio_pct, 2),
                 show(s.paper_mean_error_ratio_pct, 2),
                 show(s.max_position_error_mm, 2)
