@@ -25,9 +25,11 @@ use crate::truth::MapTruth;
 const CLOUD_POINT_SEARCH_RADIUS_M: f64 = 0.1;
 
 /// How far from the reference point the nearest point on one face may lie, m: on a face
-/// seen at a grazing angle the scan lines lie up to 150 mm apart (the valley's far wall
-/// from above), so its outermost line may end that far short of the corner.
-const FACE_READING_SEARCH_RADIUS_M: f64 = 0.25;
+/// seen at a grazing angle the paper's sweeps space their scan lines up to 150 mm apart
+/// (the valley's far wall seen from above at 78 deg, 1.8 deg steps at 1 m), so a face's
+/// outermost line may end that far short of the corner; a point farther off is no reading
+/// of the corner.
+const FACE_READING_SEARCH_RADIUS_M: f64 = 0.15;
 
 /// A point the distances are measured from: where it truly is (world frame) and where the
 /// robot measures it (map frame).

@@ -36,6 +36,9 @@ pub struct PointStudy {
     pub incidence_deg: f64,
     /// The face seen at that incidence.
     pub grazing_face: Option<String>,
+    /// The reading on the most grazing face with a reading, seed by seed (the report's
+    /// `grazing_face_reading`).
+    pub grazing: Option<ReadingStudy>,
     /// Error ratio by the plane fit, %.
     pub planes_ratio_pct: Option<Spread>,
     /// Error ratio of the point read off the cloud, %.
@@ -91,6 +94,7 @@ struct Collected {
 #[derive(Debug, Clone, Default)]
 struct PointValues {
     readings: Vec<(Reading, Collected)>,
+    grazing: Collected,
     incidence_deg: f64,
     grazing_face: Option<String>,
     measured_in: usize,
@@ -107,6 +111,15 @@ impl PointValues {
         if let Some((face, incidence)) = grazing {
             self.incidence_deg = *incidence;
             self.grazing_face = Some(face.clone());
+        }
+        if let Some(reading) = row.grazing_face_reading() {
+            let d = &reading.point.distances;
+            self.grazing.signed_mm.push(d.signed_error_mm);
+            self.grazing.ratio_pct.extend(d.error_ratio_pct);
+            let face = Reading::OnFace(reading.face.clone());
+            if row.paper_match.as_ref() == Some(&face) {
+                self.grazing.matches += 1;
+            }
         }
         for reading in row.readings() {
             let Some(distances) = row.distances_of(&reading) else {
@@ -192,6 +205,12 @@ pub fn seed_study(experiment: &Experiment, seeds: u64) -> Result<SeedStudy> {
                 paper_signed_error_mm: spec.paper.map(|p| p.measured_mm - p.actual_mm),
                 incidence_deg: values.incidence_deg,
                 grazing_face: values.grazing_face.clone(),
+                grazing: (!values.grazing.signed_mm.is_empty()).then(|| ReadingStudy {
+                    reading: Reading::OnFace("the most grazing face read".into()),
+                    signed_error_mm: Spread::of(&values.grazing.signed_mm),
+                    ratio_pct: Spread::of(&values.grazing.ratio_pct),
+                    paper_matches: values.grazing.matches,
+                }),
                 planes_ratio_pct: spread_of(&Reading::Planes, true),
                 cloud_ratio_pct: spread_of(&Reading::CloudPoint, true),
                 planes_signed_error_mm: spread_of(&Reading::Planes, false),
@@ -242,11 +261,6 @@ impl PointStudy {
     pub fn reading(&self, reading: &Reading) -> Option<&ReadingStudy> {
         self.readings.iter().find(|r| r.reading == *reading)
     }
-
-    /// The reading on its most grazing face.
-    pub fn grazing_reading(&self) -> Option<&ReadingStudy> {
-        self.reading(&Reading::OnFace(self.grazing_face.clone()?))
-    }
 }
 
 impl SeedStudy {
@@ -266,7 +280,7 @@ impl SeedStudy {
                 p.incidence_deg,
                 spread(p.planes_ratio_pct),
                 spread(p.cloud_ratio_pct),
-                spread(p.grazing_reading().and_then(|r| r.ratio_pct)),
+                spread(p.grazing.as_ref().and_then(|r| r.ratio_pct)),
                 p.paper_ratio_pct
                     .map_or("-".to_owned(), |r| format!("{r:.1}"))
             );
@@ -299,17 +313,21 @@ impl SeedStudy {
                 .map_or("-".to_owned(), |e| format!("{e:.1}"));
             let _ = writeln!(out, "{:<6} paper {paper}", p.name);
             for r in &p.readings {
-                let grazing = p
-                    .grazing_face
-                    .as_ref()
-                    .is_some_and(|face| r.reading == Reading::OnFace(face.clone()));
                 let _ = writeln!(
                     out,
-                    "         {:<28} {:<24} [{}]{}",
+                    "         {:<28} {:<24} [{}]",
                     r.reading.to_string(),
                     signed(r.signed_error_mm),
                     r.paper_matches,
-                    if grazing { "  (grazing face)" } else { "" }
+                );
+            }
+            if let Some(r) = &p.grazing {
+                let _ = writeln!(
+                    out,
+                    "         {:<28} {:<24} [{}]",
+                    "on the most grazing face",
+                    signed(r.signed_error_mm),
+                    r.paper_matches,
                 );
             }
         }

@@ -115,19 +115,14 @@ pub struct ReferenceResult {
 }
 
 impl ReferenceResult {
-    /// The reading on the face seen at the most grazing incidence, where the scan lines lie
-    /// farthest apart: the paper's reading as the analysis of Table I suggests it (the
-    /// corner taken from the far wall's lowest scan line); `None` when that face has no
-    /// reading.
+    /// The reading on the face seen at the most grazing incidence among those with a
+    /// reading, where the scan lines lie farthest apart: the paper's reading as the
+    /// analysis of Table I suggests it (the corner taken from the far wall's lowest scan
+    /// line); `None` when no face has one.
     pub fn grazing_face_reading(&self) -> Option<&FaceReading> {
-        let grazing = self
-            .incidence_deg
+        self.face_readings
             .iter()
-            .enumerate()
-            .max_by(|a, b| a.1.total_cmp(b.1))?
-            .0;
-        let face = self.faces.get(grazing)?;
-        self.face_readings.iter().find(|r| r.face == *face)
+            .max_by(|a, b| a.incidence_deg.total_cmp(&b.incidence_deg))
     }
 
     /// The distances of `reading`, if the point was read that way.
