@@ -41,11 +41,14 @@ fn readings(distance_m: f64, profile: &str, angles_deg: &[f64]) -> Vec<(f64, f64
 
 #[test]
 fn the_incidence_bias_alone_moves_each_reading_by_the_measured_table() {
+    // Up to 75 deg at 0.3 m (1.16 m away) and 70 deg at 0.6 m (1.75 m): returns the table
+    // keeps (the next test covers those it loses).
     let profile = "[profile]\nincidence_bias = true\n";
-    for distance_m in [0.3, 0.6] {
-        for (incidence_deg, exact_mm, raw) in
-            readings(distance_m, profile, &[0.0, 20.0, -40.0, 55.0, -70.0, 75.0])
-        {
+    for (distance_m, angles_deg) in [
+        (0.3, [0.0, 20.0, -40.0, 55.0, -70.0, 75.0]),
+        (0.6, [0.0, -20.0, 40.0, -55.0, 62.0, -70.0]),
+    ] {
+        for (incidence_deg, exact_mm, raw) in readings(distance_m, profile, &angles_deg) {
             let predicted_mm = incidence_bias_m(exact_mm * 1e-3, incidence_deg) * 1e3;
             let moved_mm = f64::from(raw) - exact_mm;
             println!(
@@ -66,11 +69,12 @@ fn the_incidence_bias_alone_moves_each_reading_by_the_measured_table() {
 fn the_incidence_bias_loses_the_returns_the_table_lost_and_no_others() {
     // cos(i) / r^2 = cos(80 deg) / (1.42 m)^2 bounds the returns above 60 deg: a wall
     // 0.3 m ahead is seen at incidence a at 0.3 / cos(a) m, so the returns end at
-    // cos(a)^3 = 0.3^2 cos(80 deg) / 1.42^2, a = 77.5 deg (1.39 m).
+    // cos(a)^3 = 0.3^2 cos(80 deg) / 1.42^2, a = 77.5 deg (1.39 m). The grazing limit is
+    // raised to 85 deg, so that the losses show on both sides out to it.
     let (mut robot, face_x_m) = facing_wall_with(
         0.3,
         Surface::Matte,
-        "[profile]\nincidence_bias = true\n",
+        "[profile]\nincidence_bias = true\n[sensors.lrf]\ngrazing_limit_deg = 85.0\n",
         3,
         NoiseMode::None,
     );
@@ -83,7 +87,7 @@ fn the_incidence_bias_loses_the_returns_the_table_lost_and_no_others() {
         let exact_m = range_to_plane_x_mm(&pose, step, face_x_m) * 1e-3;
         let cos = d_m / exact_m;
         let incidence_deg = cos.acos().to_degrees();
-        if !(60.5..79.5).contains(&incidence_deg) {
+        if !(60.5..84.5).contains(&incidence_deg) {
             continue;
         }
         let raw = raw_at(&scan, step);
@@ -103,9 +107,9 @@ fn the_incidence_bias_loses_the_returns_the_table_lost_and_no_others() {
             kept_high += 1;
         }
     }
-    println!("60..80 deg: {kept_high} beams returned, {lost} lost");
+    println!("60..85 deg: {kept_high} beams returned, {lost} lost");
     assert!(
-        lost > 10 && kept_high > 50,
+        lost > 30 && kept_high > 50,
         "{lost} lost, {kept_high} returned"
     );
 }
@@ -187,9 +191,11 @@ fn the_warmup_drift_alone_settles_with_robot_time_as_drawn() {
             0.6,
         );
     }
+    // The drawn start (+-10 mm) decays by e^-2 over the 40 s: seed 2 draws one large
+    // enough to see it.
     assert!(
-        early.1.abs() > 3.0 * late.1.abs().max(0.5) || early.1.abs() < 1.5,
-        "the drift settled: {early:?} -> {late:?}"
+        early.1.abs() > 3.0 && late.1.abs() < 0.3 * early.1.abs(),
+        "the drift settled: {early:?} -> {late:?} (drawn {errors:?})"
     );
     assert!(robot.now().as_secs_f64() > 40.0);
 }

@@ -414,14 +414,46 @@ fn reports_read_back_equal_and_keep_their_keys() {
         "from_sensor",
         "cloud_point",
         "incidence_deg",
+        "faces",
+        "face_readings",
+        "paper_match",
     ] {
         assert!(row.get(key).is_some(), "a reference row has no '{key}'");
     }
     assert_eq!(row["from_sensor"]["actual_mm"], 1010.2);
     assert_eq!(row["cloud_point"]["error_ratio_pct"], 2.29);
+    assert_eq!(row["face_readings"][0]["face"], "far_block:-x");
+    assert_eq!(row["face_readings"][0]["signed_error_mm"], -25.8);
+    assert_eq!(row["paper_match"]["reading"], "on_face");
+    assert_eq!(row["paper_match"]["face"], "far_block:-x");
+    assert_eq!(sensing["summary"]["grazing_face_max_error_ratio_pct"], 4.0);
     assert_eq!(sensing["distance_origin_in_base_m"][0], 0.1871);
     assert_eq!(row["feature"], "corner");
     assert_eq!(sensing["noise"], "device, truth from the server");
+}
+
+#[test]
+fn a_point_is_read_on_its_most_grazing_face_and_matched_to_the_papers_nearest_reading() {
+    let report = sensing_report();
+    let row = &report.reference_points[0];
+    let grazing = row.grazing_face_reading().expect("a face reading");
+    assert_eq!(grazing.face, "far_block:-x");
+    let paper = row.paper.expect("paper values");
+    // The paper's 625.8 mm: planes 644.9, the cloud point 631.0, the far wall 620.0.
+    assert_eq!(row.nearest_to(&paper), Some(Reading::CloudPoint));
+    assert_eq!(
+        row.readings(),
+        vec![
+            Reading::Planes,
+            Reading::CloudPoint,
+            Reading::OnFace("far_block:-x".into())
+        ]
+    );
+    assert_eq!(
+        row.distances_of(&Reading::OnFace("ground".into())),
+        None,
+        "no reading on the ground"
+    );
 }
 
 #[test]

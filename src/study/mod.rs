@@ -52,7 +52,7 @@ impl Spread {
 #[serde(untagged)]
 pub enum Study {
     /// A sensing experiment's.
-    Sensing(SeedStudy),
+    Sensing(Box<SeedStudy>),
     /// A mapping run's.
     Mapping(MappingStudy),
 }
@@ -76,6 +76,6 @@ pub fn study(experiment: &Experiment, seeds: u64) -> Result<Study> {
     if experiment.scenario().mapping.is_some() {
         mapping_study(experiment, seeds).map(Study::Mapping)
     } else {
-        seed_study(experiment, seeds).map(Study::Sensing)
+        seed_study(experiment, seeds).map(|s| Study::Sensing(Box::new(s)))
     }
 }

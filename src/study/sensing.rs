@@ -273,6 +273,10 @@ impl SeedStudy {
             self.scenario, self.seeds, self.profile
         );
         for p in &self.points {
+            if p.measured_in == 0 {
+                let _ = writeln!(out, "{:<6} not measured in any seed", p.name);
+                continue;
+            }
             let _ = writeln!(
                 out,
                 "{:<6} {:13.0}  {}  {}  {}  {}",

@@ -7,7 +7,7 @@ use crawler_sim::scenario::{Scenario, Surface};
 use crawler_sim::{NoiseMode, SimBackend};
 use nalgebra::{Isometry3, Vector3};
 
-use super::{backend_with, inline_scenario, wait_s};
+use super::{backend_with, description, inline_scenario, wait_s};
 
 /// The device's step geometry.
 pub const GEOMETRY: ScanGeometry = ScanGeometry::URG_04LX;
@@ -95,8 +95,10 @@ pub fn facing_wall_with(
     // wall from it, then let the robot settle.
     let probe = backend_with(&scenario_with(""), 0, NoiseMode::None);
     let face_x_m = world_from_laser(&probe).translation.x + distance_m;
-    let text = format!("{}{extra}", wall(face_x_m, surface));
-    let mut robot = backend_with(&scenario_with(&text), seed, noise);
+    let scenario = scenario_with(&format!("{}{extra}", wall(face_x_m, surface)));
+    // The robot of the scenario's error profile (none under the default `ideal`).
+    let mut robot = SimBackend::from_scenario(&scenario, &description(&scenario), seed, noise)
+        .unwrap_or_else(|err| panic!("{err}"));
     wait_s(&mut robot, 1.0);
     (robot, face_x_m)
 }

@@ -390,6 +390,57 @@ mod tests {
     }
 
     #[test]
+    fn a_shiny_surface_at_high_incidence_mirrors_the_beam_to_what_it_reflects() {
+        // A mirror whose face passes through (1, 0) with normal (-cos 60, sin 60): the front
+        // beam meets it at 60 deg and goes on along (0.5, 0.866) to a matte wall at y = 1,
+        // 1 / 0.866 = 1.1547 m further: the device reads the whole path, 2.1547 m.
+        let yaw_deg: f64 = -60.0;
+        let (c, s) = (yaw_deg.to_radians().cos(), yaw_deg.to_radians().sin());
+        let mirror = BoxObstacle {
+            name: "mirror".into(),
+            size_m: [0.02, 0.5, 2.0],
+            center_m: [1.0 + 0.01 * c, 0.01 * s, 0.5],
+            rpy_deg: [0.0, 0.0, yaw_deg],
+            friction: 0.8,
+            surface: Surface::Shiny,
+            face_surface: Default::default(),
+        };
+        let wall = BoxObstacle {
+            name: "wall".into(),
+            size_m: [6.0, 0.2, 2.0],
+            center_m: [0.0, 1.1, 0.5],
+            rpy_deg: [0.0; 3],
+            friction: 0.8,
+            surface: Surface::Matte,
+            face_surface: Default::default(),
+        };
+        let scene = Scene {
+            boxes: vec![mirror.clone(), wall.clone()],
+            ..Scene::default()
+        };
+        let front =
+            usize::from(ScanGeometry::URG_04LX.front_step - ScanGeometry::URG_04LX.first_step);
+        let mirrored = emulator(&scene).cast_scan_at(&level_at(0.0, 0.5))[front];
+        println!("front beam via the mirror: {mirrored} mm");
+        assert_eq!(mirrored, 2155);
+        // The same surface matte reads the mirror itself.
+        let matte = Scene {
+            boxes: vec![
+                BoxObstacle {
+                    surface: Surface::Matte,
+                    ..mirror
+                },
+                wall,
+            ],
+            ..Scene::default()
+        };
+        assert_eq!(
+            emulator(&matte).cast_scan_at(&level_at(0.0, 0.5))[front],
+            1000
+        );
+    }
+
+    #[test]
     fn a_beam_at_angle_a_reads_d_over_cos_a() {
         let lrf = emulator(&wall_scene(1.0));
         let raw = lrf.cast_scan_at(&level_at(0.0, 0.3));
