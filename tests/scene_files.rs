@@ -171,3 +171,29 @@ fn a_bad_rubble_pile_names_the_field() {
         &["('pile').settle_s"],
     );
 }
+
+#[test]
+fn a_surface_on_a_face_or_group_that_is_not_there_or_of_no_kind_is_named() {
+    let obj = "g top\nv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n";
+    fails_naming(
+        &format!("{}group_surface = {{ side = \"shiny\" }}\n", mesh("g.obj")),
+        &[("g.obj", obj)],
+        &[
+            "scene.mesh[0] ('m').group_surface",
+            "no group 'side'",
+            "top",
+        ],
+    );
+    fails_naming(
+        "[[scene.box]]\nname = \"b\"\nsize_m = [1, 1, 1]\ncenter_m = [2, 0, 0.5]\n\
+         face_surface = { \"x\" = \"shiny\" }\n",
+        &[],
+        &["scene.box[0] ('b').face_surface.x", "not a box face"],
+    );
+    fails_naming(
+        "[[scene.box]]\nname = \"b\"\nsize_m = [1, 1, 1]\ncenter_m = [2, 0, 0.5]\n\
+         surface = \"glossy\"\n",
+        &[],
+        &["glossy", "matte", "shiny"],
+    );
+}

@@ -70,8 +70,8 @@ fn points_on(run: &Run, scene: &Scene, name: &str, within_m: f64) -> usize {
 fn a_mesh_scene_is_measured_within_the_sensor_noise_of_its_true_surfaces() {
     let out = tempfile::tempdir().expect("temporary folder");
     let run = run("meshes", &["--seed", "0"], out.path());
-    // The URG-04LX's noise (default model) on 0.5..1 m ranges: measured rms 6.6 mm, p95
-    // 13.4 mm.
+    // The URG-04LX's noise (the measured repeatability) on 0.5..1 m ranges: measured rms
+    // 2.7 mm, p95 5.2 mm.
     assert_within(
         "meshes: surface rms mm",
         surface_mm(&run, "rms_mm"),
@@ -84,14 +84,22 @@ fn a_mesh_scene_is_measured_within_the_sensor_noise_of_its_true_surfaces() {
         0.0,
         20.0,
     );
-    // The block's edges, from planes fitted to the OBJ groups' points (measured 1.0, 2.5
-    // and 2.2 mm; b's top face is seen at a grazing 79 deg).
+    // The block's edges, from planes fitted to the OBJ groups' points (measured 0.3, 6.5
+    // and 0.2 mm; b's top face is seen at a grazing 79 deg by a few scan lines, and with
+    // exact ranges b comes out 6.4 mm off: the bound is for the fit of that face, not the
+    // noise).
     let references = run.report["reference_points"].as_array().expect("points");
     assert_eq!(references.len(), 3, "{}", run.report);
     for point in references {
         let name = point["name"].as_str().unwrap_or("?");
         let error_mm = point["error_mm"].as_f64().expect("error_mm");
-        assert_within(&format!("meshes: edge {name} error mm"), error_mm, 0.0, 6.0);
+        let bound_mm = if name == "b" { 8.0 } else { 3.0 };
+        assert_within(
+            &format!("meshes: edge {name} error mm"),
+            error_mm,
+            0.0,
+            bound_mm,
+        );
     }
 }
 
@@ -108,8 +116,9 @@ fn exact_ranges_put_every_point_of_a_mesh_scene_on_a_true_surface() {
         1.0,
     );
     let scene = scenario("meshes").scene;
-    // Each file's mesh (OBJ, STL, and the dark PLY within the dark range) is seen.
-    for (name, least) in [("block", 1000), ("wedge", 100), ("pyramid", 100)] {
+    // Each file's mesh (OBJ, STL, and the dark PLY within the dark range at its incidence,
+    // dark_max_range_m x sqrt(cos i): measured 62 points) is seen.
+    for (name, least) in [("block", 1000), ("wedge", 100), ("pyramid", 40)] {
         let count = points_on(&run, &scene, name, 0.002) as f64;
         assert_within(
             &format!("points on mesh '{name}'"),

@@ -127,6 +127,8 @@ struct SceneShape {
     world_from_shape: Pose,
     shape: SharedShape,
     surface: Surface,
+    /// The surface of each triangle where a mesh's groups have their own; empty otherwise.
+    triangle_surfaces: Vec<Surface>,
 }
 
 impl SceneShape {
@@ -141,7 +143,11 @@ impl SceneShape {
             range_m: hit.time_of_impact,
             cos_incidence: cos.abs().min(1.0),
             normal: if cos > 0.0 { -hit.normal } else { hit.normal },
-            surface: self.surface,
+            surface: self
+                .triangle_surfaces
+                .get(hit.subshape as usize)
+                .copied()
+                .unwrap_or(self.surface),
         })
     }
 }
@@ -195,11 +201,13 @@ impl SceneRayCaster {
             world_from_shape: Pose::IDENTITY,
             shape: m.shape().clone(),
             surface: m.surface,
+            triangle_surfaces: m.shape_triangle_surfaces().to_vec(),
         });
         let heightmaps = scene.heightmaps.iter().map(|h| SceneShape {
             world_from_shape: h.world_from_shape(),
             shape: h.shape().clone(),
             surface: h.surface,
+            triangle_surfaces: Vec::new(),
         });
         let shapes: Vec<SceneShape> = meshes.chain(heightmaps).collect();
         let shape_leaves: Vec<Aabb> = shapes
@@ -386,6 +394,67 @@ mod tests {
             .expect("a hit");
         assert_eq!(back.surface, Surface::Matte, "{back:?}");
         assert!(back.normal.dot(Vector::X) > 0.8, "{back:?}");
+    }
+
+    #[test]
+    fn a_mesh_groups_surface_is_the_one_its_triangles_are_hit_with() {
+        use crate::scenario::{MeshGroup, SceneMesh};
+        use nalgebra::Point3;
+        // Two wall quads at x = 2, one left (y > 0) and one right (y < 0) of the x axis, and
+        // a degenerate triangle first, which the parry mesh drops (so its triangle numbers
+        // are not the file's).
+        let p = |x: f64, y: f64, z: f64| Point3::new(x, y, z);
+        let vertices = vec![
+            p(2.0, 0.1, 0.0),
+            p(2.0, 1.0, 0.0),
+            p(2.0, 1.0, 1.0),
+            p(2.0, 0.1, 1.0),
+            p(2.0, -1.0, 0.0),
+            p(2.0, -0.1, 0.0),
+            p(2.0, -0.1, 1.0),
+            p(2.0, -1.0, 1.0),
+        ];
+        let triangles = vec![[0, 0, 1], [0, 2, 1], [0, 3, 2], [4, 6, 5], [4, 7, 6]];
+        let groups = vec![
+            MeshGroup {
+                name: "left".into(),
+                triangles: vec![1, 2],
+            },
+            MeshGroup {
+                name: "right".into(),
+                triangles: vec![3, 4],
+            },
+        ];
+        let mesh = SceneMesh::new(
+            "w".into(),
+            vertices,
+            triangles,
+            groups,
+            (0.8, Surface::Matte),
+        )
+        .expect("a mesh");
+        let shiny_left = [("left".to_owned(), Surface::Shiny)].into_iter().collect();
+        let mesh = mesh.with_group_surfaces(&shiny_left).expect("its groups");
+        let caster = SceneRayCaster::from_scene(&Scene {
+            meshes: vec![mesh.clone()],
+            ..Scene::default()
+        });
+        let hit_at = |y: f32| {
+            caster
+                .cast_ray_in_world(Vector::new(0.0, y, 0.5), Vector::X, 10.0)
+                .expect("a hit")
+        };
+        assert_eq!(hit_at(0.5).surface, Surface::Shiny);
+        assert_eq!(hit_at(-0.5).surface, Surface::Matte);
+        assert!((hit_at(0.5).range_m - 2.0).abs() < 1e-5);
+        let unknown = [("top".to_owned(), Surface::Dark)].into_iter().collect();
+        let message = mesh
+            .with_group_surfaces(&unknown)
+            .expect_err("no such group");
+        assert!(
+            message.contains("no group 'top'") && message.contains("left, right"),
+            "{message}"
+        );
     }
 
     #[test]

@@ -13,6 +13,7 @@ mod heightmap;
 mod lrf_config;
 mod mapping;
 mod mesh_file;
+mod mesh_surfaces;
 mod physics;
 mod robot_start;
 mod rubble;

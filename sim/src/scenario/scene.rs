@@ -275,7 +275,9 @@ impl Scene {
                 groups,
                 (element.friction, element.surface),
             )
-            .map_err(|detail| LoadError::Invalid(field("file"), detail))?;
+            .map_err(|detail| LoadError::Invalid(field("file"), detail))?
+            .with_group_surfaces(&element.group_surface)
+            .map_err(|detail| LoadError::Invalid(field("group_surface"), detail))?;
             self.meshes.push(mesh);
         }
         for (index, element) in self.heightmap_elements.iter().enumerate() {

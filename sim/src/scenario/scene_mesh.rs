@@ -3,12 +3,15 @@
 //! groups, and as the parry triangle mesh every consumer (physics, ray casts, distances)
 //! shares.
 
+use std::collections::BTreeMap;
+
 use nalgebra::{Isometry3, Point3, Translation3, Unit, UnitQuaternion, Vector3};
 use rapier3d::math::Vector;
 use rapier3d::parry::shape::{SharedShape, TriMeshFlags};
 use serde::Deserialize;
 
 use super::check_finite;
+use super::mesh_surfaces::triangle_surfaces;
 use super::scene_faces::SceneFace;
 use super::surface::Surface;
 
@@ -38,6 +41,10 @@ pub struct MeshElement {
     /// How it reflects the laser (see `scene.box.surface`). Default `matte`.
     #[serde(default)]
     pub surface: Surface,
+    /// Groups with a surface of their own, by the file's group name (`{ top = "shiny" }`).
+    /// Default none.
+    #[serde(default)]
+    pub group_surface: BTreeMap<String, Surface>,
 }
 
 fn unit_scale() -> [f64; 3] {
@@ -92,6 +99,9 @@ pub struct SceneMesh {
     pub friction: f64,
     /// How it reflects the laser.
     pub surface: Surface,
+    /// The surface of each of `shape`'s triangles where its groups have their own; empty
+    /// when every triangle has `surface`.
+    shape_triangle_surfaces: Vec<Surface>,
     /// The mesh as parry's triangle mesh (world frame, its own BVH), shared by the physics,
     /// the laser and the truth distances.
     shape: SharedShape,
@@ -127,8 +137,40 @@ impl SceneMesh {
             groups,
             friction,
             surface,
+            shape_triangle_surfaces: Vec::new(),
             shape,
         })
+    }
+
+    /// The same mesh with the groups `by_group` names given their own surfaces; `Err`
+    /// naming a group the mesh does not have.
+    pub fn with_group_surfaces(
+        mut self,
+        by_group: &BTreeMap<String, Surface>,
+    ) -> Result<Self, String> {
+        if by_group.is_empty() {
+            return Ok(self);
+        }
+        let vertices: Vec<[f32; 3]> = self
+            .vertices_m
+            .iter()
+            .map(|p| [p.x as f32, p.y as f32, p.z as f32])
+            .collect();
+        self.shape_triangle_surfaces = triangle_surfaces(
+            &self.shape,
+            &vertices,
+            &self.triangles,
+            &self.groups,
+            self.surface,
+            by_group,
+        )?;
+        Ok(self)
+    }
+
+    /// The surface of each of the parry mesh's triangles (a ray hit's sub-shape) where its
+    /// groups have their own; empty when every triangle has `surface`.
+    pub fn shape_triangle_surfaces(&self) -> &[Surface] {
+        &self.shape_triangle_surfaces
     }
 
     /// The parry triangle mesh, in the world frame.
