@@ -7,10 +7,13 @@ mod common;
 use std::path::Path;
 
 use common::{assert_within, report_without_wall_time, temp_files, twin};
-use serde_json::Value;
+use crawler_twin::ProfileName;
+use crawler_twin::RunReport;
+use crawler_twin::formats::report::{SensingReport, StairsResult};
 
-/// Runs `twin run SCENARIO --out DIR ARGS...` and returns the parsed report.json.
-fn run(scenario: &str, out: &Path, args: &[&str]) -> Value {
+/// Runs `twin run SCENARIO --out DIR ARGS...` and returns the report.json it wrote, read
+/// back as the typed report.
+fn run(scenario: &str, out: &Path, args: &[&str]) -> SensingReport {
     let out_arg = out.display().to_string();
     let outcome = twin(["run", scenario, "--out", &out_arg].iter().chain(args));
     assert!(
@@ -22,35 +25,31 @@ fn run(scenario: &str, out: &Path, args: &[&str]) -> Value {
     report(out)
 }
 
-fn report(out: &Path) -> Value {
-    let text = std::fs::read_to_string(out.join("report.json")).expect("report.json");
-    serde_json::from_str(&text).expect("report.json is JSON")
-}
-
-fn number(value: &Value, what: &str) -> f64 {
-    value
-        .as_f64()
-        .unwrap_or_else(|| panic!("{what} is not a number: {value}"))
-}
-
-fn rows(report: &Value) -> &Vec<Value> {
-    report["reference_points"]
-        .as_array()
-        .expect("reference_points")
+fn report(out: &Path) -> SensingReport {
+    let path = out.join("report.json");
+    let text = std::fs::read_to_string(&path).expect("report.json");
+    let report = RunReport::from_json(&text, &path.display().to_string())
+        .unwrap_or_else(|err| panic!("{err}"));
+    report
+        .as_sensing()
+        .cloned()
+        .unwrap_or_else(|| panic!("{} is not a sensing report", path.display()))
 }
 
 /// Every reference point measured, none excluded, each 3D error within `bound_mm`.
-fn assert_all_points_within(report: &Value, expected: usize, bound_mm: f64) {
-    let excluded = report["excluded_reference_points"]
-        .as_array()
-        .expect("excluded");
+fn assert_all_points_within(report: &SensingReport, expected: usize, bound_mm: f64) {
+    let excluded = &report.excluded_reference_points;
     assert!(excluded.is_empty(), "excluded: {excluded:?}");
-    assert_eq!(rows(report).len(), expected, "{report}");
-    for row in rows(report) {
-        let name = row["name"].as_str().unwrap_or("?");
+    assert_eq!(
+        report.reference_points.len(),
+        expected,
+        "{}",
+        report.table()
+    );
+    for row in &report.reference_points {
         assert_within(
-            &format!("point {name}: |measured - true|, mm"),
-            number(&row["position_error_mm"], "position_error_mm"),
+            &format!("point {}: |measured - true|, mm", row.row.name),
+            row.row.position_error_mm,
             0.0,
             bound_mm,
         );
@@ -58,11 +57,14 @@ fn assert_all_points_within(report: &Value, expected: usize, bound_mm: f64) {
 }
 
 /// Every beam is a point or an error code; error codes never become points.
-fn assert_beams_accounted(report: &Value) {
-    let scans = number(&report["scans"], "scans");
-    let points = number(&report["points"], "points");
-    let error_beams = number(&report["error_beams"], "error_beams");
-    assert_eq!(points + error_beams, scans * 682.0, "{report}");
+fn assert_beams_accounted(report: &SensingReport) {
+    let h = &report.header;
+    assert_eq!(
+        h.points + report.error_beams,
+        h.scans * 682,
+        "{}",
+        report.table()
+    );
 }
 
 #[test]
@@ -71,21 +73,21 @@ fn without_noise_every_valley_and_cave_reference_point_is_within_2_mm() {
     for (scenario, count) in [("scenarios/valley.toml", 6), ("scenarios/cave.toml", 8)] {
         let out = dir.path().join(scenario.replace('/', "_"));
         let report = run(scenario, &out, &["--noise", "none", "--profile", "ideal"]);
-        assert_eq!(report["profile"], "ideal");
+        assert_eq!(report.header.profile, ProfileName::Ideal);
         assert_all_points_within(&report, count, 2.0);
         assert_beams_accounted(&report);
-        for row in rows(&report) {
+        for row in &report.reference_points {
             // The paper's own distances, from the paper's origin, under its letters.
-            let paper = number(&row["paper"]["actual_mm"], "paper.actual_mm");
+            let paper = row.paper.expect("the paper's values").actual_mm;
             assert_within(
-                &format!("point {}: actual distance - the paper's, mm", row["name"]),
-                number(&row["actual_mm"], "actual_mm") - paper,
+                &format!("point {}: actual distance - the paper's, mm", row.row.name),
+                row.row.distances.actual_mm - paper,
                 -0.5,
                 0.5,
             );
             assert_within(
                 "error ratio without noise, %",
-                number(&row["error_ratio_pct"], "error_ratio_pct"),
+                row.row.distances.error_ratio_pct.unwrap_or(f64::NAN),
                 0.0,
                 0.2,
             );
@@ -121,49 +123,51 @@ fn downward_stairs_give_negative_rises_and_positive_runs_where_their_risers_are_
         dir.path(),
         &["--noise", "none", "--profile", "ideal"],
     );
-    let stairs = &report["stairs"];
-    assert_eq!(number(&stairs["true_rise_mm"], "true_rise_mm"), -80.0);
-    let steps = stairs["steps"].as_array().expect("steps");
-    assert_eq!(steps.len(), 5);
-    for step in steps {
-        let k = number(&step["step"], "step");
+    let stairs = report.stairs.as_ref().expect("the stairs");
+    assert_eq!(stairs.true_rise_mm, -80.0);
+    assert_eq!(stairs.steps.len(), 5);
+    for step in &stairs.steps {
+        let k = step.step;
         assert_within(
             &format!("step {k}: rise, mm"),
-            number(&step["rise_mm"], "rise_mm"),
+            step.rise_mm.unwrap_or(f64::NAN),
             -81.0,
             -79.0,
         );
-        if k <= 2.0 {
+        if k <= 2 {
             assert_within(
                 &format!("step {k}: run, mm"),
-                number(&step["run_mm"], "run_mm"),
+                step.run_mm.unwrap_or(f64::NAN),
                 79.0,
                 81.0,
             );
         } else {
-            assert!(step["run_mm"].is_null(), "step {k}: {step}");
-            let missing = step["missing"].to_string();
+            assert!(step.run_mm.is_none(), "step {k}: {step:?}");
+            let missing = step.missing.join("; ");
             assert!(missing.contains("run"), "step {k}: {missing}");
         }
     }
     assert_within(
         "largest step error, mm",
-        number(&stairs["max_abs_error_mm"], "max_abs_error_mm"),
+        stairs.max_abs_error_mm.unwrap_or(f64::NAN),
         0.0,
         1.0,
     );
 }
 
 /// The measured step values of a stairs result, each checked within `bound_mm`; how many.
-fn measured_steps_within(stairs: &Value, what: &str, bound_mm: f64) -> usize {
-    let steps = stairs["steps"].as_array().expect("steps");
-    assert_eq!(steps.len(), 5, "{what}");
+fn measured_steps_within(stairs: Option<&StairsResult>, what: &str, bound_mm: f64) -> usize {
+    let stairs = stairs.unwrap_or_else(|| panic!("{what}: no stairs result"));
+    assert_eq!(stairs.steps.len(), 5, "{what}");
     let mut measured = 0;
-    for step in steps {
-        for key in ["rise_error_mm", "run_error_mm"] {
-            if let Some(error_mm) = step[key].as_f64() {
+    for step in &stairs.steps {
+        for (key, error_mm) in [
+            ("rise_error_mm", step.rise_error_mm),
+            ("run_error_mm", step.run_error_mm),
+        ] {
+            if let Some(error_mm) = error_mm {
                 assert_within(
-                    &format!("{what}: step {}: {key}", step["step"]),
+                    &format!("{what}: step {}: {key}", step.step),
                     error_mm.abs(),
                     0.0,
                     bound_mm,
@@ -187,16 +191,16 @@ fn without_noise_every_stairs_step_is_within_2_mm_of_80_mm() {
     // The tilt sweep: the rises of the three lower steps (from the robot on its shim, the
     // top treads lie too flat to the sensor for a 0.3 deg step to cross their middle), and
     // every run but the top step's (no riser behind it).
-    let tilt = measured_steps_within(&report["stairs_tilt_sweep"], "tilt sweep", 2.0);
-    assert_eq!(tilt, 3 + 4, "{}", report["stairs_tilt_sweep"]);
+    let tilt = measured_steps_within(report.stairs_tilt_sweep.as_ref(), "tilt sweep", 2.0);
+    assert_eq!(tilt, 3 + 4, "{:?}", report.stairs_tilt_sweep);
     // The paper's vertical sweep: its level scans cross the top risers only and never a
     // tread, so the runs between the risers they cross, and no rise.
-    let vertical = measured_steps_within(&report["stairs"], "vertical sweep", 2.0);
-    assert!(vertical >= 1, "{}", report["stairs"]);
-    for step in report["stairs"]["steps"].as_array().expect("steps") {
+    let vertical = measured_steps_within(report.stairs.as_ref(), "vertical sweep", 2.0);
+    assert!(vertical >= 1, "{:?}", report.stairs);
+    for step in report.stairs.iter().flat_map(|s| &s.steps) {
         assert!(
-            step["rise_mm"].is_null(),
-            "a level scan sees no tread: {step}"
+            step.rise_mm.is_none(),
+            "a level scan sees no tread: {step:?}"
         );
     }
 }
@@ -207,32 +211,30 @@ fn with_the_default_noise_every_error_ratio_is_at_most_5_percent() {
     for (scenario, count) in [("scenarios/valley.toml", 6), ("scenarios/cave.toml", 8)] {
         let out = dir.path().join(scenario.replace('/', "_"));
         let report = run(scenario, &out, &["--seed", "7", "--profile", "ideal"]);
-        // The cloud's noise (10 mm, 1 %) averages out over each face's fit; the worst
-        // points are the cave's front corners, whose front face is seen only in a band
-        // about 90 mm tall at 60..80 deg incidence (measured up to 8.2 mm over seeds 1..5).
+        // The cloud's noise (the measured repeatability, 2..5 mm) averages out over each
+        // face's fit; the worst points are the cave's front corners, whose front face is
+        // seen only in a band about 90 mm tall at 60..80 deg incidence.
         assert_all_points_within(&report, count, 15.0);
-        let summary = &report["summary"];
+        let summary = &report.summary;
         assert_within(
             &format!("{scenario}: max error ratio, %"),
-            number(&summary["max_error_ratio_pct"], "max_error_ratio_pct"),
+            summary.max_error_ratio_pct.unwrap_or(f64::NAN),
             0.0,
             5.0,
         );
-        assert!(
-            summary["paper_max_error_ratio_pct"].is_number(),
-            "{summary}"
-        );
-        assert!(summary["mean_error_ratio_pct"].is_number(), "{summary}");
+        assert!(summary.paper_max_error_ratio_pct.is_some(), "{summary:?}");
+        assert!(summary.mean_error_ratio_pct.is_some(), "{summary:?}");
     }
     let report = run(
         "scenarios/stairs.toml",
         &dir.path().join("stairs"),
         &["--seed", "7", "--profile", "ideal"],
     );
-    let worst_mm = number(
-        &report["stairs_tilt_sweep"]["max_abs_error_mm"],
-        "max_abs_error_mm",
-    );
+    let worst_mm = report
+        .stairs_tilt_sweep
+        .as_ref()
+        .and_then(|s| s.max_abs_error_mm)
+        .unwrap_or(f64::NAN);
     assert_within(
         "stairs: largest step error with noise, mm",
         worst_mm,
