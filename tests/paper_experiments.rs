@@ -6,9 +6,8 @@ mod common;
 
 use std::path::Path;
 
-use common::{assert_within, report_without_wall_time, temp_files, twin};
+use common::{assert_within, report_without_wall_time, sensing_report, temp_files, twin};
 use crawler_twin::ProfileName;
-use crawler_twin::RunReport;
 use crawler_twin::formats::report::{SensingReport, StairsResult};
 
 /// Runs `twin run SCENARIO --out DIR ARGS...` and returns the report.json it wrote, read
@@ -22,18 +21,7 @@ fn run(scenario: &str, out: &Path, args: &[&str]) -> SensingReport {
         outcome.stdout, outcome.stderr
     );
     println!("{}", outcome.stdout);
-    report(out)
-}
-
-fn report(out: &Path) -> SensingReport {
-    let path = out.join("report.json");
-    let text = std::fs::read_to_string(&path).expect("report.json");
-    let report = RunReport::from_json(&text, &path.display().to_string())
-        .unwrap_or_else(|err| panic!("{err}"));
-    report
-        .as_sensing()
-        .cloned()
-        .unwrap_or_else(|| panic!("{} is not a sensing report", path.display()))
+    sensing_report(out)
 }
 
 /// Every reference point measured, none excluded, each 3D error within `bound_mm`.

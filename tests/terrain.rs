@@ -6,15 +6,16 @@ mod common;
 
 use std::path::Path;
 
-use common::{assert_within, report_without_wall_time, scenario, twin};
+use common::{assert_within, report_without_wall_time, scenario, sensing_report, twin};
 use crawler_robot::cloud::{PointCloud, read_ply};
 use crawler_sim::SceneDistance;
 use crawler_sim::scenario::{Ground, Scene};
+use crawler_twin::formats::report::{SensingReport, SurfaceError};
 
 /// What a run wrote: its report and its cloud (map frame: the robot starts level at the
 /// world origin here, so the map frame is the world's within the start's settling).
 struct Run {
-    report: serde_json::Value,
+    report: SensingReport,
     cloud: PointCloud,
 }
 
@@ -24,17 +25,18 @@ fn run(name: &str, args: &[&str], out: &Path) -> Run {
     let outcome = twin([&["run", file.as_str(), "--out", out_text], args].concat());
     assert!(outcome.success, "twin run {file}: {}", outcome.stderr);
     println!("{}", outcome.stdout);
-    let text = std::fs::read_to_string(out.join("report.json")).expect("report.json");
-    let report = serde_json::from_str(&text).expect("a JSON report");
+    let report = sensing_report(out);
     let cloud = read_ply(std::fs::File::open(out.join("cloud.ply")).expect("cloud.ply"))
         .expect("a PLY cloud");
     Run { report, cloud }
 }
 
-fn surface_mm(run: &Run, key: &str) -> f64 {
-    run.report["surface_error"][key]
-        .as_f64()
-        .unwrap_or_else(|| panic!("surface_error.{key} in {}", run.report))
+/// The cloud against the true surfaces: `figure` of the report's `surface_error`, mm.
+fn surface_mm(run: &Run, figure: fn(&SurfaceError) -> f64) -> f64 {
+    let error = run.report.surface_error.as_ref();
+    error
+        .map(figure)
+        .unwrap_or_else(|| panic!("no surface_error in {}", run.report.table()))
 }
 
 /// Points of the cloud within `within_m` of the surface of the scene element `name` (a
@@ -74,13 +76,13 @@ fn a_mesh_scene_is_measured_within_the_sensor_noise_of_its_true_surfaces() {
     // 2.7 mm, p95 5.2 mm.
     assert_within(
         "meshes: surface rms mm",
-        surface_mm(&run, "rms_mm"),
+        surface_mm(&run, |e| e.rms_mm),
         0.0,
         10.0,
     );
     assert_within(
         "meshes: surface p95 mm",
-        surface_mm(&run, "p95_mm"),
+        surface_mm(&run, |e| e.p95_mm),
         0.0,
         20.0,
     );
@@ -88,11 +90,11 @@ fn a_mesh_scene_is_measured_within_the_sensor_noise_of_its_true_surfaces() {
     // and 0.2 mm; b's top face is seen at a grazing 79 deg by a few scan lines, and with
     // exact ranges b comes out 6.4 mm off: the bound is for the fit of that face, not the
     // noise).
-    let references = run.report["reference_points"].as_array().expect("points");
-    assert_eq!(references.len(), 3, "{}", run.report);
+    let references = &run.report.reference_points;
+    assert_eq!(references.len(), 3, "{}", run.report.table());
     for point in references {
-        let name = point["name"].as_str().unwrap_or("?");
-        let error_mm = point["error_mm"].as_f64().expect("error_mm");
+        let name = point.row.name.as_str();
+        let error_mm = point.row.distances.error_mm;
         let bound_mm = if name == "b" { 8.0 } else { 3.0 };
         assert_within(
             &format!("meshes: edge {name} error mm"),
@@ -111,7 +113,7 @@ fn exact_ranges_put_every_point_of_a_mesh_scene_on_a_true_surface() {
     // (measured max 0.5 mm, rms 0.2 mm).
     assert_within(
         "meshes exact: surface max mm",
-        surface_mm(&run, "max_mm"),
+        surface_mm(&run, |e| e.max_mm),
         0.0,
         1.0,
     );
@@ -136,13 +138,13 @@ fn a_height_map_scene_is_measured_within_the_sensor_noise_of_its_true_surfaces()
     // Measured rms 4.7 mm, p95 9.2 mm.
     assert_within(
         "terrain: surface rms mm",
-        surface_mm(&run, "rms_mm"),
+        surface_mm(&run, |e| e.rms_mm),
         0.0,
         10.0,
     );
     assert_within(
         "terrain: surface p95 mm",
-        surface_mm(&run, "p95_mm"),
+        surface_mm(&run, |e| e.p95_mm),
         0.0,
         20.0,
     );
@@ -150,7 +152,7 @@ fn a_height_map_scene_is_measured_within_the_sensor_noise_of_its_true_surfaces()
     let exact = self::run("terrain", &["--noise", "none"], exact_out.path());
     assert_within(
         "terrain exact: surface max mm",
-        surface_mm(&exact, "max_mm"),
+        surface_mm(&exact, |e| e.max_mm),
         0.0,
         1.0,
     );
@@ -185,13 +187,13 @@ fn the_rubble_run_sees_the_pile_and_repeats_bit_for_bit() {
     );
     assert_within(
         "rubble: surface rms mm",
-        surface_mm(&run_a, "rms_mm"),
+        surface_mm(&run_a, |e| e.rms_mm),
         0.0,
         10.0,
     );
     assert_within(
         "rubble: surface p95 mm",
-        surface_mm(&run_a, "p95_mm"),
+        surface_mm(&run_a, |e| e.p95_mm),
         0.0,
         20.0,
     );
