@@ -6,9 +6,14 @@ mod common;
 use std::path::Path;
 
 use common::{assert_within, report_without_wall_time, temp_files, twin};
-use serde_json::Value;
+use crawler_robot::mapper::{MappingMethod, ModelUsed, ScanOutcome};
+use crawler_twin::formats::ScanLine;
+use crawler_twin::formats::report::{MappingReport, MethodMetrics};
+use crawler_twin::{ProfileName, RunReport};
 
-fn run(out: &Path, args: &[&str]) -> Value {
+/// Runs the corridor through `twin run --out OUT ARGS...` and reads its report.json back as
+/// the typed mapping report.
+fn run(out: &Path, args: &[&str]) -> MappingReport {
     let out_arg = out.display().to_string();
     let outcome = twin(
         ["run", "scenarios/corridor.toml", "--out", &out_arg]
@@ -21,31 +26,33 @@ fn run(out: &Path, args: &[&str]) -> Value {
         outcome.stdout, outcome.stderr
     );
     println!("{}", outcome.stdout);
-    serde_json::from_str(&std::fs::read_to_string(out.join("report.json")).expect("report"))
-        .expect("json")
+    let path = out.join("report.json");
+    let text = std::fs::read_to_string(&path).expect("report.json");
+    RunReport::from_json(&text, &path.display().to_string())
+        .unwrap_or_else(|err| panic!("{err}"))
+        .as_mapping()
+        .cloned()
+        .expect("the corridor is a mapping run")
 }
 
-fn metric(report: &Value, method: &str, key: &str) -> f64 {
-    report["mapping"][method][key].as_f64().unwrap_or_else(|| {
-        panic!(
-            "mapping.{method}.{key} missing: {}",
-            report["mapping"][method]
-        )
-    })
+/// The metrics of `method`.
+fn metrics(report: &MappingReport, method: MappingMethod) -> &MethodMetrics {
+    report
+        .mapping
+        .get(&method)
+        .unwrap_or_else(|| panic!("no {method} in {}", report.table()))
 }
 
 /// Every obstacle face of the paper's method's map within `offset_mm` of where it stands,
 /// and, where enough lines cross it to orient it, within `angle_deg` of its orientation.
-fn assert_obstacle_faces(report: &Value, offset_mm: f64, angle_deg: f64) {
-    let faces = report["mapping"]["icp_interpolated"]["obstacle_faces"]
-        .as_array()
-        .expect("obstacle_faces");
+fn assert_obstacle_faces(report: &MappingReport, offset_mm: f64, angle_deg: f64) {
+    let faces = &metrics(report, MappingMethod::IcpInterpolated).obstacle_faces;
     assert_eq!(faces.len(), 8, "two faces of each of the four obstacles");
     for face in faces {
-        let name = face["face"].as_str().unwrap_or("?");
-        let offset = face["offset_mm"].as_f64().unwrap_or(f64::NAN);
+        let name = &face.face;
+        let offset = face.offset_mm.unwrap_or(f64::NAN);
         assert_within(&format!("{name} offset, mm"), offset, -offset_mm, offset_mm);
-        if let Some(angle) = face["angle_deg"].as_f64() {
+        if let Some(angle) = face.angle_deg {
             assert_within(&format!("{name} angle, deg"), angle, 0.0, angle_deg);
         }
     }
@@ -60,40 +67,27 @@ fn assert_obstacle_faces(report: &Value, offset_mm: f64, angle_deg: f64) {
 fn the_corridor_run_measures_every_method_and_both_icp_methods_remove_the_drift() {
     let dir = temp_files(&[]);
     let report = run(dir.path(), &["--profile", "ideal"]);
-    assert_eq!(
-        report["scans"].as_u64(),
-        Some(18),
-        "7 m at a scan every 40 cm"
-    );
-    for method in ["odometry", "icp_nearest", "icp_interpolated"] {
-        for key in [
-            "ate_rms_mm",
-            "final_drift_mm",
-            "map_rms_mm",
-            "map_p95_mm",
-            "rejected_scans",
-        ] {
-            metric(&report, method, key);
-        }
+    assert_eq!(report.header.scans, 18, "7 m at a scan every 40 cm");
+    for method in MappingMethod::ALL {
+        let m = metrics(&report, method);
+        assert!(
+            [m.ate_rms_mm, m.final_drift_mm, m.map_rms_mm, m.map_p95_mm]
+                .iter()
+                .all(|v| v.is_finite()),
+            "{method}: {m:?}"
+        );
     }
     // The first scan is taken with the arm at rest at the drive's first height: flat (the
     // joints sum to the sensor's pitch), not swinging up from the parking pose, which
     // smeared it by 12 deg of pitch when the drive did not wait.
-    let first: Value = serde_json::from_str(
-        std::fs::read_to_string(dir.path().join("scans.jsonl"))
-            .expect("scans.jsonl")
-            .lines()
-            .next()
-            .expect("a scan"),
+    let log = dir.path().join("scans.jsonl");
+    let lines: Vec<ScanLine> = crawler_twin::formats::read_scan_log(
+        std::io::BufReader::new(std::fs::File::open(&log).expect("scans.jsonl")),
+        &log.display().to_string(),
     )
-    .expect("json");
-    let pitch_deg: f64 = first["joints_rad"]
-        .as_array()
-        .expect("joints")
-        .iter()
-        .map(|v| v.as_f64().expect("angle"))
-        .sum::<f64>()
-        .to_degrees();
+    .unwrap_or_else(|err| panic!("{err}"));
+    let first = lines.first().expect("a scan");
+    let pitch_deg: f64 = first.joints_rad.iter().sum::<f64>().to_degrees();
     assert_within(
         "first scan's sensor pitch on the arm, deg",
         pitch_deg,
@@ -103,26 +97,26 @@ fn the_corridor_run_measures_every_method_and_both_icp_methods_remove_the_drift(
     // The odometry drifts (its tracks' rolling radii are 0.3 % off): about 0.28 m over 7 m.
     assert_within(
         "odometry final drift, mm",
-        metric(&report, "odometry", "final_drift_mm"),
+        metrics(&report, MappingMethod::Odometry).final_drift_mm,
         150.0,
         450.0,
     );
-    for method in ["icp_nearest", "icp_interpolated"] {
+    for method in [MappingMethod::IcpNearest, MappingMethod::IcpInterpolated] {
         assert_within(
             &format!("{method} ATE, mm"),
-            metric(&report, method, "ate_rms_mm"),
+            metrics(&report, method).ate_rms_mm,
             0.0,
             55.0,
         );
         assert_within(
             &format!("{method} map RMS, mm"),
-            metric(&report, method, "map_rms_mm"),
+            metrics(&report, method).map_rms_mm,
             0.0,
             35.0,
         );
         assert_within(
             &format!("{method} map p95, mm"),
-            metric(&report, method, "map_p95_mm"),
+            metrics(&report, method).map_p95_mm,
             0.0,
             75.0,
         );
@@ -130,13 +124,13 @@ fn the_corridor_run_measures_every_method_and_both_icp_methods_remove_the_drift(
     // The order as measured: both ICP methods remove most of the drift; between them the
     // twin finds no consistent difference (the lead changes with the seed and the mirror's
     // phase, by at most 20 mm), so only that they stay close is asserted.
-    let odometry = metric(&report, "odometry", "ate_rms_mm");
-    let nearest = metric(&report, "icp_nearest", "ate_rms_mm");
-    let interpolated = metric(&report, "icp_interpolated", "ate_rms_mm");
+    let odometry = metrics(&report, MappingMethod::Odometry).ate_rms_mm;
+    let nearest = metrics(&report, MappingMethod::IcpNearest).ate_rms_mm;
+    let interpolated = metrics(&report, MappingMethod::IcpInterpolated).ate_rms_mm;
     assert!(
         nearest < 0.65 * odometry && interpolated < 0.65 * odometry,
         "{}",
-        report["mapping"]
+        report.table()
     );
     assert_within(
         "ATE icp_interpolated - icp_nearest, mm",
@@ -144,7 +138,7 @@ fn the_corridor_run_measures_every_method_and_both_icp_methods_remove_the_drift(
         -25.0,
         25.0,
     );
-    assert_eq!(report["ate_order"][2], "odometry");
+    assert_eq!(report.ate_order.get(2), Some(&MappingMethod::Odometry));
 
     // Every obstacle face of the paper's method's map is found where it stands (measured:
     // within 39 mm, the faces crossed by enough lines within 4 deg).
@@ -152,29 +146,32 @@ fn the_corridor_run_measures_every_method_and_both_icp_methods_remove_the_drift(
 
     // The interpolated method's model per scan: the first scan starts the map; a scan with
     // no earlier scan on one side of its height falls back to the nearest-height one.
-    let kinds: Vec<String> = report["mapping"]["icp_interpolated"]["scans"]
-        .as_array()
-        .expect("scans")
+    let kinds: Vec<&str> = metrics(&report, MappingMethod::IcpInterpolated)
+        .scans
         .iter()
-        .map(|scan| match scan["outcome"]["kind"].as_str() {
-            Some("registered") => scan["outcome"]["model"]["kind"]
-                .as_str()
-                .unwrap_or("?")
-                .to_owned(),
-            other => other.unwrap_or("?").to_owned(),
+        .map(|scan| match &scan.outcome {
+            ScanOutcome::Registered(registration) => match registration.model {
+                ModelUsed::Nearest { .. } => "nearest",
+                ModelUsed::Interpolated { .. } => "interpolated",
+                ModelUsed::NoBracket { .. } => "no_bracket",
+            },
+            ScanOutcome::FirstScan => "first_scan",
+            ScanOutcome::Odometry => "odometry",
+            ScanOutcome::ModelFailed { .. } => "model_failed",
+            ScanOutcome::Rejected { .. } => "rejected",
         })
         .collect();
     println!("icp_interpolated per scan: {kinds:?}");
     assert_eq!(kinds[0], "first_scan", "the first scan starts the map");
-    assert!(kinds.iter().any(|k| k == "interpolated"), "{kinds:?}");
-    let no_bracket = metric(&report, "icp_interpolated", "no_bracket_scans");
+    assert!(kinds.contains(&"interpolated"), "{kinds:?}");
+    let no_bracket = metrics(&report, MappingMethod::IcpInterpolated).no_bracket_scans;
     assert_eq!(
-        no_bracket as usize,
-        kinds.iter().filter(|k| *k == "no_bracket").count()
+        no_bracket,
+        kinds.iter().filter(|k| **k == "no_bracket").count()
     );
     assert_eq!(
-        metric(&report, "icp_interpolated", "rejected_scans") as usize,
-        kinds.iter().filter(|k| *k == "rejected").count(),
+        metrics(&report, MappingMethod::IcpInterpolated).rejected_scans,
+        kinds.iter().filter(|k| **k == "rejected").count(),
         "the report counts every rejected registration"
     );
 
@@ -214,22 +211,26 @@ fn the_corridor_run_measures_every_method_and_both_icp_methods_remove_the_drift(
 fn on_the_real_profile_both_icp_methods_still_remove_most_of_the_drift() {
     let dir = temp_files(&[]);
     let report = run(dir.path(), &[]);
-    assert_eq!(report["profile"], "real", "the corridor's default profile");
-    let odometry = metric(&report, "odometry", "ate_rms_mm");
+    assert_eq!(
+        report.header.profile,
+        ProfileName::Real,
+        "the corridor's default profile"
+    );
+    let odometry = metrics(&report, MappingMethod::Odometry).ate_rms_mm;
     assert_within("odometry ATE, mm", odometry, 100.0, 150.0);
-    for method in ["icp_nearest", "icp_interpolated"] {
-        let ate = metric(&report, method, "ate_rms_mm");
+    for method in [MappingMethod::IcpNearest, MappingMethod::IcpInterpolated] {
+        let ate = metrics(&report, method).ate_rms_mm;
         assert_within(&format!("{method} ATE, mm"), ate, 0.0, 70.0);
-        assert!(ate < 0.8 * odometry, "{method}: {}", report["mapping"]);
+        assert!(ate < 0.8 * odometry, "{method}: {}", report.table());
         assert_within(
             &format!("{method} map RMS, mm"),
-            metric(&report, method, "map_rms_mm"),
+            metrics(&report, method).map_rms_mm,
             0.0,
             50.0,
         );
         assert_within(
             &format!("{method} map p95, mm"),
-            metric(&report, method, "map_p95_mm"),
+            metrics(&report, method).map_p95_mm,
             0.0,
             100.0,
         );
