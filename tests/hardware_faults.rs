@@ -15,7 +15,7 @@ use std::time::Duration;
 use common::hardware::{run_hw_with, serve, try_run_hw_with};
 use common::{assert_within, temp_files};
 use crawler_robot::mcu::{Frame, FrameReader, Request, Response, WATCHDOG_MS};
-use serde_json::Value;
+use crawler_twin::RunReport;
 
 const VALLEY: &str = "scenarios/valley.toml";
 /// The links are what these tests try: the exact twin behind them (and a host that reads
@@ -41,13 +41,13 @@ fn count(stdout: &str, label: &str) -> u64 {
 
 /// The valley's report through faults: every scan of the plan, and a cloud as good as a
 /// clean run's (largest 3D error 1.8 mm there; other noise draws after retried scans).
-fn assert_clean_result(report: &Value, what: &str) {
-    assert_eq!(report["scans"].as_u64(), Some(51), "{what}: every scan");
-    let worst_mm = report["reference_points"]
-        .as_array()
-        .expect("references")
+fn assert_clean_result(report: &RunReport, what: &str) {
+    assert_eq!(report.header().scans, 51, "{what}: every scan");
+    let sensing = report.as_sensing().expect("the valley is a sensing run");
+    let worst_mm = sensing
+        .reference_points
         .iter()
-        .map(|r| r["position_error_mm"].as_f64().unwrap_or(f64::INFINITY))
+        .map(|r| r.row.position_error_mm)
         .fold(0.0, f64::max);
     println!("{what}: largest 3D error {worst_mm:.2} mm");
     assert!(

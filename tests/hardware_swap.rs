@@ -12,9 +12,11 @@ use common::hardware::{
 };
 use common::recording::{entity, read_recording, urdf_links};
 use common::{report_without_wall_time, temp_files, twin};
-use serde_json::Value;
+use crawler_robot::mapper::MappingMethod;
+use crawler_twin::formats::report::{MappingReport, SensingReport};
+use crawler_twin::{NoiseLabel, RunReport};
 
-fn run_sim(scenario: &str, dir: &Path, profile: &str) -> Value {
+fn run_sim(scenario: &str, dir: &Path, profile: &str) -> RunReport {
     let out = dir.join("sim");
     let outcome = twin([
         "run".as_ref(),
@@ -46,10 +48,14 @@ fn assert_replay_gives_the_report(out: &Path, what: &str) {
     );
 }
 
-fn number(value: &Value, what: &str) -> f64 {
-    value
-        .as_f64()
-        .unwrap_or_else(|| panic!("{what} is not a number: {value}"))
+/// The sensing report of a run of a sensing experiment.
+fn sensing(report: &RunReport) -> &SensingReport {
+    report.as_sensing().expect("a sensing experiment")
+}
+
+/// The mapping report of a run of the corridor.
+fn mapping(report: &RunReport) -> &MappingReport {
+    report.as_mapping().expect("a mapping run")
 }
 
 /// Tolerances, from the measured differences (valley, cave: every reference point's 3D
@@ -114,7 +120,7 @@ fn each_sensing_experiment_through_the_drivers_matches_the_direct_run() {
         let server = serve(&scenario, &["--profile", profile]);
         let (hw, stdout) = run_hw_with(&scenario, &server, dir.path(), &["--profile", profile]);
         drop(server);
-        assert_eq!(hw["profile"], profile, "{name}");
+        assert_eq!(hw.header().profile.key(), profile, "{name}");
         assert_replay_gives_the_report(&dir.path().join("hw"), name);
         if profile == "real" {
             assert_calibrate_fits_a_device_run(&dir.path().join("hw"), name);
@@ -124,11 +130,12 @@ fn each_sensing_experiment_through_the_drivers_matches_the_direct_run() {
             "real" => (REAL_DISTANCE_TOLERANCE_MM, REAL_POSITION_TOLERANCE_MM),
             _ => (DISTANCE_TOLERANCE_MM, POSITION_TOLERANCE_MM),
         };
-        assert_eq!(hw["scans"], sim["scans"], "{name}: every scan of the plan");
-        let (hw_points, sim_points) = (
-            number(&hw["points"], "points"),
-            number(&sim["points"], "points"),
+        assert_eq!(
+            hw.header().scans,
+            sim.header().scans,
+            "{name}: every scan of the plan"
         );
+        let (hw_points, sim_points) = (hw.header().points as f64, sim.header().points as f64);
         assert!(
             (hw_points - sim_points).abs() <= 0.01 * sim_points,
             "{name}: {hw_points} points through the drivers, {sim_points} direct"
@@ -137,25 +144,31 @@ fn each_sensing_experiment_through_the_drivers_matches_the_direct_run() {
             stdout.contains("0 corrupted replies"),
             "{name}: a clean link: {stdout}"
         );
-        let rows = |report: &Value| {
-            report["reference_points"]
-                .as_array()
-                .cloned()
-                .unwrap_or_default()
-        };
-        let (hw_rows, sim_rows) = (rows(&hw), rows(&sim));
+        let (hw_rows, sim_rows) = (
+            &sensing(&hw).reference_points,
+            &sensing(&sim).reference_points,
+        );
         assert_eq!(
             hw_rows.len(),
             sim_rows.len(),
             "{name}: every reference point"
         );
-        for (h, s) in hw_rows.iter().zip(&sim_rows) {
-            let point = h["name"].as_str().unwrap_or("?");
-            for (key, tolerance) in [
-                ("error_mm", distance_tolerance),
-                ("position_error_mm", position_tolerance),
+        for (h, s) in hw_rows.iter().zip(sim_rows) {
+            let point = &h.row.name;
+            for (key, tolerance, a, b) in [
+                (
+                    "error_mm",
+                    distance_tolerance,
+                    h.row.distances.error_mm,
+                    s.row.distances.error_mm,
+                ),
+                (
+                    "position_error_mm",
+                    position_tolerance,
+                    h.row.position_error_mm,
+                    s.row.position_error_mm,
+                ),
             ] {
-                let (a, b) = (number(&h[key], key), number(&s[key], key));
                 println!("{name} ({profile}) {point} {key}: hw {a:.2}, sim {b:.2}");
                 assert!(
                     (a - b).abs() <= tolerance,
@@ -163,14 +176,22 @@ fn each_sensing_experiment_through_the_drivers_matches_the_direct_run() {
                 );
             }
         }
-        for key in ["stairs", "stairs_tilt_sweep"] {
-            if sim[key]["max_abs_error_mm"].is_null() {
+        let (hw_sensing, sim_sensing) = (sensing(&hw), sensing(&sim));
+        for (key, hw_stairs, sim_stairs) in [
+            ("stairs", &hw_sensing.stairs, &sim_sensing.stairs),
+            (
+                "stairs_tilt_sweep",
+                &hw_sensing.stairs_tilt_sweep,
+                &sim_sensing.stairs_tilt_sweep,
+            ),
+        ] {
+            let Some(b) = sim_stairs.as_ref().and_then(|s| s.max_abs_error_mm) else {
                 continue;
-            }
-            let (a, b) = (
-                number(&hw[key]["max_abs_error_mm"], key),
-                number(&sim[key]["max_abs_error_mm"], key),
-            );
+            };
+            let a = hw_stairs
+                .as_ref()
+                .and_then(|s| s.max_abs_error_mm)
+                .unwrap_or(f64::INFINITY);
             println!("{name} {key}: largest step error hw {a:.2} mm, sim {b:.2} mm");
             assert!(
                 a <= b + STEP_TOLERANCE_MM,
@@ -191,7 +212,7 @@ fn the_drivers_reach_the_devices_over_pseudo_terminals_as_over_serial_ports() {
     );
     let (hw, stdout) = run_hw("scenarios/cave.toml", &server, dir.path());
     drop(server);
-    assert_eq!(hw["scans"].as_u64(), Some(39), "{stdout}");
+    assert_eq!(hw.header().scans, 39, "{stdout}");
     assert!(stdout.contains("0 corrupted replies"), "{stdout}");
 }
 
@@ -202,7 +223,7 @@ fn corridor_through_the_drivers(
     speed: f64,
     link: &str,
     rrd: Option<&Path>,
-) -> (Value, String) {
+) -> (RunReport, String) {
     let run_dir = dir.join(format!("{link}_{speed}x"));
     std::fs::create_dir_all(&run_dir).expect("run folder");
     let truth = run_dir.join("truth.jsonl");
@@ -238,7 +259,7 @@ fn corridor_through_the_drivers(
         outcome.stdout
     );
     let hw = report(&run_dir.join("hw"));
-    assert_eq!(hw["noise"], "device, truth from the server");
+    assert_eq!(hw.header().noise, NoiseLabel::DeviceWithServerTruth);
     (hw, outcome.stdout)
 }
 
@@ -262,12 +283,16 @@ fn the_corridor_mapping_run_through_the_drivers_is_measured_against_the_servers_
     // starts: the scans fall up to a period earlier or later, at other poses and heights.
     // Through the drivers that phase is chance (the host starts driving whenever it is
     // ready), so each run is measured against the direct runs at five phases of the mirror.
-    let direct: Vec<Value> = MIRROR_PHASES_MS
+    let direct: Vec<RunReport> = MIRROR_PHASES_MS
         .iter()
         .map(|&phase_ms| run_sim_at_phase(dir.path(), phase_ms))
         .collect();
-    let ate =
-        |report: &Value, method: &str| number(&report["mapping"][method]["ate_rms_mm"], method);
+    let ate = |report: &RunReport, method: MappingMethod| {
+        mapping(report)
+            .mapping
+            .get(&method)
+            .map_or(f64::NAN, |m| m.ate_rms_mm)
+    };
     for (speed, link, odometry_tolerance) in [
         (SPEED, "direct", 0.05),
         (1.0, "direct", 0.05),
@@ -284,7 +309,11 @@ fn the_corridor_mapping_run_through_the_drivers_is_measured_against_the_servers_
             assert_recording_of_a_device_run(rrd, &hw);
         }
         for sim in &direct {
-            assert_eq!(hw["scans"], sim["scans"], "{what}: every scan of the drive");
+            assert_eq!(
+                hw.header().scans,
+                sim.header().scans,
+                "{what}: every scan of the drive"
+            );
         }
         // The scans on the host's time base against the server's truth (measured: within
         // 0.5..0.9 ms at 4x, the server's pacing a fraction of a millisecond behind the
@@ -302,9 +331,9 @@ fn the_corridor_mapping_run_through_the_drivers_is_measured_against_the_servers_
         // where the drift (growing with the square of the distance) is larger, and the
         // arm's moves start later in the drive; at the 8 ms step the tracks' slip, 16 %
         // short of its converged value, moves with when they start.
-        let hw_odometry = ate(&hw, "odometry");
+        let hw_odometry = ate(&hw, MappingMethod::Odometry);
         for sim in &direct {
-            let sim_odometry = ate(sim, "odometry");
+            let sim_odometry = ate(sim, MappingMethod::Odometry);
             assert!(
                 (hw_odometry - sim_odometry).abs() < odometry_tolerance * sim_odometry,
                 "{what}: odometry ATE hw {hw_odometry:.1} mm, sim {sim_odometry:.1} mm"
@@ -324,7 +353,7 @@ fn the_corridor_mapping_run_through_the_drivers_is_measured_against_the_servers_
         // what the link must not change is bounded above (every scan, the clock, the
         // odometry); how the ICP copes with where its scans fall is the mapper's, not the
         // link's.
-        for method in ["icp_nearest", "icp_interpolated"] {
+        for method in [MappingMethod::IcpNearest, MappingMethod::IcpInterpolated] {
             let hw_ate = ate(&hw, method);
             let sims: Vec<f64> = direct.iter().map(|sim| ate(sim, method)).collect();
             let high = sims.iter().copied().fold(0.0, f64::max);
@@ -341,7 +370,10 @@ fn the_corridor_mapping_run_through_the_drivers_is_measured_against_the_servers_
                  odometry ({:.1} mm)",
                 UNREGISTERED_FRACTION * hw_odometry
             );
-            let map_rms = number(&hw["mapping"][method]["map_rms_mm"], "map_rms_mm");
+            let map_rms = mapping(&hw)
+                .mapping
+                .get(&method)
+                .map_or(f64::NAN, |m| m.map_rms_mm);
             assert!(map_rms < 50.0, "{what}: {method} map RMS {map_rms:.1} mm");
         }
     }
@@ -358,7 +390,7 @@ const PHASE_MARGIN_MM: f64 = 35.0;
 const UNREGISTERED_FRACTION: f64 = 0.85;
 
 /// The direct corridor run (ideal profile) with the URG's mirror at `phase_ms`.
-fn run_sim_at_phase(dir: &Path, phase_ms: f64) -> Value {
+fn run_sim_at_phase(dir: &Path, phase_ms: f64) -> RunReport {
     let text = std::fs::read_to_string(common::root().join("scenarios/corridor.toml"))
         .expect("corridor.toml");
     let urdf = common::root().join("urdf/crawler.urdf");
@@ -384,10 +416,10 @@ fn run_sim_at_phase(dir: &Path, phase_ms: f64) -> Value {
 /// The recording of a run through the drivers: the plots of what the robot was told and
 /// measured, and every link drawn (from the measured joints and the estimated pose) at
 /// every scan.
-fn assert_recording_of_a_device_run(rrd: &Path, report: &Value) {
+fn assert_recording_of_a_device_run(rrd: &Path, report: &RunReport) {
     let (entities, has_layout) = read_recording(rrd);
     assert!(has_layout, "no default layout");
-    let scans = report["scans"].as_u64().expect("scans") as usize;
+    let scans = report.header().scans;
     for link in urdf_links() {
         let drawn = entity(&entities, &format!("world/robot/{link}"));
         assert!(

@@ -5,7 +5,7 @@ use std::io::{BufRead, BufReader};
 use std::path::Path;
 use std::process::{Child, Command, Stdio};
 
-use serde_json::Value;
+use crawler_twin::RunReport;
 
 use super::{root, twin};
 
@@ -89,18 +89,25 @@ fn serve_on(scenario: &str, speed: f64, extra: &[&str], link: &str) -> Server {
     }
 }
 
-pub fn report(out: &Path) -> Value {
-    serde_json::from_str(&std::fs::read_to_string(out.join("report.json")).expect("report"))
-        .expect("json")
+/// The report.json of the run folder `out`, read back as the typed report.
+pub fn report(out: &Path) -> RunReport {
+    let path = out.join("report.json");
+    let text = std::fs::read_to_string(&path).expect("report.json");
+    RunReport::from_json(&text, &path.display().to_string()).unwrap_or_else(|err| panic!("{err}"))
 }
 
 /// Runs `scenario` through the hardware backend against `server`; its report and output.
-pub fn run_hw(scenario: &str, server: &Server, dir: &Path) -> (Value, String) {
+pub fn run_hw(scenario: &str, server: &Server, dir: &Path) -> (RunReport, String) {
     run_hw_with(scenario, server, dir, &[])
 }
 
 /// The same with `extra` arguments to `twin run`.
-pub fn run_hw_with(scenario: &str, server: &Server, dir: &Path, extra: &[&str]) -> (Value, String) {
+pub fn run_hw_with(
+    scenario: &str,
+    server: &Server,
+    dir: &Path,
+    extra: &[&str],
+) -> (RunReport, String) {
     let extra: Vec<&std::ffi::OsStr> = extra.iter().map(|a| a.as_ref()).collect();
     let outcome = try_run_hw_with(scenario, server, dir, &extra);
     assert!(
