@@ -7,9 +7,9 @@ use std::path::Path;
 
 use common::{assert_within, report_without_wall_time, temp_files, twin};
 use crawler_robot::mapper::{MappingMethod, ModelUsed, ScanOutcome};
+use crawler_twin::ProfileName;
 use crawler_twin::formats::ScanLine;
 use crawler_twin::formats::report::{MappingReport, MethodMetrics};
-use crawler_twin::{ProfileName, RunReport};
 
 /// Runs the corridor through `twin run --out OUT ARGS...` and reads its report.json back as
 /// the typed mapping report.
@@ -26,10 +26,7 @@ fn run(out: &Path, args: &[&str]) -> MappingReport {
         outcome.stdout, outcome.stderr
     );
     println!("{}", outcome.stdout);
-    let path = out.join("report.json");
-    let text = std::fs::read_to_string(&path).expect("report.json");
-    RunReport::from_json(&text, &path.display().to_string())
-        .unwrap_or_else(|err| panic!("{err}"))
+    common::run_report(out)
         .as_mapping()
         .cloned()
         .expect("the corridor is a mapping run")

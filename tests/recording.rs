@@ -9,11 +9,12 @@ use std::path::Path;
 
 use common::recording::{Entity, entity, instances, read_eye_controls, read_recording, urdf_links};
 use common::{Outcome, report_without_wall_time, root, temp_files, twin};
+use crawler_robot::mapper::MappingMethod;
 use crawler_twin::outputs::recording::Framing;
-use serde_json::Value;
+use crawler_twin::{ProfileName, RunReport};
 
 /// Runs `scenario` with a recording; the report and the decoded recording.
-fn run_recorded(scenario: &str, out: &Path) -> (Value, BTreeMap<String, Entity>, bool) {
+fn run_recorded(scenario: &str, out: &Path) -> (RunReport, BTreeMap<String, Entity>, bool) {
     let rrd = out.join("run.rrd");
     let outcome = twin([
         "run".as_ref(),
@@ -29,9 +30,7 @@ fn run_recorded(scenario: &str, out: &Path) -> (Value, BTreeMap<String, Entity>,
         outcome.stdout, outcome.stderr
     );
     assert!(outcome.stdout.contains("run.rrd"), "{}", outcome.stdout);
-    let report: Value =
-        serde_json::from_str(&std::fs::read_to_string(out.join("report.json")).expect("report"))
-            .expect("json");
+    let report = common::run_report(out);
     let (entities, has_layout) = read_recording(&rrd);
     println!(
         "{scenario}: {} entities, recording {} bytes",
@@ -46,7 +45,7 @@ fn run_recorded(scenario: &str, out: &Path) -> (Value, BTreeMap<String, Entity>,
 /// timelines), the plots, the report and the layout.
 fn assert_common(
     name: &str,
-    report: &Value,
+    report: &RunReport,
     entities: &BTreeMap<String, Entity>,
     has_layout: bool,
 ) {
@@ -90,7 +89,7 @@ fn assert_common(
     }
     entity(entities, "world/robot/base_link/visual_0");
     entity(entities, "world/robot/laser");
-    let scans = report["scans"].as_u64().expect("scans") as usize;
+    let scans = report.header().scans;
     for path in ["world/scan", "world/scan/error_beams", "world/cloud"] {
         let logged = entity(entities, path);
         assert_eq!(logged.rows, scans, "{name}: {path} once per scan");
@@ -103,7 +102,7 @@ fn assert_common(
     let cloud_points = instances(entity(entities, "world/cloud"), "Points3D:positions");
     println!("{name}: {scans} scans, last cloud {cloud_points} points");
     // The real profile's servos report no angle (the host knows its commands only).
-    let measured_angles = report["profile"] != "real";
+    let measured_angles = report.header().profile != ProfileName::Real;
     assert_eq!(
         entities.contains_key("plots/joints/shoulder_pitch/measured_deg"),
         measured_angles,
@@ -133,8 +132,8 @@ fn each_static_experiment_records_its_scans_links_and_reference_points() {
         let (report, entities, has_layout) =
             run_recorded(&format!("scenarios/{name}.toml"), dir.path());
         assert_common(name, &report, &entities, has_layout);
-        let references = report["reference_points"].as_array().expect("references");
-        let points = report["points"].as_u64().expect("points") as usize;
+        let references = &report.as_sensing().expect("a sensing run").reference_points;
+        let points = report.header().points;
         let cloud = instances(entity(&entities, "world/cloud"), "Points3D:positions");
         assert_eq!(cloud, points, "{name}: the last cloud is the report's");
         if references.is_empty() {
@@ -233,8 +232,9 @@ fn the_corridor_records_each_method_growing_map_and_icp_diagnostics() {
     let dir = temp_files(&[]);
     let (report, entities, has_layout) = run_recorded("scenarios/corridor.toml", dir.path());
     assert_common("corridor", &report, &entities, has_layout);
-    let scans = report["scans"].as_u64().expect("scans") as usize;
-    for method in ["odometry", "icp_nearest", "icp_interpolated"] {
+    let scans = report.header().scans;
+    let mapping = report.as_mapping().expect("a mapping run");
+    for method in MappingMethod::ALL {
         let map = entity(&entities, &format!("world/map/{method}"));
         assert_eq!(map.rows, scans, "{method}: the map at each scan");
         let error = entity(
@@ -243,9 +243,10 @@ fn the_corridor_records_each_method_growing_map_and_icp_diagnostics() {
         );
         assert_eq!(error.rows, scans, "{method}: the error at each scan");
         entity(&entities, &format!("world/trajectory/{method}"));
-        let registered = report["mapping"][method]["registered_scans"]
-            .as_u64()
-            .expect("registered") as usize;
+        let registered = mapping
+            .mapping
+            .get(&method)
+            .map_or(0, |m| m.registered_scans);
         if registered > 0 {
             for plot in ["rms_mm", "iterations"] {
                 let logged = entity(&entities, &format!("plots/icp/{method}/{plot}"));

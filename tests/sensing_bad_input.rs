@@ -6,7 +6,7 @@ mod common;
 
 use std::path::Path;
 
-use common::{Outcome, root, temp_files, twin};
+use common::{Outcome, root, sensing_report, temp_files, twin};
 
 fn twin_run(scenario: &Path, out: &Path) -> Outcome {
     twin([
@@ -117,24 +117,16 @@ fn a_reference_point_no_face_supports_is_reported_and_excluded() {
         "{}",
         outcome.stdout
     );
-    let report: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(out.join("report.json")).expect("report"))
-            .expect("json");
-    let excluded = report["excluded_reference_points"]
-        .as_array()
-        .expect("excluded");
+    let report = sensing_report(&out);
+    let excluded = &report.excluded_reference_points;
     assert_eq!(excluded.len(), 1, "{excluded:?}");
-    assert_eq!(excluded[0]["name"], "near");
-    let reason = excluded[0]["reason"].as_str().expect("reason");
+    assert_eq!(excluded[0].name, "near");
+    let reason = &excluded[0].reason;
     assert!(
         reason.contains("near_block:+x") && reason.contains("0 points"),
         "{reason}"
     );
-    assert_eq!(
-        report["reference_points"].as_array().map(Vec::len),
-        Some(6),
-        "the others still are"
-    );
+    assert_eq!(report.reference_points.len(), 6, "the others still are");
 }
 
 #[test]
@@ -143,18 +135,17 @@ fn error_code_beams_never_become_points() {
     let out = dir.path().join("out");
     let outcome = twin_run(&root().join("scenarios/valley.toml"), &out);
     assert!(outcome.success, "{}", outcome.stderr);
-    let report: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(out.join("report.json")).expect("report"))
-            .expect("json");
-    let mut valid = 0_u64;
-    let mut codes = 0_u64;
-    for line in std::fs::read_to_string(out.join("scans.jsonl"))
-        .expect("scans")
-        .lines()
-    {
-        let scan: serde_json::Value = serde_json::from_str(line).expect("scan line");
-        for range in scan["ranges_mm"].as_array().expect("ranges") {
-            if range.as_u64().expect("mm") < 20 {
+    let report = sensing_report(&out);
+    let (mut valid, mut codes) = (0_usize, 0_usize);
+    let log = out.join("scans.jsonl");
+    let lines = crawler_twin::formats::read_scan_log(
+        std::io::BufReader::new(std::fs::File::open(&log).expect("scans.jsonl")),
+        &log.display().to_string(),
+    )
+    .unwrap_or_else(|err| panic!("{err}"));
+    for line in &lines {
+        for &range_mm in &line.ranges_mm {
+            if range_mm < 20 {
                 codes += 1;
             } else {
                 valid += 1;
@@ -167,11 +158,10 @@ fn error_code_beams_never_become_points() {
         "the valley scans see the sky: {codes} error codes"
     );
     assert_eq!(
-        report["points"].as_u64(),
-        Some(valid),
+        report.header.points, valid,
         "points are exactly the valid readings"
     );
-    assert_eq!(report["error_beams"].as_u64(), Some(codes));
+    assert_eq!(report.error_beams, codes);
 }
 
 #[test]

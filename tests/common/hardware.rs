@@ -89,12 +89,7 @@ fn serve_on(scenario: &str, speed: f64, extra: &[&str], link: &str) -> Server {
     }
 }
 
-/// The report.json of the run folder `out`, read back as the typed report.
-pub fn report(out: &Path) -> RunReport {
-    let path = out.join("report.json");
-    let text = std::fs::read_to_string(&path).expect("report.json");
-    RunReport::from_json(&text, &path.display().to_string()).unwrap_or_else(|err| panic!("{err}"))
-}
+pub use super::run_report as report;
 
 /// Runs `scenario` through the hardware backend against `server`; its report and output.
 pub fn run_hw(scenario: &str, server: &Server, dir: &Path) -> (RunReport, String) {

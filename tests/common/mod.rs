@@ -73,16 +73,20 @@ pub fn assert_within(quantity: &str, measured: f64, low: f64, high: f64) {
     println!("{quantity} = {measured:.6} (bounds [{low}, {high}])");
 }
 
-/// The report.json of the run folder `out`, read back as the typed sensing report.
-pub fn sensing_report(out: &Path) -> crawler_twin::formats::report::SensingReport {
+/// The report.json of the run folder `out`, read back as the typed report.
+pub fn run_report(out: &Path) -> crawler_twin::RunReport {
     let path = out.join("report.json");
     let text = std::fs::read_to_string(&path).expect("report.json");
-    let report = crawler_twin::RunReport::from_json(&text, &path.display().to_string())
-        .unwrap_or_else(|err| panic!("{err}"));
-    report
+    crawler_twin::RunReport::from_json(&text, &path.display().to_string())
+        .unwrap_or_else(|err| panic!("{err}"))
+}
+
+/// The same, for a sensing run.
+pub fn sensing_report(out: &Path) -> crawler_twin::formats::report::SensingReport {
+    run_report(out)
         .as_sensing()
         .cloned()
-        .unwrap_or_else(|| panic!("{} is not a sensing report", path.display()))
+        .unwrap_or_else(|| panic!("{} is not a sensing run's", out.display()))
 }
 
 /// Writes `files` (name, text) into a fresh temporary folder and returns it.
