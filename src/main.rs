@@ -59,8 +59,8 @@ enum Command {
         #[arg(long, default_value_t = 0)]
         seed: u64,
         /// Sensor noise: `none` gives exact ranges (still integer mm, still error codes).
-        #[arg(long, value_enum, default_value_t = Noise::Default)]
-        noise: Noise,
+        #[arg(long, value_parser = noise_parser(), default_value_t = NoiseMode::Default)]
+        noise: NoiseMode,
         /// Error profile: `ideal` (the exact twin) or `real` (the paper's robot: servos
         /// without feedback, calibration errors, range bias, mixed pixels, accelerometer
         /// misalignment) [default: the scenario's `[profile]`, else ideal].
@@ -120,8 +120,8 @@ enum Command {
         #[arg(long, default_value_t = 0)]
         seed: u64,
         /// Sensor noise.
-        #[arg(long, value_enum, default_value_t = Noise::Default)]
-        noise: Noise,
+        #[arg(long, value_parser = noise_parser(), default_value_t = NoiseMode::Default)]
+        noise: NoiseMode,
         /// Error profile of the twin behind the devices [default: the scenario's]; give
         /// `twin run` the same, so the host's feedback matches its servos.
         #[arg(long, value_enum)]
@@ -165,8 +165,8 @@ enum Command {
         #[arg(long, value_enum)]
         profile: Option<Profile>,
         /// Sensor noise.
-        #[arg(long, value_enum, default_value_t = Noise::Default)]
-        noise: Noise,
+        #[arg(long, value_parser = noise_parser(), default_value_t = NoiseMode::Default)]
+        noise: NoiseMode,
         /// Also write the study as JSON to FILE.
         #[arg(long, value_name = "FILE")]
         json: Option<PathBuf>,
@@ -197,8 +197,8 @@ enum Command {
         #[arg(long, default_value_t = 0)]
         seed: u64,
         /// Sensor noise.
-        #[arg(long, value_enum, default_value_t = Noise::Default)]
-        noise: Noise,
+        #[arg(long, value_parser = noise_parser(), default_value_t = NoiseMode::Default)]
+        noise: NoiseMode,
         /// Write a rerun recording of each rig's cloud and coverage to FILE (.rrd).
         #[arg(long, value_name = "FILE")]
         rrd: Option<PathBuf>,
@@ -399,13 +399,14 @@ impl Profile {
     }
 }
 
-/// Sensor noise on the command line.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
-enum Noise {
-    /// Exact ranges and accelerometer.
-    None,
-    /// The scenario's (or the default) noise models.
-    Default,
+/// `--noise`: the library's [`NoiseMode`], its values and what each gives listed in the
+/// help.
+fn noise_parser() -> impl clap::builder::TypedValueParser<Value = NoiseMode> {
+    use clap::builder::TypedValueParser as _;
+    clap::builder::PossibleValuesParser::new(
+        NoiseMode::ALL.map(|mode| clap::builder::PossibleValue::new(mode.key()).help(mode.help())),
+    )
+    .try_map(|text| text.parse::<NoiseMode>())
 }
 
 /// `value` seconds as a duration; an error naming `flag` for a negative or non-finite one.
@@ -416,15 +417,6 @@ fn seconds(flag: &str, value: Option<f64>) -> anyhow::Result<Option<std::time::D
                 .map_err(|_| anyhow::anyhow!("{flag} {s}: a non-negative number of seconds"))
         })
         .transpose()
-}
-
-impl Noise {
-    fn mode(self) -> NoiseMode {
-        match self {
-            Self::None => NoiseMode::None,
-            Self::Default => NoiseMode::Default,
-        }
-    }
 }
 
 fn main() -> ExitCode {
@@ -449,7 +441,7 @@ fn main() -> ExitCode {
         } => run(
             &scenario,
             out,
-            (seed, noise.mode(), profile.map(Profile::name), calibration),
+            (seed, noise, profile.map(Profile::name), calibration),
             (RecordOptions { rrd, spawn }, mcap),
             match (backend, hw) {
                 (BackendKind::Hw, Some(devices)) => Backend::Hardware {
@@ -469,7 +461,7 @@ fn main() -> ExitCode {
         } => study(
             &scenario,
             seeds,
-            (profile.map(Profile::name), noise.mode(), &settings),
+            (profile.map(Profile::name), noise, &settings),
             json,
         ),
         Command::Compare {
@@ -483,7 +475,7 @@ fn main() -> ExitCode {
         } => compare(
             &scenario,
             &rigs,
-            (out, seed, noise.mode()),
+            (out, seed, noise),
             RecordOptions { rrd, spawn },
         ),
         Command::Calibrate { dir } => calibrate(&dir),
@@ -528,7 +520,7 @@ fn main() -> ExitCode {
                     arm: arm_tcp,
                     speed,
                     seed,
-                    noise: noise.mode(),
+                    noise,
                     profile: profile.map(Profile::name),
                     duration,
                     faults: serve::FaultSpec {

@@ -6,6 +6,7 @@ use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
 
+use crate::NoiseMode;
 use crate::error::{Error, Result};
 
 /// One field set in a cell.
@@ -28,8 +29,8 @@ pub struct RunEntry {
     pub scenario: PathBuf,
     /// The fields set.
     pub settings: Vec<Setting>,
-    /// `default` or `none`.
-    pub noise: String,
+    /// The sensor noise.
+    pub noise: NoiseMode,
     /// Which replicate of the cell.
     pub replicate: u32,
     /// The run's seed.

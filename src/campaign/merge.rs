@@ -12,6 +12,7 @@ use serde::Serialize;
 use super::manifest::{Manifest, Setting};
 use super::outcome::{RunResult, RunStatus};
 use super::runner::runs_dir;
+use crate::NoiseMode;
 use crate::error::{Error, Result};
 use crate::evaluation::percentile;
 
@@ -72,7 +73,7 @@ pub struct CellSummary {
     /// Its settings.
     pub settings: Vec<Setting>,
     /// Its noise.
-    pub noise: String,
+    pub noise: NoiseMode,
     /// Runs in the manifest.
     pub runs: usize,
     /// Runs done.
@@ -119,7 +120,7 @@ pub fn merge(dir: &Path) -> Result<CampaignSummary> {
                     cell: run.cell.clone(),
                     scenario: run.scenario.display().to_string(),
                     settings: run.settings.clone(),
-                    noise: run.noise.clone(),
+                    noise: run.noise,
                     runs: 0,
                     done: 0,
                     failed: 0,

@@ -12,7 +12,6 @@ use super::manifest::{Manifest, RunEntry};
 use super::outcome::{RunResult, RunStatus};
 use super::shard::Shard;
 use super::spec::CampaignSpec;
-use crate::NoiseMode;
 use crate::error::{Error, Result};
 use crate::experiment::{Backend, Experiment, Outputs};
 
@@ -192,10 +191,7 @@ fn run_one(run: &RunEntry, runs_dir: &Path) -> Result<RunStatus> {
 fn experiment(run: &RunEntry) -> Result<Experiment> {
     let mut experiment = Experiment::load(&run.scenario)?
         .with_seed(run.seed)
-        .with_noise(match run.noise.as_str() {
-            "none" => NoiseMode::None,
-            _ => NoiseMode::Default,
-        });
+        .with_noise(run.noise);
     for setting in &run.settings {
         experiment = experiment.with_field(&setting.field, setting.value.clone())?;
     }

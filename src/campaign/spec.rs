@@ -23,6 +23,8 @@ use std::path::{Path, PathBuf};
 
 use serde::Deserialize;
 
+use crate::NoiseMode;
+
 use super::manifest::{Manifest, RunEntry, Setting};
 use super::seeds::{fnv1a, mix, unit};
 use crate::error::{Error, Result};
@@ -46,7 +48,7 @@ pub struct CampaignSpec {
     pub scenarios: Vec<PathBuf>,
     /// The sensor noise of each cell: `default` or `none`. Default `["default"]`.
     #[serde(default = "default_noise")]
-    pub noise: Vec<String>,
+    pub noise: Vec<NoiseMode>,
     /// Every combination of these field values (dotted scenario paths).
     #[serde(default)]
     pub grid: BTreeMap<String, Vec<toml::Value>>,
@@ -73,8 +75,8 @@ fn one() -> u32 {
     1
 }
 
-fn default_noise() -> Vec<String> {
-    vec!["default".to_owned()]
+fn default_noise() -> Vec<NoiseMode> {
+    vec![NoiseMode::Default]
 }
 
 impl CampaignSpec {
@@ -101,16 +103,6 @@ impl CampaignSpec {
         }
         if self.noise.is_empty() {
             return bad("noise", "at least one of \"default\", \"none\"");
-        }
-        if let Some(noise) = self
-            .noise
-            .iter()
-            .find(|n| !["default", "none"].contains(&n.as_str()))
-        {
-            return Err((
-                "noise".into(),
-                format!("{noise:?}: \"default\" or \"none\""),
-            ));
         }
         if let Some((field, _)) = self.grid.iter().find(|(_, values)| values.is_empty()) {
             return Err((format!("grid.\"{field}\""), "no values".into()));
@@ -147,7 +139,7 @@ impl CampaignSpec {
             let label = scenario.display().to_string();
             for settings in self.cells(&label) {
                 for noise in &self.noise {
-                    let cell = cell_key(&label, &settings, noise);
+                    let cell = cell_key(&label, &settings, *noise);
                     for replicate in 0..self.replicates {
                         let id = format!("{:012x}-r{replicate}", fnv1a(cell.as_bytes()) >> 16);
                         runs.push(RunEntry {
@@ -156,7 +148,7 @@ impl CampaignSpec {
                             cell: cell.clone(),
                             scenario: scenario_path.clone(),
                             settings: settings.clone(),
-                            noise: noise.clone(),
+                            noise: *noise,
                             replicate,
                         });
                         if runs.len() > MAX_RUNS {
@@ -233,7 +225,7 @@ impl CampaignSpec {
 }
 
 /// A cell's canonical name: the scenario, each setting in field order, and the noise.
-fn cell_key(scenario: &str, settings: &[Setting], noise: &str) -> String {
+fn cell_key(scenario: &str, settings: &[Setting], noise: NoiseMode) -> String {
     let mut key = format!("scenario={scenario}");
     for setting in settings {
         key.push_str(&format!(";{}={}", setting.field, setting.value));
@@ -311,16 +303,25 @@ mod tests {
     }
 
     #[test]
+    fn a_noise_that_is_neither_says_which_are() {
+        let err = toml::from_str::<CampaignSpec>(
+            "name = \"x\"\nscenarios = [\"a\"]\nnoise = [\"loud\"]\n",
+        )
+        .expect_err("loud");
+        let message = err.to_string();
+        assert!(
+            message.contains("loud") && message.contains("none") && message.contains("default"),
+            "{message}"
+        );
+    }
+
+    #[test]
     fn a_bad_campaign_says_which_field() {
         for (text, field) in [
             ("name = \"x\"\nscenarios = []\n", "scenarios"),
             (
                 "name = \"x\"\nscenarios = [\"a\"]\nreplicates = 0\n",
                 "replicates",
-            ),
-            (
-                "name = \"x\"\nscenarios = [\"a\"]\nnoise = [\"loud\"]\n",
-                "noise",
             ),
             (
                 "name = \"x\"\nscenarios = [\"a\"]\n[grid]\n\"y\" = []\n",
