@@ -8,7 +8,8 @@ use crawler_robot::devices::TrackSpeeds;
 use crawler_sim::{NoiseMode, SimBackend, SimWorld};
 
 use crate::error::{Error, Result};
-use crate::experiment::{Backend, Experiment, Outputs};
+use crate::experiment::{Backend, Experiment};
+use crate::outputs::Outputs;
 use crate::outputs::RecordOptions;
 use crate::session::Loaded;
 
@@ -280,7 +281,7 @@ fn experiments(paths: &[PathBuf], runs: usize, record: bool) -> Result<String> {
         let mut rtf = Vec::with_capacity(runs);
         for _ in 0..runs {
             let start = Instant::now();
-            let outcome = experiment.run(&Backend::Twin, &outputs)?;
+            let outcome = experiment.run(&Backend::Twin, outputs.sinks(experiment.loaded())?)?;
             let elapsed = start.elapsed().as_secs_f64();
             wall_s.push(elapsed);
             rtf.push(outcome.report.header().sim_time_s / elapsed);

@@ -10,6 +10,7 @@ pub mod evaluation;
 pub mod experiment;
 pub mod formats;
 pub mod outputs;
+pub mod run_folder;
 pub mod serve;
 pub mod session;
 pub mod study;
@@ -18,8 +19,11 @@ pub mod truth;
 pub use crawler_sim::NoiseMode;
 pub use crawler_sim::profile::{ErrorSource, ProfileName};
 pub use error::{Error, Result};
-pub use experiment::{Backend, Experiment, Outputs, RunOutcome, replay};
+pub use evaluation::Evaluation;
+pub use experiment::{Backend, Experiment, RunEnd, RunOutcome, RunSink};
 pub use formats::{NoiseLabel, RunHeader, RunReport};
+pub use outputs::Outputs;
+pub use run_folder::{RunDir, ScanLogFile, replay};
 
 /// The pages of `docs/`, for rustdoc only: their code blocks compile and run as doctests,
 /// as the README's do, so no snippet in the documentation goes stale unseen.

@@ -23,7 +23,8 @@ use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
 use crawler_robot::kinematics::ArmCalibration;
-use crawler_twin::experiment::{Backend, Experiment, Outputs};
+use crawler_twin::Outputs;
+use crawler_twin::experiment::{Backend, Experiment};
 use crawler_twin::outputs::RecordOptions;
 use crawler_twin::{NoiseMode, ProfileName, RunOutcome, RunReport, bench, check, serve};
 
@@ -752,7 +753,7 @@ fn run(
         link_summary,
         warnings,
         ..
-    } = experiment.run(&backend, &outputs)?;
+    } = experiment.run(&backend, outputs.sinks(experiment.loaded())?)?;
     for warning in &warnings {
         eprintln!("warning: {warning}");
     }

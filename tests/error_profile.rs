@@ -377,12 +377,9 @@ fn calibrated_from_sweeps(
     crawler_twin::experiment::CalibrationOutcome,
 ) {
     let dir = tempfile::tempdir().expect("temp dir");
-    let outputs = crawler_twin::Outputs {
-        dir: Some(dir.path().to_owned()),
-        ..Default::default()
-    };
+    let sinks = crawler_twin::run_folder::folder_sinks(dir.path()).expect("run folder");
     robot("scenarios/calibration.toml")
-        .run(&crawler_twin::Backend::Twin, &outputs)
+        .run(&crawler_twin::Backend::Twin, sinks)
         .unwrap_or_else(|err| panic!("{err}"));
     let outcome =
         crawler_twin::experiment::calibrate(dir.path()).unwrap_or_else(|err| panic!("{err}"));

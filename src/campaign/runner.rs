@@ -13,7 +13,8 @@ use super::outcome::{RunResult, RunStatus};
 use super::shard::Shard;
 use super::spec::CampaignSpec;
 use crate::error::{Error, Result};
-use crate::experiment::{Backend, Experiment, Outputs};
+use crate::experiment::{Backend, Experiment};
+use crate::run_folder::folder_sinks;
 
 /// How a campaign is to run.
 #[derive(Debug, Clone)]
@@ -153,16 +154,9 @@ fn run_one(run: &RunEntry, runs_dir: &Path) -> Result<RunStatus> {
         std::fs::remove_dir_all(&temporary).map_err(Error::io("removing", &temporary))?;
     }
     std::fs::create_dir_all(&temporary).map_err(Error::io("creating", &temporary))?;
-    let (status, figures) = match experiment(run).and_then(|experiment| {
-        experiment.run(
-            &Backend::Twin,
-            &Outputs {
-                dir: Some(temporary.clone()),
-                record: Default::default(),
-                mcap: None,
-            },
-        )
-    }) {
+    let (status, figures) = match experiment(run)
+        .and_then(|experiment| experiment.run(&Backend::Twin, folder_sinks(&temporary)?))
+    {
         Ok(outcome) => {
             let report = serde_json::to_value(&outcome.report)
                 .map_err(|err| Error::format(format!("run {}", run.id), err))?;

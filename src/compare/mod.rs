@@ -7,6 +7,12 @@
 //!
 //! Every rig is moved exactly (no servo errors): this compares the mechanisms' geometry,
 //! occlusion by the scene and by the robot's own body included, not their calibration.
+//!
+//! Why not through the session: the session drives the robot's own controller, tracks and
+//! arm, and the nodding, rolling and fixed rigs are not that robot. Each rig's scans are
+//! therefore taken here by the same URG-04LX emulation the twin's backend uses, and kept
+//! in the run's formats (`ScanLine` with its truth, a `RunHeader`), so the same
+//! `evaluate_sensing` measures every rig as it measures a run.
 
 mod report;
 mod rig;

@@ -1,16 +1,17 @@
 //! The library's front door: load a scenario, change what a test needs (seed, noise, any
-//! field), run it on the twin or through the drivers, and get the typed report; replay a
-//! run folder. `twin run`, `twin replay` and `twin bench run` are thin calls into this.
+//! field), run it on the twin or through the drivers with the outputs it is to write (its
+//! sinks), and get the typed report. `twin run` and `twin bench run` are thin calls into
+//! this.
 
 mod calibrate;
 mod definition;
 mod outcome;
 mod overrides;
-mod replay;
 mod run;
+mod sink;
 
 pub use calibrate::{CalibrationOutcome, calibrate};
 pub use definition::Experiment;
-pub use outcome::{Backend, Outputs, RunOutcome};
+pub use outcome::{Backend, RunOutcome};
 pub use overrides::{parse_setting, set_field};
-pub use replay::replay;
+pub use sink::{RunEnd, RunSink};

@@ -1,9 +1,8 @@
-//! What a run is asked for (which robot, which outputs) and what it gives back.
+//! What a run is asked for (which robot) and what it gives back.
 
 use std::path::PathBuf;
 
 use crate::formats::{RunReport, ScanLine};
-use crate::outputs::RecordOptions;
 
 /// Which robot a run drives.
 #[derive(Debug, Clone, Default)]
@@ -18,18 +17,6 @@ pub enum Backend {
         /// The truth log of the `twin serve` behind the devices, to measure against.
         truth_log: Option<PathBuf>,
     },
-}
-
-/// Where a run's outputs go. The default writes nothing.
-#[derive(Debug, Clone, Default)]
-pub struct Outputs {
-    /// The run folder (`report.json`, `cloud.ply`, `scans.jsonl`, trajectories); `None`
-    /// writes no files.
-    pub dir: Option<PathBuf>,
-    /// The rerun recording.
-    pub record: RecordOptions,
-    /// The ROS 2 bag (an MCAP file), written as the run goes; `None` writes none.
-    pub mcap: Option<PathBuf>,
 }
 
 /// What a run gave.

@@ -7,8 +7,8 @@
 mod bag;
 mod cdr;
 mod msg_types;
-mod observer;
 mod ros_msgs;
+mod sink;
 
-pub use observer::{McapObserver, frames, topics};
 pub use ros_msgs::{laser_scan_stamp, ros_range_m};
+pub use sink::{McapSink, frames, topics};

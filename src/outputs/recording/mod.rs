@@ -9,10 +9,10 @@ mod coverage;
 mod framing;
 mod open;
 mod results;
-mod robot_observer;
 pub mod rr;
 mod scans;
 mod scene;
+mod sink;
 mod urdf_visuals;
 
 use std::cell::RefCell;
@@ -24,8 +24,8 @@ use rr::{AsComponents, EntityPath, RecordingStream};
 use crate::error::{Error, Result};
 
 pub use framing::Framing;
-pub use robot_observer::RecordingObserver;
 pub use scans::ScanRecorder;
+pub use sink::RecordingSink;
 
 /// The timeline of simulated (or, on the robot, device) time.
 pub const SIM_TIME: &str = "sim_time";

@@ -24,25 +24,19 @@ const ERROR_BEAM_MARK_M: f64 = 0.12;
 
 /// Logs the scans of a run one by one, keeping the cloud they add up to.
 #[derive(Debug)]
-pub struct ScanRecorder<'a> {
-    recording: &'a Recording,
+pub struct ScanRecorder {
     world_from_map: Isometry3<f64>,
     height_range_m: (f64, f64),
     cloud: Vec<[f32; 3]>,
     cloud_colours: Vec<Rgba32>,
 }
 
-impl<'a> ScanRecorder<'a> {
+impl ScanRecorder {
     /// A recorder placing map-frame scans in the world by `world_from_map` (the twin's truth
     /// of where the robot's map frame lies), colouring heights over `scenario`'s scene.
-    pub fn new(
-        recording: &'a Recording,
-        scenario: &Scenario,
-        world_from_map: Isometry3<f64>,
-    ) -> Self {
+    pub fn new(recording: &Recording, scenario: &Scenario, world_from_map: Isometry3<f64>) -> Self {
         recording.log_static(link_entity("laser"), &rr::TransformAxes3D::new(0.08));
         Self {
-            recording,
             world_from_map,
             height_range_m: height_range_m(scenario),
             cloud: Vec::new(),
@@ -50,9 +44,9 @@ impl<'a> ScanRecorder<'a> {
         }
     }
 
-    /// Logs `scan` at its time and scan index.
-    pub fn record(&mut self, scan: &RecordedScan) {
-        if !self.recording.is_enabled() {
+    /// Logs `scan` into `recording` at its time and scan index.
+    pub fn record(&mut self, recording: &Recording, scan: &RecordedScan) {
+        if !recording.is_enabled() {
             return;
         }
         let world_from_base = self.world_from_map * scan.map_from_base;
@@ -77,14 +71,14 @@ impl<'a> ScanRecorder<'a> {
                 codes.push(rr::components::ClassId::from(code));
             }
         }
-        self.recording.at_scan(scan.scan.stamp, scan.index);
-        self.recording.log(
+        recording.at_scan(scan.scan.stamp, scan.index);
+        recording.log(
             SCAN_ENTITY,
             &rr::Points3D::new(positions.iter().copied())
                 .with_colors(colours.iter().copied())
                 .with_radii([rr::Radius::new_ui_points(2.5)]),
         );
-        self.recording.log(
+        recording.log(
             SCAN_ERRORS_ENTITY,
             &rr::Points3D::new(marks)
                 .with_colors(mark_colours)
@@ -93,13 +87,13 @@ impl<'a> ScanRecorder<'a> {
         );
         self.cloud.extend(positions);
         self.cloud_colours.extend(colours);
-        self.recording.log(
+        recording.log(
             CLOUD_ENTITY,
             &rr::Points3D::new(self.cloud.iter().copied())
                 .with_colors(self.cloud_colours.iter().copied())
                 .with_radii([rr::Radius::new_ui_points(1.5)]),
         );
-        self.recording.log(
+        recording.log(
             format!("{WORLD}/scan_origin"),
             &rr::Points3D::new([to_f32(&Point3::from(world_from_laser.translation.vector))])
                 .with_colors([colors::ROBOT])

@@ -9,6 +9,7 @@ use std::path::{Path, PathBuf};
 use crawler_robot::sensing::RecordedScan;
 
 use crate::error::{Error, Result};
+use crate::experiment::{RunEnd, RunSink};
 use crate::formats::{ScanLine, append_scan_line};
 use crate::session::RunObserver;
 
@@ -67,5 +68,11 @@ impl RunObserver for ScanLogFile {
 
     fn scans_kept_in(&self) -> Option<PathBuf> {
         Some(self.path.clone())
+    }
+}
+
+impl RunSink for ScanLogFile {
+    fn finish(self: Box<Self>, end: &RunEnd<'_>) -> Result<()> {
+        (*self).finish(&end.record.lines)
     }
 }

@@ -8,11 +8,12 @@ use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use crawler_sim::scenario::Scenario;
+use nalgebra::Isometry3;
 
+use super::RunDir;
 use crate::error::{Error, Result};
-use crate::evaluation::{evaluate_mapping, evaluate_sensing};
+use crate::evaluation::Evaluation;
 use crate::formats::{RunHeader, RunReport, read_scan_log};
-use crate::outputs::RunDir;
 
 /// Reads the run folder `dir` and writes `dir/replay/{report.json, cloud.ply}` (and, for a
 /// mapping run, the trajectories); returns the report and that folder.
@@ -28,29 +29,24 @@ pub fn replay(dir: &Path) -> Result<(RunReport, PathBuf)> {
     )?;
     let out = RunDir::create(&dir.join("replay"))?;
     header.wall_time_s = 0.0;
-    let report = match &scenario.mapping {
-        Some(spec) => {
-            let origin = match RunReport::read(&report_path)? {
-                RunReport::Mapping(report) => report.map_origin_in_world,
-                RunReport::Sensing(_) => {
-                    return Err(Error::format(
-                        report_path.display(),
-                        "the scenario is a mapping run, the report a sensing run's",
-                    ));
-                }
-            };
-            let mut evaluation =
-                evaluate_mapping(&scenario, spec, &lines, &origin.to_isometry(), header)?;
-            evaluation.report.header.wall_time_s = wall.elapsed().as_secs_f64();
-            out.write_mapping(&evaluation)?;
-            RunReport::Mapping(Box::new(evaluation.report))
-        }
-        None => {
-            let mut evaluation = evaluate_sensing(&scenario, &lines, header)?;
-            evaluation.report.header.wall_time_s = wall.elapsed().as_secs_f64();
-            out.write_sensing(&evaluation)?;
-            RunReport::Sensing(Box::new(evaluation.report))
+    // A mapping run's map frame is the run's, kept in its report; a sensing run's
+    // evaluation places each scan by its own truth and uses none.
+    let world_from_map = if scenario.mapping.is_none() {
+        Isometry3::identity()
+    } else {
+        match RunReport::read(&report_path)? {
+            RunReport::Mapping(report) => report.map_origin_in_world.to_isometry(),
+            RunReport::Sensing(_) => {
+                return Err(Error::format(
+                    report_path.display(),
+                    "the scenario is a mapping run, the report a sensing run's",
+                ));
+            }
         }
     };
+    let mut evaluation = Evaluation::of_run(&scenario, &lines, &world_from_map, header)?;
+    evaluation.header_mut().wall_time_s = wall.elapsed().as_secs_f64();
+    out.write(&evaluation)?;
+    let report = evaluation.report();
     Ok((report, out.path().to_owned()))
 }

@@ -1,28 +1,35 @@
-//! The robot seen through the recording: what the controller commands and reads (track
-//! speeds, joint angles, the accelerometer's tilt) as time series, every scan, and the
-//! robot drawn from its URDF: on the twin at its true pose, on a device from its measured
-//! joint angles and its own estimate of where it stands.
+//! A run seen through the recording: the scene and the robot's model first, then what the
+//! controller commands and reads (track speeds, joint angles, the accelerometer's tilt) as
+//! time series, every scan, and the robot drawn from its URDF (on the twin at its true
+//! pose, on a device from its measured joint angles and its own estimate of where it
+//! stands); at the end the results against the truth and the report.
 
-use crawler_robot::description::RobotDescription;
 use crawler_robot::devices::TrackTravel;
-use crawler_robot::kinematics::{ArmJoints, ArmModel, RobotLinkPoses};
+use crawler_robot::kinematics::{ArmJoints, RobotLinkPoses};
 use crawler_robot::sensing::RecordedScan;
 use crawler_robot::time::Timestamp;
 use nalgebra::{Isometry3, UnitQuaternion};
 
-use super::{Recording, ScanRecorder, colors};
-use crate::session::{RobotEvent, RunObserver, RunStart};
+use super::{Framing, RecordOptions, Recording, ScanRecorder, colors};
+use crate::error::{Error, Result};
+use crate::evaluation::Evaluation;
+use crate::experiment::{RunEnd, RunSink};
+use crate::session::{Loaded, RobotEvent, RunObserver, RunStart};
 
 /// Robot time between two logged true poses: 25 Hz, smooth in the viewer and small.
 const POSE_PERIOD: std::time::Duration = std::time::Duration::from_millis(40);
 
-/// Records a run into a [`Recording`] as the session reports it.
+/// Records a run into a [`Recording`] as the session reports it: the recording's sink.
 #[derive(Debug)]
-pub struct RecordingObserver<'a> {
-    recording: &'a Recording,
+pub struct RecordingSink {
+    recording: Recording,
+    /// The scenario's name, the report's title.
+    title: String,
+    /// What could not be drawn (a mesh), for the run's warnings.
+    warnings: Vec<String>,
     base_from_imu: UnitQuaternion<f64>,
     links: RobotLinkPoses,
-    scans: Option<ScanRecorder<'a>>,
+    scans: Option<ScanRecorder>,
     world_from_map: Isometry3<f64>,
     has_truth: bool,
     /// The robot's own latest estimate of base_link in the map (a device run).
@@ -31,32 +38,28 @@ pub struct RecordingObserver<'a> {
     true_path: Vec<Isometry3<f64>>,
 }
 
-impl<'a> RecordingObserver<'a> {
-    /// An observer logging to `recording` the robot of `description` with arm `arm`;
-    /// `base_from_imu` turns accelerometer samples into the body's tilt.
-    pub fn new(
-        recording: &'a Recording,
-        description: &RobotDescription,
-        arm: &ArmModel,
-        base_from_imu: UnitQuaternion<f64>,
-    ) -> Self {
-        Self {
+impl RecordingSink {
+    /// Opens the recording `options` ask for (nothing, a file, a viewer) for a run of
+    /// `loaded`, and logs its scene, its robot's model and the viewer's layout.
+    pub fn open(options: &RecordOptions, loaded: &Loaded) -> Result<Self> {
+        let scenario = &loaded.scenario;
+        let recording = Recording::open(options, &scenario.name)?;
+        recording.log_scene(scenario);
+        let warnings = recording.log_robot_model(&loaded.description);
+        recording.send_layout(&Framing::of(scenario), scenario.mapping.is_some());
+        Ok(Self {
             recording,
-            base_from_imu,
-            links: RobotLinkPoses::new(description, arm),
+            title: scenario.name.clone(),
+            warnings,
+            base_from_imu: loaded.base_from_imu()?,
+            links: RobotLinkPoses::new(&loaded.description, &loaded.arm),
             scans: None,
             world_from_map: Isometry3::identity(),
             has_truth: false,
             estimated_map_from_base: Isometry3::identity(),
             last_travel: None,
             true_path: Vec::new(),
-        }
-    }
-
-    /// Logs the true base_link path (the twin's) as the `ground_truth` trajectory.
-    pub fn finish(&self) {
-        self.recording
-            .log_trajectory("ground_truth", &self.true_path, colors::TRUTH);
+        })
     }
 
     /// Draws the robot at its measured `joints` and its estimated pose (a device run).
@@ -89,12 +92,12 @@ impl<'a> RecordingObserver<'a> {
     }
 }
 
-impl RunObserver for RecordingObserver<'_> {
+impl RunObserver for RecordingSink {
     fn started(&mut self, start: &RunStart<'_>) {
         self.world_from_map = start.world_from_map;
         self.has_truth = start.has_truth;
         self.scans = Some(ScanRecorder::new(
-            self.recording,
+            &self.recording,
             start.scenario,
             start.world_from_map,
         ));
@@ -104,7 +107,7 @@ impl RunObserver for RecordingObserver<'_> {
         if !self.recording.is_enabled() {
             return;
         }
-        let recording = self.recording;
+        let recording = &self.recording;
         match *event {
             RobotEvent::TracksCommanded(speeds) => {
                 recording.at_time(at);
@@ -169,7 +172,7 @@ impl RunObserver for RecordingObserver<'_> {
 
     fn scan(&mut self, scan: &RecordedScan) {
         if let Some(scans) = &mut self.scans {
-            scans.record(scan);
+            scans.record(&self.recording, scan);
         }
         if !self.has_truth && self.recording.is_enabled() {
             self.estimated_map_from_base = scan.map_from_base;
@@ -185,5 +188,34 @@ impl RunObserver for RecordingObserver<'_> {
 
     fn pose_period(&self) -> Option<std::time::Duration> {
         self.recording.is_enabled().then_some(POSE_PERIOD)
+    }
+}
+
+impl RunSink for RecordingSink {
+    fn finish(self: Box<Self>, end: &RunEnd<'_>) -> Result<()> {
+        let recording = &self.recording;
+        recording.log_trajectory("ground_truth", &self.true_path, colors::TRUTH);
+        match end.evaluation {
+            Evaluation::Mapping(mapping) => recording.log_mapping(mapping),
+            Evaluation::Sensing(sensing) => {
+                recording.log_references(end.record.end, &sensing.report.reference_points);
+            }
+        }
+        recording.log_report_text(&self.title, &end.report.table());
+        self.recording.finish()
+    }
+
+    fn failed(self: Box<Self>, error: &Error) {
+        // The recording keeps what the run did, and says how it ended; the run's error is
+        // the one to report, so the recording's own is dropped.
+        self.recording
+            .log_trajectory("ground_truth", &self.true_path, colors::TRUTH);
+        self.recording
+            .log_report_text(&self.title, &format!("the run failed: {error}\n"));
+        let _ = self.recording.finish();
+    }
+
+    fn warnings(&self) -> Vec<String> {
+        self.warnings.clone()
     }
 }

@@ -11,10 +11,13 @@ use crawler_robot::time::Timestamp;
 use nalgebra::Isometry3;
 
 use crate::error::{Error, Result};
-use crate::evaluation::{MappingEvaluation, SensingEvaluation};
+use crate::evaluation::{Evaluation, MappingEvaluation, SensingEvaluation};
+use crate::experiment::{RunEnd, RunSink};
 use crate::formats::{RunReport, write_tum};
+use crate::session::RunObserver;
 
-/// A run's output folder.
+/// A run's output folder; as a sink it writes the report, the cloud and the trajectories
+/// once the run is evaluated.
 #[derive(Debug, Clone)]
 pub struct RunDir {
     path: PathBuf,
@@ -37,6 +40,15 @@ impl RunDir {
     /// `name` in the folder.
     pub fn file(&self, name: &str) -> PathBuf {
         self.path.join(name)
+    }
+
+    /// Writes what `evaluation` measured: the report, the cloud and, for a mapping run, the
+    /// trajectories.
+    pub fn write(&self, evaluation: &Evaluation) -> Result<()> {
+        match evaluation {
+            Evaluation::Sensing(sensing) => self.write_sensing(sensing),
+            Evaluation::Mapping(mapping) => self.write_mapping(mapping),
+        }
     }
 
     /// Writes `report.json` and `cloud.ply` of a sensing run.
@@ -81,5 +93,14 @@ impl RunDir {
         let timed: Vec<(Timestamp, Isometry3<f64>)> =
             stamps.iter().copied().zip(poses.iter().copied()).collect();
         write_tum(BufWriter::new(file), &timed).map_err(Error::io("writing", &path))
+    }
+}
+
+/// The folder sees nothing of the run as it goes.
+impl RunObserver for RunDir {}
+
+impl RunSink for RunDir {
+    fn finish(self: Box<Self>, end: &RunEnd<'_>) -> Result<()> {
+        self.write(end.evaluation)
     }
 }

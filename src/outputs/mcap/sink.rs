@@ -11,8 +11,8 @@ use std::collections::BTreeMap;
 use std::path::Path;
 use std::time::Duration;
 
-use crawler_robot::description::{JointType, RobotDescription};
-use crawler_robot::kinematics::{ArmJoints, ArmModel, RobotLinkPoses};
+use crawler_robot::description::JointType;
+use crawler_robot::kinematics::{ArmJoints, RobotLinkPoses};
 use crawler_robot::mapper::MappingMethod;
 use crawler_robot::sensing::{RecordedScan, scan_points};
 use crawler_robot::time::Timestamp;
@@ -23,10 +23,11 @@ use super::msg_types::{
     CLOCK, IMU, JOINT_STATE, LASER_SCAN, ODOMETRY, POINT_CLOUD2, STRING, TF_MESSAGE,
 };
 use super::ros_msgs::{self, StampedTransform};
-use crate::error::Result;
+use crate::error::{Error, Result};
 use crate::evaluation::MappingEvaluation;
+use crate::experiment::{RunEnd, RunSink};
 use crate::formats::ScanLine;
-use crate::session::{RobotEvent, RunObserver, RunStart};
+use crate::session::{Loaded, RobotEvent, RunObserver, RunStart};
 
 /// Robot time between two true poses and two `/clock` messages: 25 Hz.
 const TRUTH_PERIOD: Duration = Duration::from_millis(40);
@@ -101,9 +102,9 @@ struct JointFrame {
     moving: bool,
 }
 
-/// Writes a run into a ROS 2 MCAP file as the session reports it.
+/// Writes a run into a ROS 2 MCAP file as the session reports it: the bag's sink.
 #[derive(Debug)]
-pub struct McapObserver {
+pub struct McapSink {
     bag: RosBag,
     urdf: String,
     links: RobotLinkPoses,
@@ -118,20 +119,16 @@ pub struct McapObserver {
     end: Timestamp,
 }
 
-impl McapObserver {
-    /// A bag at `path` of the robot of `description` with arm `arm`; `base_from_imu` is the
-    /// accelerometer's axes in base_link.
-    pub fn create(
-        path: &Path,
-        description: &RobotDescription,
-        arm: &ArmModel,
-        base_from_imu: UnitQuaternion<f64>,
-    ) -> Result<Self> {
+impl McapSink {
+    /// A bag at `path` of a run of `loaded`'s robot.
+    pub fn create(path: &Path, loaded: &Loaded) -> Result<Self> {
+        let description = &loaded.description;
+        let base_from_imu = loaded.base_from_imu()?;
         let bag = RosBag::create(path)?;
         let base_from_imu_link = description
             .fixed_transform(frames::BASE_LINK, frames::IMU_LINK)
             .map_or_else(UnitQuaternion::identity, |pose| pose.rotation);
-        let links = RobotLinkPoses::new(description, arm);
+        let links = RobotLinkPoses::new(description, &loaded.arm);
         let known: Vec<String> = links
             .base_from_links(ArmJoints::default())
             .into_iter()
@@ -334,7 +331,7 @@ impl McapObserver {
     }
 }
 
-impl RunObserver for McapObserver {
+impl RunObserver for McapSink {
     fn started(&mut self, start: &RunStart<'_>) {
         self.world_from_map = start.world_from_map;
         self.has_truth = start.has_truth;
@@ -468,5 +465,20 @@ impl RunObserver for McapObserver {
 
     fn pose_period(&self) -> Option<Duration> {
         Some(TRUTH_PERIOD)
+    }
+}
+
+impl RunSink for McapSink {
+    fn finish(self: Box<Self>, end: &RunEnd<'_>) -> Result<()> {
+        (*self).finish(
+            &end.record.lines,
+            end.evaluation.as_mapping(),
+            end.record.end,
+        )
+    }
+
+    fn failed(self: Box<Self>, _error: &Error) {
+        // What was streamed stays readable; the run's error is the one to report.
+        let _ = self.bag.finish();
     }
 }
