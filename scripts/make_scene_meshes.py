@@ -2,7 +2,7 @@
 """Writes the small test meshes and height map under scenarios/meshes/ (committed; run
 again only to change them): a chamfered block as an OBJ with one named group per face, a
 wedge as an ASCII STL, a pyramid as an ASCII PLY, and a 33 x 33 16-bit grayscale PNG of
-two mounds (and tests/data/rgb.png, a colour image a height map must refuse). Every solid is convex, so each triangle is wound counter-clockwise seen from
+two mounds (and twin/tests/data/rgb.png, a colour image a height map must refuse). Every solid is convex, so each triangle is wound counter-clockwise seen from
 outside by turning it to face away from the solid's centroid. Standard library only."""
 import math
 import os
@@ -150,8 +150,8 @@ def main():
             f.write(text)
     with open(os.path.join(OUT, "mounds.png"), "wb") as f:
         f.write(mounds_png())
-    # A colour image, which a height map must not be (tests/scene_files.rs).
-    data = os.path.join(os.path.dirname(OUT), "..", "tests", "data")
+    # A colour image, which a height map must not be (twin/tests/scene_files.rs).
+    data = os.path.join(os.path.dirname(OUT), "..", "twin", "tests", "data")
     os.makedirs(data, exist_ok=True)
     with open(os.path.join(data, "rgb.png"), "wb") as f:
         f.write(png_file(2, 2, 8, 2, [bytes(6), bytes(6)]))

@@ -8,9 +8,7 @@ use crawler_robot::devices::TrackSpeeds;
 use crawler_sim::{NoiseMode, SimBackend, SimWorld};
 
 use crate::error::{Error, Result};
-use crate::experiment::{Backend, Experiment};
-use crate::outputs::Outputs;
-use crate::outputs::RecordOptions;
+use crate::experiment::{Backend, Experiment, RunSink};
 use crate::session::Loaded;
 
 /// What to measure.
@@ -48,21 +46,22 @@ pub enum Bench {
         /// Registrations per batch.
         batch: u32,
     },
-    /// Whole experiments (`twin run`, outputs written under out/bench/): wall time and
-    /// real-time factor.
+    /// Whole experiments (`twin run`, with the sinks `open_sinks` opens on the folder
+    /// out/bench/<name>): wall time and real-time factor.
     Run {
         /// The scenario files.
         scenarios: Vec<PathBuf>,
         /// Number of runs of each.
         runs: usize,
-        /// Also write each run's rerun recording (out/bench/<name>/run.rrd), to measure
-        /// what recording costs.
-        record: bool,
     },
 }
 
-/// Runs the benchmark; its medians, one line per measurement.
-pub fn run(bench: &Bench) -> Result<String> {
+/// Opens the sinks of one benchmarked run of an experiment, given its folder.
+pub type OpenSinks<'a> = dyn Fn(&Experiment, &Path) -> Result<Vec<Box<dyn RunSink>>> + 'a;
+
+/// Runs the benchmark; its medians, one line per measurement. A whole-run benchmark's runs
+/// write what `open_sinks` opens (their cost is part of the run's).
+pub fn run(bench: &Bench, open_sinks: &OpenSinks<'_>) -> Result<String> {
     match bench {
         Bench::Physics {
             scenario,
@@ -79,11 +78,7 @@ pub fn run(bench: &Bench) -> Result<String> {
             runs,
             batch,
         } => icp(*point_to_point, *runs, *batch),
-        Bench::Run {
-            scenarios,
-            runs,
-            record,
-        } => experiments(scenarios, *runs, *record),
+        Bench::Run { scenarios, runs } => experiments(scenarios, *runs, open_sinks),
     }
 }
 
@@ -261,7 +256,7 @@ fn icp(point_to_point: bool, runs: usize, batch: u32) -> Result<String> {
     ))
 }
 
-fn experiments(paths: &[PathBuf], runs: usize, record: bool) -> Result<String> {
+fn experiments(paths: &[PathBuf], runs: usize, open_sinks: &OpenSinks<'_>) -> Result<String> {
     at_least_one("--runs", runs)?;
     let mut lines = Vec::new();
     for path in paths {
@@ -269,19 +264,11 @@ fn experiments(paths: &[PathBuf], runs: usize, record: bool) -> Result<String> {
         let out = Path::new("out")
             .join("bench")
             .join(&experiment.scenario().name);
-        let outputs = Outputs {
-            record: RecordOptions {
-                rrd: record.then(|| out.join("run.rrd")),
-                spawn: false,
-            },
-            dir: Some(out),
-            mcap: None,
-        };
         let mut wall_s = Vec::with_capacity(runs);
         let mut rtf = Vec::with_capacity(runs);
         for _ in 0..runs {
             let start = Instant::now();
-            let outcome = experiment.run(&Backend::Twin, outputs.sinks(experiment.loaded())?)?;
+            let outcome = experiment.run(&Backend::Twin, open_sinks(&experiment, &out)?)?;
             let elapsed = start.elapsed().as_secs_f64();
             wall_s.push(elapsed);
             rtf.push(outcome.report.header().sim_time_s / elapsed);

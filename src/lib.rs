@@ -1,17 +1,24 @@
 #![doc = include_str!("../README.md")]
+//!
+//! # This crate
+//!
+//! `crawler-twin` is the experiment library: scenarios loaded and changed, run on the twin
+//! or through the drivers by the one session loop, evaluated against the truth, written
+//! through [`RunSink`]s, studied over seeds and compared with other rigs. It depends on
+//! `crawler-robot`, `crawler-sim` and serde's formats only; the rerun recording and the
+//! ROS 2 bag (`crawler-outputs`), the virtual hardware (`crawler-virtual-hw`), campaigns
+//! (`crawler-campaign`) and the `twin` program (`crawler-twin-cli`) build on it, and
+//! nothing here names them.
 #![warn(missing_docs)]
 
 pub mod bench;
-pub mod campaign;
 pub mod check;
 pub mod compare;
 mod error;
 pub mod evaluation;
 pub mod experiment;
 pub mod formats;
-pub mod outputs;
 pub mod run_folder;
-pub mod serve;
 pub mod session;
 pub mod study;
 pub mod truth;
@@ -22,7 +29,6 @@ pub use error::{Error, Result};
 pub use evaluation::Evaluation;
 pub use experiment::{Backend, Experiment, RunEnd, RunOutcome, RunSink};
 pub use formats::{NoiseLabel, RunHeader, RunReport};
-pub use outputs::Outputs;
 pub use run_folder::{RunDir, ScanLogFile, replay};
 
 /// The pages of `docs/`, for rustdoc only: their code blocks compile and run as doctests,

@@ -14,11 +14,13 @@
 //! in the run's formats (`ScanLine` with its truth, a `RunHeader`), so the same
 //! `evaluate_sensing` measures every rig as it measures a run.
 
+mod observer;
 mod report;
 mod rig;
 mod scans;
 mod stand;
 
+pub use observer::{CompareObserver, RigView};
 pub use report::{Comparison, ReferenceOutcome, RigResult, StandoffStep};
 pub use rig::{LoadedRig, PlannedScan, Rig};
 pub use stand::{Stand, body_front_m, stand_at};
@@ -32,19 +34,18 @@ use crate::evaluation::{
 };
 use crate::experiment::Experiment;
 use crate::formats::{NoiseLabel, RunHeader};
-use crate::outputs::{RecordOptions, Recording};
 use scans::{take_scans, world_points};
 
 /// A rig sees the standoff face at a stand when it covers at least this fraction of it.
 pub const SEEN_FRACTION: f64 = 0.01;
 
 /// Runs the comparison of `rigs` in `experiment`'s scene (its seed and noise; its error
-/// profile is not used: every rig is exact), recording each rig's cloud and coverage when
-/// `record` asks.
+/// profile is not used: every rig is exact), showing `observer` each rig's cloud and
+/// coverage at the first stand and the comparison at the end.
 pub fn compare(
     experiment: &Experiment,
     rigs: &[Rig],
-    record: &RecordOptions,
+    observer: &mut dyn CompareObserver,
 ) -> Result<Comparison> {
     if rigs.is_empty() {
         return Err(Error::setting("--rigs", "name at least one rig"));
@@ -69,8 +70,7 @@ pub fn compare(
         .iter()
         .map(|&rig| LoadedRig::load(rig, loaded).map(|model| (rig, model)))
         .collect::<Result<Vec<_>>>()?;
-    let recording = Recording::open(record, &format!("{} compare", scenario.name))?;
-    recording.log_scene(scenario);
+    observer.started(scenario);
 
     let steps = (spec.standoff.max_backing_mm / spec.standoff.step_mm).floor() as usize;
     let mut results: Vec<RigResult> = Vec::with_capacity(rigs.len());
@@ -123,7 +123,13 @@ pub fn compare(
                             .into()
                     })
                     .collect();
-                recording.log_rig(rig.name(), &points, &sensors, &grids, &on_faces);
+                observer.rig(&RigView {
+                    rig: *rig,
+                    points: &points,
+                    sensors: &sensors,
+                    grids: &grids,
+                    on_faces: &on_faces,
+                });
                 results.push(RigResult::new(
                     *rig,
                     &taken,
@@ -154,8 +160,7 @@ pub fn compare(
         border: spec.standoff.border.to_string(),
         rigs: results,
     };
-    recording.log_report_text(&format!("{} compare", scenario.name), &comparison.table());
-    recording.finish()?;
+    observer.finished(&comparison)?;
     Ok(comparison)
 }
 

@@ -3,7 +3,7 @@
 //! so the time a scan's step 0 passed in the twin is known on the host's time line too.
 
 use crate::formats::{ScanLine, TruthLog};
-use crate::truth::monotonic_ns;
+use crawler_robot::monotonic::monotonic_ns;
 
 use super::robot::HostClockState;
 

@@ -2,9 +2,7 @@
 //! into the robot's map frame for evaluation, and attached to a run's scans.
 
 mod map_truth;
-mod monotonic;
 mod scan_truths;
 
 pub use map_truth::{MapTruth, nominal_start};
-pub use monotonic::monotonic_ns;
 pub use scan_truths::{TruthSource, attach_truth};

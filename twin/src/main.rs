@@ -1,0 +1,818 @@
+//! `twin`: the crawler digital twin's command-line program: arguments in, the library's
+//! results printed, an exit code out.
+//!
+//! Role and layers: the top of the workspace. It depends on every crate below it (the
+//! experiment library, the outputs, the virtual hardware, campaigns) and on `clap`; none
+//! depends on it. Its tests (`tests/`) are the workspace's scenario tests: they run the
+//! program as a user would and link the libraries as a user's own test would.
+
+/// Prints a line on stdout; a closed stdout (`twin run ... | head`) ends the output, not
+/// the program with a panic.
+macro_rules! outln {
+    ($($arg:tt)*) => {{
+        use std::io::Write as _;
+        let _ = writeln!(std::io::stdout(), $($arg)*);
+    }};
+}
+
+/// [`outln`] without the line end.
+macro_rules! out {
+    ($($arg:tt)*) => {{
+        use std::io::Write as _;
+        let _ = write!(std::io::stdout(), $($arg)*);
+    }};
+}
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use clap::{Parser, Subcommand};
+use crawler_outputs::{CompareRecording, Outputs, RecordOptions};
+use crawler_robot::kinematics::ArmCalibration;
+use crawler_twin::experiment::{Backend, Experiment};
+use crawler_twin::{NoiseMode, ProfileName, RunOutcome, RunReport, bench, check};
+use crawler_virtual_hw as serve;
+
+/// The digital twin of a tracked rescue robot with an arm-mounted Hokuyo URG-04LX.
+#[derive(Debug, Parser)]
+#[command(name = "twin", version, about, long_about = None)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Debug, Subcommand)]
+enum Command {
+    /// Load a scenario and the robot it names, build the world, step it briefly, and print
+    /// a summary (bodies, joints, masses, sensor height range) or what is wrong.
+    Check {
+        /// The scenario file, e.g. scenarios/flat.toml.
+        scenario: PathBuf,
+        /// Simulated time to step after building, s.
+        #[arg(long, default_value_t = 0.5)]
+        settle_s: f64,
+    },
+    /// Run a paper experiment on the twin: the sensing controller, eq. (1), and the
+    /// evaluation against ground truth; prints the table and writes report.json, cloud.ply
+    /// and scans.jsonl.
+    Run {
+        /// The scenario file, e.g. scenarios/valley.toml.
+        scenario: PathBuf,
+        /// Output folder [default: out/<scenario name>/].
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Seed of the sensor noise.
+        #[arg(long, default_value_t = 0)]
+        seed: u64,
+        /// Sensor noise: `none` gives exact ranges (still integer mm, still error codes).
+        #[arg(long, value_parser = noise_parser(), default_value_t = NoiseMode::Default)]
+        noise: NoiseMode,
+        /// Error profile: `ideal` (the exact twin) or `real` (the paper's robot: servos
+        /// without feedback, calibration errors, range bias, mixed pixels, accelerometer
+        /// misalignment) [default: the scenario's `[profile]`, else ideal].
+        #[arg(long, value_enum)]
+        profile: Option<Profile>,
+        /// This robot's kinematic calibration (`twin calibrate`'s calibration.toml): eq. (1)
+        /// and the tilt estimate use it.
+        #[arg(long, value_name = "FILE")]
+        calibration: Option<PathBuf>,
+        /// Write a rerun recording of the run to FILE (.rrd), as the run goes.
+        #[arg(long, value_name = "FILE")]
+        rrd: Option<PathBuf>,
+        /// Start a rerun viewer (`rerun` on PATH, version 0.36.3) and stream the run to it.
+        #[arg(long)]
+        spawn: bool,
+        /// Write the run as a ROS 2 bag to FILE (.mcap: LaserScan, PointCloud2, TF,
+        /// JointState, Imu, Odometry per mapping method, the URDF, /clock), as the run goes.
+        #[arg(long, value_name = "FILE")]
+        mcap: Option<PathBuf>,
+        /// Which robot: the twin, in process (`sim`), or devices through the real drivers
+        /// (`hw`: the robot, or `twin serve`), as `--hw DEVICES.toml` says.
+        #[arg(long, value_enum, default_value_t = BackendKind::Sim)]
+        backend: BackendKind,
+        /// How to reach the devices, for `--backend hw`.
+        #[arg(long, value_name = "DEVICES.toml", required_if_eq("backend", "hw"))]
+        hw: Option<PathBuf>,
+        /// For `--backend hw` against `twin serve --truth-log FILE`: measure the run against
+        /// that ground truth (without it, the scenario's nominal start pose stands in).
+        #[arg(long, value_name = "FILE", requires = "hw")]
+        truth: Option<PathBuf>,
+    },
+    /// Run the twin as the robot's hardware: its URG-04LX (SCIP 2.0), base MCU and arm MCU
+    /// on loopback TCP, the simulation in real time (or --speed times faster).
+    Serve {
+        /// The scenario file.
+        scenario: PathBuf,
+        /// Serve the devices on pseudo-terminals (their paths are printed) instead of TCP.
+        #[arg(long)]
+        pty: bool,
+        /// Write the ground truth of every scan served to FILE (for `twin run --truth`).
+        #[arg(long, value_name = "FILE")]
+        truth_log: Option<PathBuf>,
+        /// The URG-04LX's address.
+        #[arg(long, default_value = "127.0.0.1:10940")]
+        urg_tcp: std::net::SocketAddr,
+        /// The base MCU's address.
+        #[arg(long, default_value = "127.0.0.1:10941")]
+        base_tcp: std::net::SocketAddr,
+        /// The arm MCU's address.
+        #[arg(long, default_value = "127.0.0.1:10942")]
+        arm_tcp: std::net::SocketAddr,
+        /// Simulated seconds per wall-clock second (set time_scale in DEVICES.toml to the
+        /// same).
+        #[arg(long, default_value_t = 1.0)]
+        speed: f64,
+        /// Seed of the sensor noise.
+        #[arg(long, default_value_t = 0)]
+        seed: u64,
+        /// Sensor noise.
+        #[arg(long, value_parser = noise_parser(), default_value_t = NoiseMode::Default)]
+        noise: NoiseMode,
+        /// Error profile of the twin behind the devices [default: the scenario's]; give
+        /// `twin run` the same, so the host's feedback matches its servos.
+        #[arg(long, value_enum)]
+        profile: Option<Profile>,
+        /// Stop after this many wall-clock seconds (default: run until killed).
+        #[arg(long)]
+        duration_s: Option<f64>,
+        /// Fault: probability that a reply byte is lost.
+        #[arg(long, default_value_t = 0.0)]
+        drop_byte: f64,
+        /// Fault: probability that a reply byte has a bit flipped.
+        #[arg(long, default_value_t = 0.0)]
+        flip_bit: f64,
+        /// Fault: delay before every reply, ms.
+        #[arg(long, default_value_t = 0)]
+        delay_ms: u64,
+        /// Fault: drop every device's link once, this many wall-clock seconds in (the
+        /// drivers reconnect).
+        #[arg(long)]
+        drop_link_after_s: Option<f64>,
+        /// The link every device talks over: `direct` (at once), `usb` (full speed, 1 ms
+        /// frames) or `bluetooth[:baud=115200,per=0,dropout_every_s=0,dropout_s=0.5]` (a
+        /// serial adapter pair, as the paper's robot).
+        #[arg(long, default_value = "direct")]
+        link: serve::LinkModel,
+        /// The URG-04LX's link, if not `--link`'s (a URG on USB, the MCUs on Bluetooth).
+        #[arg(long)]
+        urg_link: Option<serve::LinkModel>,
+    },
+    /// Run an experiment on the twin over seeds 0..N (each a robot of its error profile,
+    /// with its own noise) and print, mean and 5..95 %: for a sensing experiment each
+    /// reference point's error ratio beside the paper's, for a mapping run each method's
+    /// ATE, drift, map error and rejected scans; `--json FILE` writes the study.
+    Study {
+        /// The scenario file, e.g. scenarios/valley.toml.
+        scenario: PathBuf,
+        /// Number of seeds.
+        #[arg(long, default_value_t = 16)]
+        seeds: u64,
+        /// Error profile [default: the scenario's].
+        #[arg(long, value_enum)]
+        profile: Option<Profile>,
+        /// Sensor noise.
+        #[arg(long, value_parser = noise_parser(), default_value_t = NoiseMode::Default)]
+        noise: NoiseMode,
+        /// Also write the study as JSON to FILE.
+        #[arg(long, value_name = "FILE")]
+        json: Option<PathBuf>,
+        /// Set a scenario field first, as FIELD=VALUE (a dotted path, a TOML value):
+        /// `--set profile.incidence_bias=false`. Repeatable.
+        #[arg(long = "set", value_name = "FIELD=VALUE")]
+        settings: Vec<String>,
+    },
+    /// Set the arm beside conventional 3D rigs (a nodding unit, a rolling unit, fixed
+    /// tilted sensors) in one scene, each moved exactly: per rig, the coverage of each face
+    /// and of the whole region, the reference points, the point density, and the standoff
+    /// (the farthest border distance at which it still sees what matters); prints the
+    /// table and writes compare.json.
+    Compare {
+        /// The scenario file (with a [compare] table), e.g. scenarios/valley.toml.
+        scenario: PathBuf,
+        /// The rigs, comma-separated, from arm, nodding, rolling, fixed.
+        #[arg(
+            long,
+            value_delimiter = ',',
+            default_value = "arm,nodding,rolling,fixed"
+        )]
+        rigs: Vec<String>,
+        /// Output folder for compare.json [default: out/<scenario name>/].
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Seed of the sensor noise.
+        #[arg(long, default_value_t = 0)]
+        seed: u64,
+        /// Sensor noise.
+        #[arg(long, value_parser = noise_parser(), default_value_t = NoiseMode::Default)]
+        noise: NoiseMode,
+        /// Write a rerun recording of each rig's cloud and coverage to FILE (.rrd).
+        #[arg(long, value_name = "FILE")]
+        rrd: Option<PathBuf>,
+        /// Start a rerun viewer (`rerun` on PATH, version 0.36.3) and stream to it.
+        #[arg(long)]
+        spawn: bool,
+    },
+    /// Fit this robot's kinematic calibration (joint zeros, link lengths, sensor mount,
+    /// accelerometer mounting) from a sensing run of a known scene: writes
+    /// DIR/calibration.toml and prints the run's errors before and after.
+    Calibrate {
+        /// The run's output folder (report.json and scans.jsonl).
+        dir: PathBuf,
+    },
+    /// Recompute the cloud and the report of a run from its scans.jsonl, without
+    /// simulating: writes DIR/replay/{report.json, cloud.ply}.
+    Replay {
+        /// The run's output folder.
+        dir: PathBuf,
+    },
+    /// Measure what the twin costs, as medians over several runs.
+    Bench {
+        #[command(subcommand)]
+        what: BenchCommand,
+    },
+    /// Run many seeded runs over scenarios and settings (CAMPAIGN.toml), locally or as
+    /// one shard of an array job, and merge their results into one summary.
+    Campaign {
+        #[command(subcommand)]
+        what: CampaignCommand,
+    },
+}
+
+/// What `twin campaign` does.
+#[derive(Debug, Clone, Subcommand)]
+enum CampaignCommand {
+    /// Run this shard's runs of CAMPAIGN into DIR/runs/<id>/ (each appears whole when it
+    /// is done). Exit status 0: every run done; 3: a run failed (the others ran, see
+    /// DIR/runs/<id>/result.json); 1: the campaign could not run.
+    Run {
+        /// The campaign file, e.g. campaigns/smoke.toml.
+        campaign: PathBuf,
+        /// The campaign's output folder (shared by its shards).
+        #[arg(long)]
+        out: PathBuf,
+        /// Runs at once [default: the cores this process may use, cgroup quota included].
+        #[arg(long)]
+        jobs: Option<usize>,
+        /// Run shard I of N only (runs k with k mod N = I) [default: the array job's index
+        /// in SLURM_ARRAY_TASK_ID, JOB_COMPLETION_INDEX or AWS_BATCH_JOB_ARRAY_INDEX, else
+        /// the whole campaign].
+        #[arg(long, value_name = "I/N")]
+        shard: Option<String>,
+        /// The number of shards, for an index taken from the environment (Kubernetes and
+        /// AWS Batch do not say it; Slurm does).
+        #[arg(long, value_name = "N")]
+        shards: Option<usize>,
+        /// Skip the runs already done (failed ones run again).
+        #[arg(long)]
+        resume: bool,
+    },
+    /// Summarise DIR: per cell, each figure's count, failures, mean, spread and
+    /// percentiles; writes DIR/summary.json, DIR/summary.csv and DIR/plots/*.svg and lists
+    /// the runs not there.
+    Merge {
+        /// The campaign's output folder.
+        dir: PathBuf,
+    },
+}
+
+/// What `twin bench` measures.
+#[derive(Debug, Clone, Subcommand)]
+enum BenchCommand {
+    /// One physics step of the robot driving on the scenario's ground, and the real-time
+    /// factor of stepping alone.
+    Physics {
+        /// The scenario file.
+        #[arg(default_value = "scenarios/flat.toml")]
+        scenario: PathBuf,
+        /// Simulated seconds per run.
+        #[arg(long, default_value_t = 5.0)]
+        sim_s: f64,
+        /// Number of runs.
+        #[arg(long, default_value_t = 7)]
+        runs: usize,
+    },
+    /// One emulated URG-04LX scan (682 beams of ray casting and the reading model) in the
+    /// scenario's scene, from the middle target of its last sweep.
+    Scan {
+        /// The scenario file.
+        #[arg(default_value = "scenarios/stairs.toml")]
+        scenario: PathBuf,
+        /// Number of timed batches.
+        #[arg(long, default_value_t = 200)]
+        runs: usize,
+        /// Scans per batch.
+        #[arg(long, default_value_t = 20)]
+        batch: u32,
+    },
+    /// One ICP registration of a 683-point level scan pair: two scans of the corridor
+    /// scenario taken 0.4 m apart at the same height, registered from an odometry-like
+    /// guess with the mapper's default ICP settings (or with point-to-point).
+    Icp {
+        /// Register point-to-point (closed-form steps) instead of the default
+        /// point-to-plane.
+        #[arg(long)]
+        point_to_point: bool,
+        /// Number of timed batches.
+        #[arg(long, default_value_t = 50)]
+        runs: usize,
+        /// Registrations per batch.
+        #[arg(long, default_value_t = 10)]
+        batch: u32,
+    },
+    /// Whole experiments (`twin run`, outputs written under out/bench/): wall time and
+    /// real-time factor.
+    Run {
+        /// The scenario files (by default the paper's four experiments).
+        #[arg(default_values = ["scenarios/stairs.toml", "scenarios/valley.toml", "scenarios/cave.toml", "scenarios/corridor.toml"])]
+        scenarios: Vec<PathBuf>,
+        /// Number of runs of each.
+        #[arg(long, default_value_t = 5)]
+        runs: usize,
+        /// Also write each run's rerun recording (out/bench/<name>/run.rrd), to measure
+        /// what recording costs.
+        #[arg(long)]
+        record: bool,
+    },
+}
+
+impl BenchCommand {
+    fn to_bench(&self) -> bench::Bench {
+        match self.clone() {
+            Self::Physics {
+                scenario,
+                sim_s,
+                runs,
+            } => bench::Bench::Physics {
+                scenario,
+                sim_s,
+                runs,
+            },
+            Self::Scan {
+                scenario,
+                runs,
+                batch,
+            } => bench::Bench::Scan {
+                scenario,
+                runs,
+                batch,
+            },
+            Self::Icp {
+                point_to_point,
+                runs,
+                batch,
+            } => bench::Bench::Icp {
+                point_to_point,
+                runs,
+                batch,
+            },
+            Self::Run {
+                scenarios, runs, ..
+            } => bench::Bench::Run { scenarios, runs },
+        }
+    }
+
+    /// The sinks of one benchmarked run in `out`: the folder, and the recording when
+    /// `--record` asks.
+    fn open_sinks(
+        &self,
+        experiment: &Experiment,
+        out: &std::path::Path,
+    ) -> crawler_twin::Result<Vec<Box<dyn crawler_twin::RunSink>>> {
+        let record = matches!(self, Self::Run { record: true, .. });
+        Outputs {
+            dir: Some(out.to_owned()),
+            record: RecordOptions {
+                rrd: record.then(|| out.join("run.rrd")),
+                spawn: false,
+            },
+            mcap: None,
+        }
+        .sinks(experiment.loaded())
+    }
+}
+
+/// The robot a run drives.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+enum BackendKind {
+    /// The twin, in this process.
+    Sim,
+    /// Devices through the real drivers.
+    Hw,
+}
+
+/// Error profile on the command line.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+enum Profile {
+    /// The exact twin.
+    Ideal,
+    /// The paper's robot.
+    Real,
+}
+
+impl Profile {
+    fn name(self) -> ProfileName {
+        match self {
+            Self::Ideal => ProfileName::Ideal,
+            Self::Real => ProfileName::Real,
+        }
+    }
+}
+
+/// `--noise`: the library's [`NoiseMode`], its values and what each gives listed in the
+/// help.
+fn noise_parser() -> impl clap::builder::TypedValueParser<Value = NoiseMode> {
+    use clap::builder::TypedValueParser as _;
+    clap::builder::PossibleValuesParser::new(
+        NoiseMode::ALL.map(|mode| clap::builder::PossibleValue::new(mode.key()).help(mode.help())),
+    )
+    .try_map(|text| text.parse::<NoiseMode>())
+}
+
+/// `value` seconds as a duration; an error naming `flag` for a negative or non-finite one.
+fn seconds(flag: &str, value: Option<f64>) -> anyhow::Result<Option<std::time::Duration>> {
+    value
+        .map(|s| {
+            std::time::Duration::try_from_secs_f64(s)
+                .map_err(|_| anyhow::anyhow!("{flag} {s}: a non-negative number of seconds"))
+        })
+        .transpose()
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let outcome = match cli.command {
+        Command::Check { scenario, settle_s } => check::check(&scenario, settle_s)
+            .map(|summary| out!("{summary}"))
+            .map_err(anyhow::Error::from),
+        Command::Run {
+            scenario,
+            out,
+            seed,
+            noise,
+            profile,
+            calibration,
+            rrd,
+            spawn,
+            mcap,
+            backend,
+            hw,
+            truth,
+        } => run(
+            &scenario,
+            out,
+            (seed, noise, profile.map(Profile::name), calibration),
+            (RecordOptions { rrd, spawn }, mcap),
+            match (backend, hw) {
+                (BackendKind::Hw, Some(devices)) => Backend::Hardware {
+                    devices,
+                    truth_log: truth,
+                },
+                _ => Backend::Twin,
+            },
+        ),
+        Command::Study {
+            scenario,
+            seeds,
+            profile,
+            noise,
+            json,
+            settings,
+        } => study(
+            &scenario,
+            seeds,
+            (profile.map(Profile::name), noise, &settings),
+            json,
+        ),
+        Command::Compare {
+            scenario,
+            rigs,
+            out,
+            seed,
+            noise,
+            rrd,
+            spawn,
+        } => compare(
+            &scenario,
+            &rigs,
+            (out, seed, noise),
+            RecordOptions { rrd, spawn },
+        ),
+        Command::Calibrate { dir } => calibrate(&dir),
+        Command::Replay { dir } => crawler_twin::replay(&dir)
+            .map(|(report, out)| {
+                out!("{}", report.table());
+                outln!(
+                    "wrote {}/{{report.json, cloud.ply{}}}",
+                    out.display(),
+                    if report.as_mapping().is_some() {
+                        ", trajectory_*.tum"
+                    } else {
+                        ""
+                    }
+                );
+            })
+            .map_err(anyhow::Error::from),
+        Command::Serve {
+            scenario,
+            pty,
+            truth_log,
+            urg_tcp,
+            base_tcp,
+            arm_tcp,
+            speed,
+            seed,
+            noise,
+            profile,
+            duration_s,
+            drop_byte,
+            flip_bit,
+            delay_ms,
+            drop_link_after_s,
+            link,
+            urg_link,
+        } => seconds("--duration-s", duration_s)
+            .and_then(|duration| Ok((duration, seconds("--drop-link-after-s", drop_link_after_s)?)))
+            .and_then(|(duration, drop_link_after)| {
+                let options = serve::ServeOptions {
+                    urg: urg_tcp,
+                    base: base_tcp,
+                    arm: arm_tcp,
+                    speed,
+                    seed,
+                    noise,
+                    profile: profile.map(Profile::name),
+                    duration,
+                    faults: serve::FaultSpec {
+                        drop_byte,
+                        flip_bit,
+                        delay: std::time::Duration::from_millis(delay_ms),
+                        drop_link_after,
+                        seed,
+                    },
+                    pty,
+                    truth_log,
+                    links: [urg_link.unwrap_or(link), link, link],
+                };
+                serve::run(&scenario, &options, &mut |line| outln!("{line}"))
+                    .map_err(anyhow::Error::from)
+            }),
+        Command::Campaign { what } => return campaign(what),
+        Command::Bench { what } => bench::run(&what.to_bench(), &|experiment, out| {
+            what.open_sinks(experiment, out)
+        })
+        .map(|lines| outln!("{lines}"))
+        .map_err(anyhow::Error::from),
+    };
+    match outcome {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(err) => {
+            eprintln!("error: {err:#}");
+            ExitCode::FAILURE
+        }
+    }
+}
+
+/// Exit status of a campaign in which a run failed (the campaign itself ran).
+const RUN_FAILED: u8 = 3;
+
+/// `twin campaign run` / `merge`, with their exit statuses.
+fn campaign(what: CampaignCommand) -> ExitCode {
+    use crawler_campaign::{self as campaign, CampaignOptions, RunStatus, Shard};
+    let outcome = match what {
+        CampaignCommand::Run {
+            campaign,
+            out,
+            jobs,
+            shard,
+            shards,
+            resume,
+        } => Shard::choose(shard.as_deref(), shards, |name| std::env::var(name).ok()).and_then(
+            |shard| {
+                let options = CampaignOptions {
+                    out,
+                    jobs: jobs.unwrap_or_else(campaign::default_jobs),
+                    shard,
+                    resume,
+                };
+                let progress = |run: &campaign::RunEntry, status: &RunStatus| match status {
+                    RunStatus::Done => outln!("done {} {}", run.id, run.cell),
+                    RunStatus::Failed { error } => {
+                        eprintln!("failed {} {}: {error}", run.id, run.cell);
+                    }
+                };
+                campaign::run_campaign(&campaign, &options, &progress).map(|tally| {
+                    outln!(
+                        "shard {}/{}: {} runs, {} done, {} skipped (done before), {} failed",
+                        options.shard.index,
+                        options.shard.count,
+                        tally.runs,
+                        tally.done,
+                        tally.skipped,
+                        tally.failed
+                    );
+                    tally.failed
+                })
+            },
+        ),
+        CampaignCommand::Merge { dir } => campaign::merge(&dir).map(|summary| {
+            out!("{}", summary.text());
+            outln!(
+                "wrote {}/{{summary.json, summary.csv, plots/}}",
+                dir.display()
+            );
+            0
+        }),
+    };
+    match outcome {
+        Ok(0) => ExitCode::SUCCESS,
+        Ok(_) => ExitCode::from(RUN_FAILED),
+        Err(err) => {
+            eprintln!("error: {:#}", anyhow::Error::from(err));
+            ExitCode::FAILURE
+        }
+    }
+}
+
+/// `twin calibrate`: the fitted corrections, and the run's errors before and after.
+fn calibrate(dir: &std::path::Path) -> anyhow::Result<()> {
+    let outcome = crawler_twin::experiment::calibrate(dir)?;
+    let fit = &outcome.fit;
+    let c = &fit.calibration;
+    let deg = |r: &[f64]| {
+        r.iter()
+            .map(|a| format!("{:.3}", a.to_degrees()))
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
+    let mm = |m: &[f64]| {
+        m.iter()
+            .map(|v| format!("{:.2}", v * 1e3))
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
+    outln!(
+        "fitted from {} points in {} iterations: RMS to the scene's faces {:.2} mm -> {:.2} mm",
+        fit.points,
+        fit.iterations,
+        fit.rms_before_mm,
+        fit.rms_after_mm
+    );
+    outln!("joint zeros deg: {}", deg(&c.joint_zero_rad));
+    outln!(
+        "shoulder height mm: {}; link lengths mm: {}",
+        mm(&[c.shoulder_height_m]),
+        mm(&c.link_length_m)
+    );
+    outln!(
+        "sensor mount mm: {}; deg (roll, pitch, yaw): {}",
+        mm(&c.sensor_mount_m),
+        deg(&c.sensor_mount_rad)
+    );
+    outln!(
+        "accelerometer deg (roll, pitch, yaw): {}; range offset mm: {}",
+        deg(&c.accelerometer_rad),
+        mm(&[c.range_offset_m])
+    );
+    let (before, after) = (&outcome.before.summary, &outcome.after.summary);
+    match (
+        before.max_position_error_mm,
+        after.max_position_error_mm,
+        before.max_error_ratio_pct,
+        after.max_error_ratio_pct,
+    ) {
+        (Some(worst_before), Some(worst_after), Some(ratio_before), Some(ratio_after)) => outln!(
+            "reference points: largest 3D error {worst_before:.1} mm -> {worst_after:.1} mm, \
+             largest error ratio {ratio_before:.2} % -> {ratio_after:.2} %"
+        ),
+        _ => outln!(
+            "the scenario names no reference points: measure the calibration on an \
+             experiment of the same robot with `twin run SCENARIO --calibration {}`",
+            outcome.file.display()
+        ),
+    }
+    outln!("wrote {}", outcome.file.display());
+    Ok(())
+}
+
+/// `twin study`: the seed study's table, and its JSON if asked.
+fn study(
+    scenario: &std::path::Path,
+    seeds: u64,
+    (profile, noise, settings): (Option<ProfileName>, NoiseMode, &[String]),
+    json: Option<PathBuf>,
+) -> anyhow::Result<()> {
+    let mut experiment = Experiment::load(scenario)?.with_noise(noise);
+    if let Some(profile) = profile {
+        experiment = experiment.with_profile(profile)?;
+    }
+    for setting in settings {
+        let (field, value) = crawler_twin::experiment::parse_setting(setting)?;
+        experiment = experiment.with_field(&field, value)?;
+    }
+    let study = crawler_twin::study::study(&experiment, seeds)?;
+    out!("{}", study.table());
+    if let Some(path) = json {
+        let text = serde_json::to_string_pretty(&study)?;
+        std::fs::write(&path, text + "\n")
+            .map_err(|err| anyhow::anyhow!("{}: {err}", path.display()))?;
+        outln!("wrote {}", path.display());
+    }
+    Ok(())
+}
+
+/// `twin compare`: the rigs' table, and where compare.json went.
+fn compare(
+    scenario: &std::path::Path,
+    rigs: &[String],
+    (out, seed, noise): (Option<PathBuf>, u64, NoiseMode),
+    record: RecordOptions,
+) -> anyhow::Result<()> {
+    let experiment = Experiment::load(scenario)?
+        .with_seed(seed)
+        .with_noise(noise);
+    let rigs = rigs
+        .iter()
+        .map(|name| crawler_twin::compare::Rig::from_name(name))
+        .collect::<crawler_twin::Result<Vec<_>>>()?;
+    let mut recording = CompareRecording::open(&record, &experiment.loaded().scenario)?;
+    let comparison = crawler_twin::compare::compare(&experiment, &rigs, &mut recording)?;
+    out!("{}", comparison.table());
+    let dir = out.unwrap_or_else(|| experiment.default_out_dir());
+    let path = comparison.write(&dir)?;
+    outln!("wrote {}", path.display());
+    if let Some(rrd) = &record.rrd {
+        outln!("wrote {}", rrd.display());
+    }
+    Ok(())
+}
+
+/// `twin run`: the experiment, its table and where its outputs went.
+fn run(
+    scenario: &std::path::Path,
+    out: Option<PathBuf>,
+    (seed, noise, profile, calibration): (u64, NoiseMode, Option<ProfileName>, Option<PathBuf>),
+    (record, mcap): (RecordOptions, Option<PathBuf>),
+    backend: Backend,
+) -> anyhow::Result<()> {
+    let mut experiment = Experiment::load(scenario)?
+        .with_seed(seed)
+        .with_noise(noise);
+    if let Some(profile) = profile {
+        experiment = experiment.with_profile(profile)?;
+    }
+    if let Some(path) = calibration {
+        experiment = experiment.with_calibration(ArmCalibration::read(&path)?)?;
+    }
+    let dir = out.unwrap_or_else(|| experiment.default_out_dir());
+    let outputs = Outputs {
+        dir: Some(dir.clone()),
+        record: record.clone(),
+        mcap: mcap.clone(),
+    };
+    let RunOutcome {
+        report,
+        link_summary,
+        warnings,
+        ..
+    } = experiment.run(&backend, outputs.sinks(experiment.loaded())?)?;
+    for warning in &warnings {
+        eprintln!("warning: {warning}");
+    }
+    out!("{}", report.table());
+    if let Some(links) = link_summary {
+        outln!("devices: {links}");
+    }
+    if let Some(mcap) = &mcap {
+        outln!("wrote {} (ROS 2 bag)", mcap.display());
+    }
+    let header = report.header();
+    let files = match report {
+        RunReport::Mapping(_) => "report.json, cloud.ply, scans.jsonl, trajectory_*.tum",
+        RunReport::Sensing(_) => "report.json, cloud.ply, scans.jsonl",
+    };
+    let pace = match backend {
+        Backend::Twin => format!(
+            "{:.1} s simulated in {:.2} s (real-time factor {:.0}x)",
+            header.sim_time_s,
+            header.wall_time_s,
+            header.sim_time_s / header.wall_time_s
+        ),
+        Backend::Hardware { .. } => format!("{:.1} s of robot time", header.sim_time_s),
+    };
+    outln!(
+        "wrote {}/{{{files}}}{}; {pace}",
+        dir.display(),
+        recorded_to(&record)
+    );
+    Ok(())
+}
+
+/// ", and the recording FILE" (and/or the viewer) for the closing line.
+fn recorded_to(record: &RecordOptions) -> String {
+    match (&record.rrd, record.spawn) {
+        (Some(rrd), true) => format!(" and {} (also streamed to the viewer)", rrd.display()),
+        (Some(rrd), false) => format!(" and {}", rrd.display()),
+        (None, true) => " (recording streamed to the viewer)".to_owned(),
+        (None, false) => String::new(),
+    }
+}

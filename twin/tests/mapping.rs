@@ -1,0 +1,304 @@
+//! The paper's moving mapping (sec. VI) on the twin: the corridor run through `twin run`,
+//! its three methods compared against ground truth, as a user reads the report.
+
+mod common;
+
+use std::path::Path;
+
+use common::{assert_within, report_without_wall_time, temp_files, twin};
+use crawler_robot::mapper::{MappingMethod, ModelUsed, ScanOutcome};
+use crawler_twin::ProfileName;
+use crawler_twin::formats::ScanLine;
+use crawler_twin::formats::report::{MappingReport, MethodMetrics};
+
+/// Runs the corridor through `twin run --out OUT ARGS...` and reads its report.json back as
+/// the typed mapping report.
+fn run(out: &Path, args: &[&str]) -> MappingReport {
+    let out_arg = out.display().to_string();
+    let outcome = twin(
+        ["run", "scenarios/corridor.toml", "--out", &out_arg]
+            .iter()
+            .chain(args),
+    );
+    assert!(
+        outcome.success,
+        "twin run corridor failed:\n{}\n{}",
+        outcome.stdout, outcome.stderr
+    );
+    println!("{}", outcome.stdout);
+    common::run_report(out)
+        .as_mapping()
+        .cloned()
+        .expect("the corridor is a mapping run")
+}
+
+/// The metrics of `method`.
+fn metrics(report: &MappingReport, method: MappingMethod) -> &MethodMetrics {
+    report
+        .mapping
+        .get(&method)
+        .unwrap_or_else(|| panic!("no {method} in {}", report.table()))
+}
+
+/// Every obstacle face of the paper's method's map within `offset_mm` of where it stands,
+/// and, where enough lines cross it to orient it, within `angle_deg` of its orientation.
+fn assert_obstacle_faces(report: &MappingReport, offset_mm: f64, angle_deg: f64) {
+    let faces = &metrics(report, MappingMethod::IcpInterpolated).obstacle_faces;
+    assert_eq!(faces.len(), 8, "two faces of each of the four obstacles");
+    for face in faces {
+        let name = &face.face;
+        let offset = face.offset_mm.unwrap_or(f64::NAN);
+        assert_within(&format!("{name} offset, mm"), offset, -offset_mm, offset_mm);
+        if let Some(angle) = face.angle_deg {
+            assert_within(&format!("{name} angle, deg"), angle, 0.0, angle_deg);
+        }
+    }
+}
+
+/// Bounds from the measured values (ideal profile, default noise, seeds 0..7 at mirror
+/// phases 0, 25, 50 and 75 ms: ATE odometry 115.0..116.2 mm, ICP nearest 8.3..36.1 mm,
+/// interpolated 6.7..41.8 mm, at most 0.36 of the odometry's; map RMS at most 27.1 mm, p95
+/// 57.9 mm) with room for seed and platform, tight enough that a mapper that does not
+/// register (the odometry's 116 mm) fails.
+#[test]
+fn the_corridor_run_measures_every_method_and_both_icp_methods_remove_the_drift() {
+    let dir = temp_files(&[]);
+    let report = run(dir.path(), &["--profile", "ideal"]);
+    assert_eq!(report.header.scans, 18, "7 m at a scan every 40 cm");
+    for method in MappingMethod::ALL {
+        let m = metrics(&report, method);
+        assert!(
+            [m.ate_rms_mm, m.final_drift_mm, m.map_rms_mm, m.map_p95_mm]
+                .iter()
+                .all(|v| v.is_finite()),
+            "{method}: {m:?}"
+        );
+    }
+    // The first scan is taken with the arm at rest at the drive's first height: flat (the
+    // joints sum to the sensor's pitch), not swinging up from the parking pose, which
+    // smeared it by 12 deg of pitch when the drive did not wait.
+    let log = dir.path().join("scans.jsonl");
+    let lines: Vec<ScanLine> = crawler_twin::formats::read_scan_log(
+        std::io::BufReader::new(std::fs::File::open(&log).expect("scans.jsonl")),
+        &log.display().to_string(),
+    )
+    .unwrap_or_else(|err| panic!("{err}"));
+    let first = lines.first().expect("a scan");
+    let pitch_deg: f64 = first.joints_rad.iter().sum::<f64>().to_degrees();
+    assert_within(
+        "first scan's sensor pitch on the arm, deg",
+        pitch_deg,
+        -0.5,
+        0.5,
+    );
+    // The odometry drifts (its tracks' rolling radii are 0.3 % off): about 0.28 m over 7 m.
+    assert_within(
+        "odometry final drift, mm",
+        metrics(&report, MappingMethod::Odometry).final_drift_mm,
+        150.0,
+        450.0,
+    );
+    for method in [MappingMethod::IcpNearest, MappingMethod::IcpInterpolated] {
+        assert_within(
+            &format!("{method} ATE, mm"),
+            metrics(&report, method).ate_rms_mm,
+            0.0,
+            55.0,
+        );
+        assert_within(
+            &format!("{method} map RMS, mm"),
+            metrics(&report, method).map_rms_mm,
+            0.0,
+            35.0,
+        );
+        assert_within(
+            &format!("{method} map p95, mm"),
+            metrics(&report, method).map_p95_mm,
+            0.0,
+            75.0,
+        );
+    }
+    // The order as measured: both ICP methods remove most of the drift; between them the
+    // twin finds no consistent difference (the lead changes with the seed and the mirror's
+    // phase, by at most 20 mm), so only that they stay close is asserted.
+    let odometry = metrics(&report, MappingMethod::Odometry).ate_rms_mm;
+    let nearest = metrics(&report, MappingMethod::IcpNearest).ate_rms_mm;
+    let interpolated = metrics(&report, MappingMethod::IcpInterpolated).ate_rms_mm;
+    assert!(
+        nearest < 0.65 * odometry && interpolated < 0.65 * odometry,
+        "{}",
+        report.table()
+    );
+    assert_within(
+        "ATE icp_interpolated - icp_nearest, mm",
+        interpolated - nearest,
+        -25.0,
+        25.0,
+    );
+    assert_eq!(report.ate_order.get(2), Some(&MappingMethod::Odometry));
+
+    // Every obstacle face of the paper's method's map is found where it stands (measured:
+    // within 39 mm, the faces crossed by enough lines within 4 deg).
+    assert_obstacle_faces(&report, 50.0, 15.0);
+
+    // The interpolated method's model per scan: the first scan starts the map; a scan with
+    // no earlier scan on one side of its height falls back to the nearest-height one.
+    let kinds: Vec<&str> = metrics(&report, MappingMethod::IcpInterpolated)
+        .scans
+        .iter()
+        .map(|scan| match &scan.outcome {
+            ScanOutcome::Registered(registration) => match registration.model {
+                ModelUsed::Nearest { .. } => "nearest",
+                ModelUsed::Interpolated { .. } => "interpolated",
+                ModelUsed::NoBracket { .. } => "no_bracket",
+            },
+            ScanOutcome::FirstScan => "first_scan",
+            ScanOutcome::Odometry => "odometry",
+            ScanOutcome::ModelFailed { .. } => "model_failed",
+            ScanOutcome::Rejected { .. } => "rejected",
+        })
+        .collect();
+    println!("icp_interpolated per scan: {kinds:?}");
+    assert_eq!(kinds[0], "first_scan", "the first scan starts the map");
+    assert!(kinds.contains(&"interpolated"), "{kinds:?}");
+    let no_bracket = metrics(&report, MappingMethod::IcpInterpolated).no_bracket_scans;
+    assert_eq!(
+        no_bracket,
+        kinds.iter().filter(|k| **k == "no_bracket").count()
+    );
+    assert_eq!(
+        metrics(&report, MappingMethod::IcpInterpolated).rejected_scans,
+        kinds.iter().filter(|k| **k == "rejected").count(),
+        "the report counts every rejected registration"
+    );
+
+    for name in [
+        "ground_truth",
+        "odometry",
+        "icp_nearest",
+        "icp_interpolated",
+    ] {
+        let text = std::fs::read_to_string(dir.path().join(format!("trajectory_{name}.tum")))
+            .expect("tum");
+        let poses: Vec<Vec<f64>> = text
+            .lines()
+            .filter(|line| !line.starts_with('#'))
+            .map(|line| {
+                line.split_whitespace()
+                    .map(|v| v.parse().expect("number"))
+                    .collect()
+            })
+            .collect();
+        assert_eq!(poses.len(), 18, "{name}");
+        assert!(poses.iter().all(|p| p.len() == 8), "t x y z qx qy qz qw");
+        let travelled_m = poses[17][1] - poses[0][1];
+        assert_within(&format!("{name}: x travelled, m"), travelled_m, 6.3, 7.1);
+    }
+}
+
+/// The paper's robot (the scenario's default, real profile): eq. (1) from the commanded
+/// angles while the arm lags its triangle wave, with the calibration errors and the range
+/// offset. Measured over seeds 0..7 at mirror phases 0, 25, 50 and 75 ms: ICP ATE nearest
+/// 11.5..39.9 mm and once 98.0 (a wrong registration kept, seed 3 at 25 ms), interpolated
+/// 11.5..53.1 mm, otherwise at most 0.46 of the odometry's, map RMS at most 38.5 mm, p95
+/// 70.9 mm, odometry 114.7..115.9 mm (the heading a 0.3 % differential gives through the
+/// skid-steer's slip; 138 mm with 1/4 ms steps); the bounds leave room for seed and
+/// platform and still fail a mapper that does not register (the odometry's 115 mm).
+#[test]
+fn on_the_real_profile_both_icp_methods_still_remove_most_of_the_drift() {
+    let dir = temp_files(&[]);
+    let report = run(dir.path(), &[]);
+    assert_eq!(
+        report.header.profile,
+        ProfileName::Real,
+        "the corridor's default profile"
+    );
+    let odometry = metrics(&report, MappingMethod::Odometry).ate_rms_mm;
+    assert_within("odometry ATE, mm", odometry, 100.0, 150.0);
+    for method in [MappingMethod::IcpNearest, MappingMethod::IcpInterpolated] {
+        let ate = metrics(&report, method).ate_rms_mm;
+        assert_within(&format!("{method} ATE, mm"), ate, 0.0, 70.0);
+        assert!(ate < 0.8 * odometry, "{method}: {}", report.table());
+        assert_within(
+            &format!("{method} map RMS, mm"),
+            metrics(&report, method).map_rms_mm,
+            0.0,
+            50.0,
+        );
+        assert_within(
+            &format!("{method} map p95, mm"),
+            metrics(&report, method).map_p95_mm,
+            0.0,
+            100.0,
+        );
+    }
+    assert_obstacle_faces(&report, 70.0, 25.0);
+}
+
+#[test]
+fn the_same_seed_gives_the_same_mapping_report() {
+    let dir = temp_files(&[]);
+    run(&dir.path().join("a"), &["--seed", "5"]);
+    run(&dir.path().join("b"), &["--seed", "5"]);
+    assert_eq!(
+        report_without_wall_time(&dir.path().join("a")),
+        report_without_wall_time(&dir.path().join("b"))
+    );
+}
+
+#[test]
+fn a_moving_scan_is_posed_by_the_odometry_at_its_own_time() {
+    // Straight along the corridor on tracks that roll true: the odometry is exact, so the
+    // only pose error left is when the pose is taken. A scan waits for its sweep to start
+    // and takes 71 ms; at 0.2 m/s the mean of the poses read before and after it lands
+    // 5.2..5.4 mm from where the robot was at the scan's front step (measured); the pose
+    // interpolated to that time, 0.2..1.5 mm.
+    let outcome = straight_corridor_drive();
+    let report = outcome.report.as_mapping().expect("a mapping run");
+    let map_from_world = report.map_origin_in_world.to_isometry().inverse();
+    let mut worst_mm: f64 = 0.0;
+    for line in &outcome.lines {
+        let truth = line.truth.as_ref().expect("the twin knows its poses");
+        let true_xy = (map_from_world * truth.world_from_base.to_isometry())
+            .translation
+            .vector;
+        let odometry_xy = line.map_from_base.to_isometry().translation.vector;
+        let error_mm = (odometry_xy - true_xy).xy().norm() * 1e3;
+        println!(
+            "scan {}: odometry {error_mm:.2} mm from the truth",
+            line.index
+        );
+        worst_mm = worst_mm.max(error_mm);
+    }
+    assert!(outcome.lines.len() >= 6, "{} scans", outcome.lines.len());
+    assert!(
+        worst_mm < 3.0,
+        "a scan's pose {worst_mm:.2} mm off its own time's"
+    );
+}
+
+/// 2.5 m of the corridor's drive, the arm on its triangle wave, on tracks that roll true
+/// and without noise.
+fn straight_corridor_drive() -> crawler_twin::RunOutcome {
+    crawler_twin::Experiment::load(common::root().join("scenarios/corridor.toml"))
+        .and_then(|e| e.with_field("physics.track_ground_speed_error", vec![0.0, 0.0]))
+        .and_then(|e| e.with_field("mapping.drive.distance_m", 2.5))
+        .unwrap_or_else(|err| panic!("{err}"))
+        .with_noise(crawler_twin::NoiseMode::None)
+        .run_twin()
+        .unwrap_or_else(|err| panic!("{err}"))
+}
+
+#[test]
+fn driving_straight_on_true_tracks_while_the_arm_swings_keeps_the_heading() {
+    // The arm's reaction on the body must not steer it. Measured over 2.5 m: 0.012 deg;
+    // with the servos' pull uncapped at a move's start it was 0.21 deg (and the robot ran
+    // 10 mm ahead of its belts). The corridor's 0.3 % differential turns the robot some
+    // 2 deg over the same distance.
+    let outcome = straight_corridor_drive();
+    let last = outcome.lines.last().expect("scans");
+    let truth = last.truth.as_ref().expect("the twin knows its poses");
+    let rotation = truth.world_from_base.to_isometry().rotation;
+    let yaw_deg = rotation.euler_angles().2.to_degrees();
+    assert_within("yaw after 2.5 m on true tracks, deg", yaw_deg, -0.05, 0.05);
+}

@@ -1,0 +1,400 @@
+//! `twin run --rrd`: every paper scenario writes a rerun recording, read back here with
+//! rerun's own decoder, holding what the report says the run did: every scan, every
+//! reference point, every link of the URDF moving, the scene, the plots and the report.
+
+mod common;
+
+use std::collections::BTreeMap;
+use std::path::Path;
+
+use common::recording::{Entity, entity, instances, read_eye_controls, read_recording, urdf_links};
+use common::{Outcome, report_without_wall_time, root, temp_files, twin};
+use crawler_outputs::recording::Framing;
+use crawler_robot::mapper::MappingMethod;
+use crawler_twin::{ProfileName, RunReport};
+
+/// Runs `scenario` with a recording; the report and the decoded recording.
+fn run_recorded(scenario: &str, out: &Path) -> (RunReport, BTreeMap<String, Entity>, bool) {
+    let rrd = out.join("run.rrd");
+    let outcome = twin([
+        "run".as_ref(),
+        scenario.as_ref(),
+        "--out".as_ref(),
+        out.as_os_str(),
+        "--rrd".as_ref(),
+        rrd.as_os_str(),
+    ]);
+    assert!(
+        outcome.success,
+        "twin run {scenario} --rrd failed:\n{}\n{}",
+        outcome.stdout, outcome.stderr
+    );
+    assert!(outcome.stdout.contains("run.rrd"), "{}", outcome.stdout);
+    let report = common::run_report(out);
+    let (entities, has_layout) = read_recording(&rrd);
+    println!(
+        "{scenario}: {} entities, recording {} bytes",
+        entities.len(),
+        std::fs::metadata(&rrd).map(|m| m.len()).unwrap_or(0)
+    );
+    (report, entities, has_layout)
+}
+
+/// What every recorded run holds: the scene boxes, every link moving over sim_time with its
+/// visuals, each scan and the growing cloud (as many as the report's scans, on both
+/// timelines), the plots, the report and the layout.
+fn assert_common(
+    name: &str,
+    report: &RunReport,
+    entities: &BTreeMap<String, Entity>,
+    has_layout: bool,
+) {
+    assert!(has_layout, "{name}: no default layout");
+    let scenario = common::scenario(name);
+    for obstacle in &scenario.scene.boxes {
+        let scene_box = entity(entities, &format!("world/scene/{}", obstacle.name));
+        assert_eq!(scene_box.static_rows, 1, "{name}: box {}", obstacle.name);
+    }
+    let meshes = scenario
+        .scene
+        .meshes
+        .iter()
+        .map(|m| (&m.name, m.vertices_m.len()));
+    let heightmaps = scenario
+        .scene
+        .heightmaps
+        .iter()
+        .map(|h| (&h.name, h.vertices_m().len()));
+    for (element, vertices) in meshes.chain(heightmaps) {
+        let mesh = entity(entities, &format!("world/scene/{element}"));
+        assert_eq!(mesh.static_rows, 1, "{name}: mesh {element}");
+        assert_eq!(
+            instances(mesh, "Mesh3D:vertex_positions"),
+            vertices,
+            "{name}: mesh {element}'s vertices"
+        );
+    }
+    let links = urdf_links();
+    assert!(links.len() >= 8, "the crawler has 8 links: {links:?}");
+    for link in &links {
+        let moving = entity(entities, &format!("world/robot/{link}"));
+        assert!(
+            moving.rows >= 20
+                && moving.timelines.contains("sim_time")
+                && moving.timelines.contains("scan"),
+            "{name}: link {link} logged {} times on {:?}",
+            moving.rows,
+            moving.timelines
+        );
+    }
+    entity(entities, "world/robot/base_link/visual_0");
+    entity(entities, "world/robot/laser");
+    let scans = report.header().scans;
+    for path in ["world/scan", "world/scan/error_beams", "world/cloud"] {
+        let logged = entity(entities, path);
+        assert_eq!(logged.rows, scans, "{name}: {path} once per scan");
+        assert!(
+            logged.timelines.contains("sim_time") && logged.timelines.contains("scan"),
+            "{name}: {path} on {:?}",
+            logged.timelines
+        );
+    }
+    let cloud_points = instances(entity(entities, "world/cloud"), "Points3D:positions");
+    println!("{name}: {scans} scans, last cloud {cloud_points} points");
+    // The real profile's servos report no angle (the host knows its commands only).
+    let measured_angles = report.header().profile != ProfileName::Real;
+    assert_eq!(
+        entities.contains_key("plots/joints/shoulder_pitch/measured_deg"),
+        measured_angles,
+        "{name}: measured joint angles plotted only where the servos report them"
+    );
+    for plot in [
+        "plots/joints/wrist_pitch/target_deg",
+        "plots/tilt/accelerometer_pitch_deg",
+        "plots/tilt/true_pitch_deg",
+    ] {
+        assert!(entity(entities, plot).rows > 0, "{name}: {plot}");
+    }
+    assert_eq!(entity(entities, "report").static_rows, 1, "{name}: report");
+    assert_eq!(
+        instances(
+            entity(entities, "world/trajectory/ground_truth"),
+            "LineStrips3D:strips"
+        ),
+        1
+    );
+}
+
+#[test]
+fn each_static_experiment_records_its_scans_links_and_reference_points() {
+    for name in ["stairs", "valley", "cave"] {
+        let dir = temp_files(&[]);
+        let (report, entities, has_layout) =
+            run_recorded(&format!("scenarios/{name}.toml"), dir.path());
+        assert_common(name, &report, &entities, has_layout);
+        let references = &report.as_sensing().expect("a sensing run").reference_points;
+        let points = report.header().points;
+        let cloud = instances(entity(&entities, "world/cloud"), "Points3D:positions");
+        assert_eq!(cloud, points, "{name}: the last cloud is the report's");
+        if references.is_empty() {
+            assert!(!entities.contains_key("world/reference/true"), "{name}");
+            continue;
+        }
+        for kind in ["true", "measured", "labels"] {
+            let logged = entity(&entities, &format!("world/reference/{kind}"));
+            assert_eq!(
+                instances(logged, "Points3D:positions"),
+                references.len(),
+                "{name}: every reference point, {kind}"
+            );
+        }
+        let labels = entity(&entities, "world/reference/labels");
+        assert_eq!(instances(labels, "Points3D:labels"), references.len());
+        let leaders = entity(&entities, "world/reference/leaders");
+        assert_eq!(instances(leaders, "LineStrips3D:strips"), references.len());
+    }
+}
+
+#[test]
+fn each_recording_opens_framed_on_its_experiment() {
+    for name in [
+        "stairs", "valley", "cave", "corridor", "meshes", "terrain", "rubble",
+    ] {
+        let dir = temp_files(&[]);
+        let rrd = dir.path().join("run.rrd");
+        let outcome = twin([
+            "run".as_ref(),
+            format!("scenarios/{name}.toml").as_ref(),
+            "--out".as_ref(),
+            dir.path().as_os_str(),
+            "--rrd".as_ref(),
+            rrd.as_os_str(),
+        ]);
+        assert!(outcome.success, "{name}: {}", outcome.stderr);
+        let (view, eye, target) =
+            read_eye_controls(&rrd).unwrap_or_else(|| panic!("{name}: the layout sets no eye"));
+        assert!(view.starts_with("view/"), "{name}: {view}");
+        let scenario = common::scenario(name);
+        let framing = Framing::of(&scenario);
+        let as_f32 = |p: &nalgebra::Point3<f64>| [p.x as f32, p.y as f32, p.z as f32];
+        assert_eq!(eye, as_f32(&framing.eye_m), "{name}: the eye");
+        assert_eq!(target, as_f32(&framing.target_m), "{name}: the target");
+        // What the run measures lies in the framed region, and the region fills the view:
+        // its bounding sphere spans at least 40 deg of it from the eye.
+        let inside = |p: nalgebra::Point3<f64>| {
+            (0..3).all(|i| p[i] >= framing.low_m[i] - 1e-9 && p[i] <= framing.high_m[i] + 1e-9)
+        };
+        assert!(
+            inside(scenario.robot.position_m.into()),
+            "{name}: the robot"
+        );
+        for reference in &scenario.reference {
+            assert!(
+                inside(reference.position_m.into()),
+                "{name}: {}",
+                reference.name
+            );
+        }
+        for pile in &scenario.scene.rubble {
+            let [x, y] = pile.center_m;
+            assert!(inside([x, y, 0.0].into()), "{name}: the pile {}", pile.name);
+        }
+        let radius_m = (framing.high_m - framing.low_m).norm() / 2.0;
+        let distance_m = (framing.eye_m - framing.target_m).norm();
+        let span_deg = 2.0 * (radius_m / distance_m).min(1.0).asin().to_degrees();
+        println!(
+            "{name}: region {:.2} m across, eye {distance_m:.2} m away, spanning {span_deg:.0} deg",
+            2.0 * radius_m
+        );
+        assert!(
+            (40.0..=90.0).contains(&span_deg),
+            "{name}: the experiment spans {span_deg:.1} deg of the view"
+        );
+        assert!(
+            framing.eye_m.z > framing.target_m.z,
+            "{name}: the eye looks down"
+        );
+    }
+}
+
+#[test]
+fn mesh_height_map_and_rubble_scenes_record_each_element_as_a_mesh() {
+    for name in ["meshes", "terrain", "rubble"] {
+        let dir = temp_files(&[]);
+        let (report, entities, has_layout) =
+            run_recorded(&format!("scenarios/{name}.toml"), dir.path());
+        assert_common(name, &report, &entities, has_layout);
+    }
+}
+
+#[test]
+fn the_corridor_records_each_method_growing_map_and_icp_diagnostics() {
+    let dir = temp_files(&[]);
+    let (report, entities, has_layout) = run_recorded("scenarios/corridor.toml", dir.path());
+    assert_common("corridor", &report, &entities, has_layout);
+    let scans = report.header().scans;
+    let mapping = report.as_mapping().expect("a mapping run");
+    for method in MappingMethod::ALL {
+        let map = entity(&entities, &format!("world/map/{method}"));
+        assert_eq!(map.rows, scans, "{method}: the map at each scan");
+        let error = entity(
+            &entities,
+            &format!("plots/mapping/{method}/position_error_mm"),
+        );
+        assert_eq!(error.rows, scans, "{method}: the error at each scan");
+        entity(&entities, &format!("world/trajectory/{method}"));
+        let registered = mapping
+            .mapping
+            .get(&method)
+            .map_or(0, |m| m.registered_scans);
+        if registered > 0 {
+            for plot in ["rms_mm", "iterations"] {
+                let logged = entity(&entities, &format!("plots/icp/{method}/{plot}"));
+                assert_eq!(logged.rows, registered, "{method}: {plot} per registration");
+            }
+        }
+    }
+    let link = entity(&entities, "world/robot/base_link");
+    assert!(
+        link.rows > 500,
+        "the drive is recorded: {} poses",
+        link.rows
+    );
+}
+
+#[test]
+fn recording_does_not_change_the_run() {
+    let dir = temp_files(&[]);
+    let plain = dir.path().join("plain");
+    let outcome = twin([
+        "run".as_ref(),
+        "scenarios/valley.toml".as_ref(),
+        "--out".as_ref(),
+        plain.as_os_str(),
+    ]);
+    assert!(outcome.success, "{}", outcome.stderr);
+    let recorded = dir.path().join("recorded");
+    run_recorded("scenarios/valley.toml", &recorded);
+    assert_eq!(
+        report_without_wall_time(&plain),
+        report_without_wall_time(&recorded)
+    );
+    let scans = |path: &Path| std::fs::read(path.join("scans.jsonl")).expect("scans");
+    assert_eq!(
+        scans(&plain),
+        scans(&recorded),
+        "the same scans, byte for byte"
+    );
+}
+
+#[test]
+fn a_run_that_fails_half_way_leaves_its_recording_with_the_reason() {
+    // The valley with a beam across the arm's path: the servos stall and the run stops.
+    let text = std::fs::read_to_string(root().join("scenarios/valley.toml")).expect("valley");
+    let urdf = root().join("urdf/crawler.urdf");
+    let text = text.replace(
+        "\"../urdf/crawler.urdf\"",
+        &format!("{:?}", urdf.display().to_string()),
+    ) + "\n[[scene.box]]\nname = \"beam\"\nsize_m = [0.1, 2.0, 0.05]\ncenter_m = [0.36, 0.0, 1.03]\n";
+    let dir = temp_files(&[("valley.toml", &text)]);
+    let rrd = dir.path().join("failed.rrd");
+    // Servos that report their angles (the ideal profile): the host sees the stall.
+    let outcome: Outcome = twin([
+        "run".as_ref(),
+        dir.path().join("valley.toml").as_os_str(),
+        "--out".as_ref(),
+        dir.path().join("out").as_os_str(),
+        "--rrd".as_ref(),
+        rrd.as_os_str(),
+        "--profile".as_ref(),
+        "ideal".as_ref(),
+    ]);
+    assert!(
+        !outcome.success && outcome.stderr.contains("did not settle"),
+        "{}",
+        outcome.stderr
+    );
+    assert!(!outcome.stderr.contains("panicked"), "{}", outcome.stderr);
+    let (entities, _) = read_recording(&rrd);
+    entity(&entities, "world/scene/beam");
+    let arm = entity(&entities, "world/robot/laser");
+    assert!(
+        arm.rows > 10,
+        "the arm's motion up to the stall: {} poses",
+        arm.rows
+    );
+    assert_eq!(
+        entity(&entities, "report").static_rows,
+        1,
+        "the reason is recorded"
+    );
+}
+
+#[test]
+fn spawn_without_a_viewer_says_what_to_install() {
+    let dir = temp_files(&[]);
+    let output = std::process::Command::new(env!("CARGO_BIN_EXE_twin"))
+        .args(["run", "scenarios/cave.toml", "--spawn", "--out"])
+        .arg(dir.path())
+        .current_dir(root())
+        .env("PATH", dir.path())
+        .output()
+        .expect("run twin");
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert!(!output.status.success(), "{stderr}");
+    assert!(
+        stderr.contains("no `rerun` on PATH") && stderr.contains("pip install rerun-sdk==0.36.3"),
+        "{stderr}"
+    );
+    println!("{stderr}");
+}
+
+#[test]
+fn a_compare_recording_holds_each_rigs_cloud_and_coverage_grid() {
+    let dir = temp_files(&[]);
+    let rrd = dir.path().join("compare.rrd");
+    let experiment = crawler_twin::Experiment::load(root().join("scenarios/gap.toml"))
+        .unwrap_or_else(|err| panic!("{err}"))
+        .with_noise(crawler_twin::NoiseMode::None);
+    let rigs = [
+        crawler_twin::compare::Rig::Arm,
+        crawler_twin::compare::Rig::Rolling,
+    ];
+    let options = crawler_outputs::RecordOptions {
+        rrd: Some(rrd.clone()),
+        spawn: false,
+    };
+    let mut recording =
+        crawler_outputs::CompareRecording::open(&options, &experiment.loaded().scenario)
+            .unwrap_or_else(|err| panic!("{err}"));
+    let comparison = crawler_twin::compare::compare(&experiment, &rigs, &mut recording)
+        .unwrap_or_else(|err| panic!("{err}"));
+    let (entities, _) = read_recording(&rrd);
+    let grid_points: f64 = comparison.rigs[0]
+        .coverage
+        .faces
+        .iter()
+        .map(|f| f.area_m2 / 1e-4)
+        .sum();
+    for result in &comparison.rigs {
+        let name = result.rig.name();
+        let cloud = entity(&entities, &format!("world/compare/{name}/cloud"));
+        assert_eq!(
+            instances(cloud, "Points3D:positions"),
+            result.points,
+            "{name}"
+        );
+        let coverage = entity(&entities, &format!("world/compare/{name}/coverage"));
+        assert_eq!(
+            instances(coverage, "Points3D:positions"),
+            grid_points.round() as usize,
+            "{name}"
+        );
+        assert_eq!(
+            instances(coverage, "Points3D:colors"),
+            instances(coverage, "Points3D:positions"),
+            "{name}: one colour per grid point"
+        );
+    }
+    assert!(entities.contains_key("report"), "{:?}", entities.keys());
+}
