@@ -6,6 +6,7 @@ use std::fmt::Write;
 use crawler_robot::mapper::MappingMethod;
 
 use super::Spread;
+use super::{seed_range, seeds_from};
 use crate::error::{Error, Result};
 use crate::experiment::Experiment;
 
@@ -35,13 +36,15 @@ pub struct MappingStudy {
     pub scenario: String,
     /// Its error profile.
     pub profile: String,
-    /// Seeds run: `0..seeds`.
+    /// The first seed run.
+    pub first_seed: u64,
+    /// Seeds run: `first_seed..first_seed + seeds`.
     pub seeds: u64,
     /// Each method, in the reports' order.
     pub methods: Vec<MethodStudy>,
 }
 
-/// Runs the mapping `experiment` on the twin with seeds `0..seeds` and summarises each
+/// Runs the mapping `experiment` on the twin with `seeds` seeds from its own (`0..seeds` for seed 0) and summarises each
 /// method.
 pub fn mapping_study(experiment: &Experiment, seeds: u64) -> Result<MappingStudy> {
     if seeds == 0 {
@@ -49,7 +52,8 @@ pub fn mapping_study(experiment: &Experiment, seeds: u64) -> Result<MappingStudy
     }
     let mut values: Vec<[Vec<f64>; 5]> = vec![Default::default(); MappingMethod::ALL.len()];
     let mut best = vec![0; MappingMethod::ALL.len()];
-    for seed in 0..seeds {
+    let first_seed = experiment.seed();
+    for seed in seed_range(first_seed, seeds)? {
         let outcome = experiment.clone().with_seed(seed).run_twin()?;
         let report = outcome
             .report
@@ -80,6 +84,7 @@ pub fn mapping_study(experiment: &Experiment, seeds: u64) -> Result<MappingStudy
     Ok(MappingStudy {
         scenario: scenario.name.clone(),
         profile: scenario.profile.name.to_string(),
+        first_seed,
         seeds,
         methods: MappingMethod::ALL
             .iter()
@@ -104,9 +109,12 @@ impl MappingStudy {
     /// The study as a table: each method's quantities, mean (5..95 %).
     pub fn table(&self) -> String {
         let mut out = format!(
-            "{} over {} seeds, profile {}: mean (5..95 %)\n\
+            "{} over {} seeds{}, profile {}: mean (5..95 %)\n\
              method            ATE rms mm            final drift mm        map rms mm            map p95 mm            rejected          best\n",
-            self.scenario, self.seeds, self.profile
+            self.scenario,
+            self.seeds,
+            seeds_from(self.first_seed),
+            self.profile
         );
         let cell = |value: Option<Spread>, decimals| {
             value.map_or_else(

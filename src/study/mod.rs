@@ -67,7 +67,30 @@ impl Study {
     }
 }
 
-/// Runs `experiment` on the twin with seeds `0..seeds` and summarises it, as its scenario
+/// The seeds `first..first + count`; an error if they run past the last seed.
+fn seed_range(first: u64, count: u64) -> Result<std::ops::Range<u64>> {
+    let end = first.checked_add(count).ok_or_else(|| {
+        Error::setting(
+            "--seed",
+            format!(
+                "{first} + {count} seeds runs past the last seed {}",
+                u64::MAX
+            ),
+        )
+    })?;
+    Ok(first..end)
+}
+
+/// " from seed N" for a study that does not start at seed 0, for its table's title.
+fn seeds_from(first: u64) -> String {
+    if first == 0 {
+        String::new()
+    } else {
+        format!(" from seed {first}")
+    }
+}
+
+/// Runs `experiment` on the twin with `seeds` seeds from its own (`0..seeds` for seed 0) and summarises it, as its scenario
 /// is a sensing or a mapping experiment.
 pub fn study(experiment: &Experiment, seeds: u64) -> Result<Study> {
     if seeds == 0 {

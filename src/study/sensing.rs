@@ -6,6 +6,7 @@
 use std::fmt::Write;
 
 use super::Spread;
+use super::{seed_range, seeds_from};
 use crate::error::{Error, Result};
 use crate::experiment::Experiment;
 use crate::formats::report::{Reading, ReferenceResult};
@@ -58,7 +59,9 @@ pub struct SeedStudy {
     pub scenario: String,
     /// Its error profile.
     pub profile: String,
-    /// Seeds run: `0..seeds`.
+    /// The first seed run.
+    pub first_seed: u64,
+    /// Seeds run: `first_seed..first_seed + seeds`.
     pub seeds: u64,
     /// Each point, in the scenario's order.
     pub points: Vec<PointStudy>,
@@ -149,7 +152,7 @@ impl PointValues {
     }
 }
 
-/// Runs `experiment` on the twin with seeds `0..seeds` and summarises its reference points.
+/// Runs `experiment` on the twin with `seeds` seeds from its own (`0..seeds` for seed 0) and summarises its reference points.
 pub fn seed_study(experiment: &Experiment, seeds: u64) -> Result<SeedStudy> {
     if seeds == 0 {
         return Err(Error::setting("--seeds", "at least one seed"));
@@ -161,7 +164,8 @@ pub fn seed_study(experiment: &Experiment, seeds: u64) -> Result<SeedStudy> {
     let (mut grazing_maxes, mut grazing_means) = (vec![], vec![]);
     let mut worst = Vec::new();
     let mut paper = (None, None);
-    for seed in 0..seeds {
+    let first_seed = experiment.seed();
+    for seed in seed_range(first_seed, seeds)? {
         let outcome = experiment.clone().with_seed(seed).run_twin()?;
         let report = outcome
             .report
@@ -231,6 +235,7 @@ pub fn seed_study(experiment: &Experiment, seeds: u64) -> Result<SeedStudy> {
     Ok(SeedStudy {
         scenario: scenario.name.clone(),
         profile: scenario.profile.name.to_string(),
+        first_seed,
         seeds,
         points,
         max_ratio_pct: Spread::of(&maxes),
@@ -268,9 +273,12 @@ impl SeedStudy {
     /// reading's signed error beside the paper's and how often the paper's matched it.
     pub fn table(&self) -> String {
         let mut out = format!(
-            "{} over {} seeds, profile {}: error ratio %, mean (5..95 %)\n\
+            "{} over {} seeds{}, profile {}: error ratio %, mean (5..95 %)\n\
              point  incidence deg  planes                 cloud                  grazing face           paper\n",
-            self.scenario, self.seeds, self.profile
+            self.scenario,
+            self.seeds,
+            seeds_from(self.first_seed),
+            self.profile
         );
         for p in &self.points {
             if p.measured_in == 0 {

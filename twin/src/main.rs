@@ -23,14 +23,18 @@ macro_rules! out {
     }};
 }
 
+mod args;
+
 use std::path::PathBuf;
 use std::process::ExitCode;
+
+use args::{ExperimentArgs, RecordArgs};
 
 use clap::{Parser, Subcommand};
 use crawler_outputs::{CompareRecording, Outputs, RecordOptions};
 use crawler_robot::kinematics::ArmCalibration;
 use crawler_twin::experiment::{Backend, Experiment};
-use crawler_twin::{NoiseMode, ProfileName, RunOutcome, RunReport, bench, check};
+use crawler_twin::{RunOutcome, RunReport, bench, check};
 use crawler_virtual_hw as serve;
 
 /// The digital twin of a tracked rescue robot with an arm-mounted Hokuyo URG-04LX.
@@ -56,32 +60,17 @@ enum Command {
     /// evaluation against ground truth; prints the table and writes report.json, cloud.ply
     /// and scans.jsonl.
     Run {
-        /// The scenario file, e.g. scenarios/valley.toml.
-        scenario: PathBuf,
+        #[command(flatten)]
+        experiment: ExperimentArgs,
         /// Output folder [default: out/<scenario name>/].
         #[arg(long)]
         out: Option<PathBuf>,
-        /// Seed of the sensor noise.
-        #[arg(long, default_value_t = 0)]
-        seed: u64,
-        /// Sensor noise: `none` gives exact ranges (still integer mm, still error codes).
-        #[arg(long, value_parser = noise_parser(), default_value_t = NoiseMode::Default)]
-        noise: NoiseMode,
-        /// Error profile: `ideal` (the exact twin) or `real` (the paper's robot: servos
-        /// without feedback, calibration errors, range bias, mixed pixels, accelerometer
-        /// misalignment) [default: the scenario's `[profile]`, else ideal].
-        #[arg(long, value_enum)]
-        profile: Option<Profile>,
         /// This robot's kinematic calibration (`twin calibrate`'s calibration.toml): eq. (1)
         /// and the tilt estimate use it.
         #[arg(long, value_name = "FILE")]
         calibration: Option<PathBuf>,
-        /// Write a rerun recording of the run to FILE (.rrd), as the run goes.
-        #[arg(long, value_name = "FILE")]
-        rrd: Option<PathBuf>,
-        /// Start a rerun viewer (`rerun` on PATH, version 0.36.3) and stream the run to it.
-        #[arg(long)]
-        spawn: bool,
+        #[command(flatten)]
+        record: RecordArgs,
         /// Write the run as a ROS 2 bag to FILE (.mcap: LaserScan, PointCloud2, TF,
         /// JointState, Imu, Odometry per mapping method, the URDF, /clock), as the run goes.
         #[arg(long, value_name = "FILE")]
@@ -101,8 +90,8 @@ enum Command {
     /// Run the twin as the robot's hardware: its URG-04LX (SCIP 2.0), base MCU and arm MCU
     /// on loopback TCP, the simulation in real time (or --speed times faster).
     Serve {
-        /// The scenario file.
-        scenario: PathBuf,
+        #[command(flatten)]
+        experiment: ExperimentArgs,
         /// Serve the devices on pseudo-terminals (their paths are printed) instead of TCP.
         #[arg(long)]
         pty: bool,
@@ -122,16 +111,6 @@ enum Command {
         /// same).
         #[arg(long, default_value_t = 1.0)]
         speed: f64,
-        /// Seed of the sensor noise.
-        #[arg(long, default_value_t = 0)]
-        seed: u64,
-        /// Sensor noise.
-        #[arg(long, value_parser = noise_parser(), default_value_t = NoiseMode::Default)]
-        noise: NoiseMode,
-        /// Error profile of the twin behind the devices [default: the scenario's]; give
-        /// `twin run` the same, so the host's feedback matches its servos.
-        #[arg(long, value_enum)]
-        profile: Option<Profile>,
         /// Stop after this many wall-clock seconds (default: run until killed).
         #[arg(long)]
         duration_s: Option<f64>,
@@ -157,29 +136,19 @@ enum Command {
         #[arg(long)]
         urg_link: Option<serve::LinkModel>,
     },
-    /// Run an experiment on the twin over seeds 0..N (each a robot of its error profile,
+    /// Run an experiment on the twin over N seeds from --seed (each a robot of its error profile,
     /// with its own noise) and print, mean and 5..95 %: for a sensing experiment each
     /// reference point's error ratio beside the paper's, for a mapping run each method's
     /// ATE, drift, map error and rejected scans; `--json FILE` writes the study.
     Study {
-        /// The scenario file, e.g. scenarios/valley.toml.
-        scenario: PathBuf,
-        /// Number of seeds.
+        #[command(flatten)]
+        experiment: ExperimentArgs,
+        /// Number of seeds, from --seed on.
         #[arg(long, default_value_t = 16)]
         seeds: u64,
-        /// Error profile [default: the scenario's].
-        #[arg(long, value_enum)]
-        profile: Option<Profile>,
-        /// Sensor noise.
-        #[arg(long, value_parser = noise_parser(), default_value_t = NoiseMode::Default)]
-        noise: NoiseMode,
         /// Also write the study as JSON to FILE.
         #[arg(long, value_name = "FILE")]
         json: Option<PathBuf>,
-        /// Set a scenario field first, as FIELD=VALUE (a dotted path, a TOML value):
-        /// `--set profile.incidence_bias=false`. Repeatable.
-        #[arg(long = "set", value_name = "FIELD=VALUE")]
-        settings: Vec<String>,
     },
     /// Set the arm beside conventional 3D rigs (a nodding unit, a rolling unit, fixed
     /// tilted sensors) in one scene, each moved exactly: per rig, the coverage of each face
@@ -187,8 +156,10 @@ enum Command {
     /// (the farthest border distance at which it still sees what matters); prints the
     /// table and writes compare.json.
     Compare {
-        /// The scenario file (with a [compare] table), e.g. scenarios/valley.toml.
-        scenario: PathBuf,
+        /// The scenario (with a [compare] table), e.g. scenarios/valley.toml; its error
+        /// profile is not used (every rig is exact).
+        #[command(flatten)]
+        experiment: ExperimentArgs,
         /// The rigs, comma-separated, from arm, nodding, rolling, fixed.
         #[arg(
             long,
@@ -199,18 +170,9 @@ enum Command {
         /// Output folder for compare.json [default: out/<scenario name>/].
         #[arg(long)]
         out: Option<PathBuf>,
-        /// Seed of the sensor noise.
-        #[arg(long, default_value_t = 0)]
-        seed: u64,
-        /// Sensor noise.
-        #[arg(long, value_parser = noise_parser(), default_value_t = NoiseMode::Default)]
-        noise: NoiseMode,
-        /// Write a rerun recording of each rig's cloud and coverage to FILE (.rrd).
-        #[arg(long, value_name = "FILE")]
-        rrd: Option<PathBuf>,
-        /// Start a rerun viewer (`rerun` on PATH, version 0.36.3) and stream to it.
-        #[arg(long)]
-        spawn: bool,
+        /// The recording of each rig's cloud and coverage.
+        #[command(flatten)]
+        record: RecordArgs,
     },
     /// Fit this robot's kinematic calibration (joint zeros, link lengths, sensor mount,
     /// accelerometer mounting) from a sensing run of a known scene: writes
@@ -400,34 +362,6 @@ enum BackendKind {
     Hw,
 }
 
-/// Error profile on the command line.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
-enum Profile {
-    /// The exact twin.
-    Ideal,
-    /// The paper's robot.
-    Real,
-}
-
-impl Profile {
-    fn name(self) -> ProfileName {
-        match self {
-            Self::Ideal => ProfileName::Ideal,
-            Self::Real => ProfileName::Real,
-        }
-    }
-}
-
-/// `--noise`: the library's [`NoiseMode`], its values and what each gives listed in the
-/// help.
-fn noise_parser() -> impl clap::builder::TypedValueParser<Value = NoiseMode> {
-    use clap::builder::TypedValueParser as _;
-    clap::builder::PossibleValuesParser::new(
-        NoiseMode::ALL.map(|mode| clap::builder::PossibleValue::new(mode.key()).help(mode.help())),
-    )
-    .try_map(|text| text.parse::<NoiseMode>())
-}
-
 /// `value` seconds as a duration; an error naming `flag` for a negative or non-finite one.
 fn seconds(flag: &str, value: Option<f64>) -> anyhow::Result<Option<std::time::Duration>> {
     value
@@ -445,23 +379,18 @@ fn main() -> ExitCode {
             .map(|summary| out!("{summary}"))
             .map_err(anyhow::Error::from),
         Command::Run {
-            scenario,
+            experiment,
             out,
-            seed,
-            noise,
-            profile,
             calibration,
-            rrd,
-            spawn,
+            record,
             mcap,
             backend,
             hw,
             truth,
         } => run(
-            &scenario,
-            out,
-            (seed, noise, profile.map(Profile::name), calibration),
-            (RecordOptions { rrd, spawn }, mcap),
+            &experiment,
+            (out, calibration),
+            (record.options(), mcap),
             match (backend, hw) {
                 (BackendKind::Hw, Some(devices)) => Backend::Hardware {
                     devices,
@@ -471,32 +400,16 @@ fn main() -> ExitCode {
             },
         ),
         Command::Study {
-            scenario,
+            experiment,
             seeds,
-            profile,
-            noise,
             json,
-            settings,
-        } => study(
-            &scenario,
-            seeds,
-            (profile.map(Profile::name), noise, &settings),
-            json,
-        ),
+        } => study(&experiment, seeds, json),
         Command::Compare {
-            scenario,
+            experiment,
             rigs,
             out,
-            seed,
-            noise,
-            rrd,
-            spawn,
-        } => compare(
-            &scenario,
-            &rigs,
-            (out, seed, noise),
-            RecordOptions { rrd, spawn },
-        ),
+            record,
+        } => compare(&experiment, &rigs, out, &record.options()),
         Command::Calibrate { dir } => calibrate(&dir),
         Command::Replay { dir } => crawler_twin::replay(&dir)
             .map(|(report, out)| {
@@ -513,16 +426,13 @@ fn main() -> ExitCode {
             })
             .map_err(anyhow::Error::from),
         Command::Serve {
-            scenario,
+            experiment,
             pty,
             truth_log,
             urg_tcp,
             base_tcp,
             arm_tcp,
             speed,
-            seed,
-            noise,
-            profile,
             duration_s,
             drop_byte,
             flip_bit,
@@ -533,14 +443,13 @@ fn main() -> ExitCode {
         } => seconds("--duration-s", duration_s)
             .and_then(|duration| Ok((duration, seconds("--drop-link-after-s", drop_link_after_s)?)))
             .and_then(|(duration, drop_link_after)| {
+                let seed = experiment.seed;
+                let experiment = experiment.load()?;
                 let options = serve::ServeOptions {
                     urg: urg_tcp,
                     base: base_tcp,
                     arm: arm_tcp,
                     speed,
-                    seed,
-                    noise,
-                    profile: profile.map(Profile::name),
                     duration,
                     faults: serve::FaultSpec {
                         drop_byte,
@@ -553,7 +462,7 @@ fn main() -> ExitCode {
                     truth_log,
                     links: [urg_link.unwrap_or(link), link, link],
                 };
-                serve::run(&scenario, &options, &mut |line| outln!("{line}"))
+                serve::run(&experiment, &options, &mut |line| outln!("{line}"))
                     .map_err(anyhow::Error::from)
             }),
         Command::Campaign { what } => return campaign(what),
@@ -695,20 +604,8 @@ fn calibrate(dir: &std::path::Path) -> anyhow::Result<()> {
 }
 
 /// `twin study`: the seed study's table, and its JSON if asked.
-fn study(
-    scenario: &std::path::Path,
-    seeds: u64,
-    (profile, noise, settings): (Option<ProfileName>, NoiseMode, &[String]),
-    json: Option<PathBuf>,
-) -> anyhow::Result<()> {
-    let mut experiment = Experiment::load(scenario)?.with_noise(noise);
-    if let Some(profile) = profile {
-        experiment = experiment.with_profile(profile)?;
-    }
-    for setting in settings {
-        let (field, value) = crawler_twin::experiment::parse_setting(setting)?;
-        experiment = experiment.with_field(&field, value)?;
-    }
+fn study(experiment: &ExperimentArgs, seeds: u64, json: Option<PathBuf>) -> anyhow::Result<()> {
+    let experiment = experiment.load()?;
     let study = crawler_twin::study::study(&experiment, seeds)?;
     out!("{}", study.table());
     if let Some(path) = json {
@@ -722,19 +619,17 @@ fn study(
 
 /// `twin compare`: the rigs' table, and where compare.json went.
 fn compare(
-    scenario: &std::path::Path,
+    experiment: &ExperimentArgs,
     rigs: &[String],
-    (out, seed, noise): (Option<PathBuf>, u64, NoiseMode),
-    record: RecordOptions,
+    out: Option<PathBuf>,
+    record: &RecordOptions,
 ) -> anyhow::Result<()> {
-    let experiment = Experiment::load(scenario)?
-        .with_seed(seed)
-        .with_noise(noise);
+    let experiment = experiment.load()?;
     let rigs = rigs
         .iter()
         .map(|name| crawler_twin::compare::Rig::from_name(name))
         .collect::<crawler_twin::Result<Vec<_>>>()?;
-    let mut recording = CompareRecording::open(&record, &experiment.loaded().scenario)?;
+    let mut recording = CompareRecording::open(record, &experiment.loaded().scenario)?;
     let comparison = crawler_twin::compare::compare(&experiment, &rigs, &mut recording)?;
     out!("{}", comparison.table());
     let dir = out.unwrap_or_else(|| experiment.default_out_dir());
@@ -748,18 +643,12 @@ fn compare(
 
 /// `twin run`: the experiment, its table and where its outputs went.
 fn run(
-    scenario: &std::path::Path,
-    out: Option<PathBuf>,
-    (seed, noise, profile, calibration): (u64, NoiseMode, Option<ProfileName>, Option<PathBuf>),
+    experiment: &ExperimentArgs,
+    (out, calibration): (Option<PathBuf>, Option<PathBuf>),
     (record, mcap): (RecordOptions, Option<PathBuf>),
     backend: Backend,
 ) -> anyhow::Result<()> {
-    let mut experiment = Experiment::load(scenario)?
-        .with_seed(seed)
-        .with_noise(noise);
-    if let Some(profile) = profile {
-        experiment = experiment.with_profile(profile)?;
-    }
+    let mut experiment = experiment.load()?;
     if let Some(path) = calibration {
         experiment = experiment.with_calibration(ArmCalibration::read(&path)?)?;
     }

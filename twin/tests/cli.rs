@@ -252,6 +252,42 @@ fn a_sensing_study_summarises_every_reference_point_over_the_seeds() {
 }
 
 #[test]
+fn a_study_from_a_seed_runs_the_robots_of_twin_run_with_those_seeds() {
+    // `--seed 3 --seeds 1` studies the robot `twin run --seed 3` runs: its one seed's
+    // largest ratio is that run's.
+    let (stdout, json) = study("scenarios/valley.toml", "1", &["--seed", "3"]);
+    assert_eq!(
+        (json["first_seed"].as_u64(), json["seeds"].as_u64()),
+        (Some(3), Some(1))
+    );
+    assert!(stdout.contains("over 1 seeds from seed 3"), "{stdout}");
+    let dir = temp_files(&[]);
+    let out = dir.path().display().to_string();
+    let outcome = twin(["run", "scenarios/valley.toml", "--seed", "3", "--out", &out]);
+    assert!(outcome.success, "{}", outcome.stderr);
+    let run = common::sensing_report(dir.path());
+    let run_max = run
+        .summary
+        .max_error_ratio_pct
+        .expect("the run's largest ratio");
+    let study_max = json["max_ratio_pct"]["mean"].as_f64().expect("the study's");
+    println!("seed 3: run {run_max} %, study {study_max} %");
+    assert!(
+        (run_max - study_max).abs() < 1e-9,
+        "run {run_max} %, study {study_max} %"
+    );
+    // Seeds past the last one are refused, not wrapped.
+    let outcome = twin([
+        "study",
+        "scenarios/valley.toml",
+        "--seed",
+        &u64::MAX.to_string(),
+    ]);
+    assert!(!outcome.success && !outcome.stderr.contains("panicked"));
+    assert!(outcome.stderr.contains("--seed"), "{}", outcome.stderr);
+}
+
+#[test]
 fn a_mapping_study_summarises_each_method_over_the_seeds() {
     let (stdout, json) = study(
         "scenarios/corridor.toml",

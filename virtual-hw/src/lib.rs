@@ -22,13 +22,14 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::{Duration, Instant};
 
 use crawler_robot::devices::Clock;
-use crawler_sim::{NoiseMode, SimBackend};
+use crawler_sim::SimBackend;
 
 pub use faults::FaultSpec;
 pub use link_model::{BluetoothLink, LinkModel};
 pub use twin_devices::SharedTwin;
 
-use crawler_twin::session::{LANDING, Loaded};
+use crawler_twin::Experiment;
+use crawler_twin::session::LANDING;
 use crawler_twin::{Error, Result};
 
 /// What `twin serve` was asked for.
@@ -42,12 +43,6 @@ pub struct ServeOptions {
     pub arm: SocketAddr,
     /// Simulated seconds per wall-clock second.
     pub speed: f64,
-    /// Seed of the sensor noise.
-    pub seed: u64,
-    /// Sensor noise.
-    pub noise: NoiseMode,
-    /// The error profile of the twin behind the devices; `None`: the scenario's.
-    pub profile: Option<crawler_sim::profile::ProfileName>,
     /// Stop after this much wall time (default: run until killed).
     pub duration: Option<Duration>,
     /// Faults injected into the replies.
@@ -60,10 +55,10 @@ pub struct ServeOptions {
     pub truth_log: Option<std::path::PathBuf>,
 }
 
-/// Runs the server for the scenario at `path` until `options.duration` (or forever);
+/// Runs the server for `experiment` (its scenario, robot, seed and noise) until `options.duration` (or forever);
 /// `announce` is told each device's address as it is bound, and when serving begins.
 pub fn run(
-    path: &std::path::Path,
+    experiment: &Experiment,
     options: &ServeOptions,
     announce: &mut dyn FnMut(&str),
 ) -> Result<()> {
@@ -86,15 +81,12 @@ pub fn run(
         }
     }
     options.faults.validate()?;
-    let mut loaded = Loaded::read(path)?;
-    if let Some(profile) = options.profile {
-        loaded.scenario.profile.name = profile;
-    }
+    let loaded = experiment.loaded();
     let mut backend = SimBackend::from_scenario(
         &loaded.scenario,
         &loaded.description,
-        options.seed,
-        options.noise,
+        experiment.seed(),
+        experiment.noise(),
     )?;
     backend.wait(LANDING).map_err(|err| Error::Device {
         what: "settling the twin".to_owned(),
