@@ -294,6 +294,10 @@ enum BenchCommand {
         /// what recording costs.
         #[arg(long)]
         record: bool,
+        /// Also write each run's ROS 2 bag (out/bench/<name>/run.mcap), to measure what
+        /// the bag costs.
+        #[arg(long)]
+        mcap: bool,
     },
 }
 
@@ -333,21 +337,24 @@ impl BenchCommand {
         }
     }
 
-    /// The sinks of one benchmarked run in `out`: the folder, and the recording when
-    /// `--record` asks.
+    /// The sinks of one benchmarked run in `out`: the folder, and the recording and the
+    /// bag when `--record` and `--mcap` ask.
     fn open_sinks(
         &self,
         experiment: &Experiment,
         out: &std::path::Path,
     ) -> crawler_twin::Result<Vec<Box<dyn crawler_twin::RunSink>>> {
-        let record = matches!(self, Self::Run { record: true, .. });
+        let (record, mcap) = match self {
+            Self::Run { record, mcap, .. } => (*record, *mcap),
+            _ => (false, false),
+        };
         Outputs {
             dir: Some(out.to_owned()),
             record: RecordOptions {
                 rrd: record.then(|| out.join("run.rrd")),
                 spawn: false,
             },
-            mcap: None,
+            mcap: mcap.then(|| out.join("run.mcap")),
         }
         .sinks(experiment.loaded())
     }
