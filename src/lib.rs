@@ -23,6 +23,7 @@ pub mod session;
 pub mod study;
 pub mod truth;
 
+pub use crawler_robot::ConfigError;
 pub use crawler_sim::NoiseMode;
 pub use crawler_sim::profile::{ErrorSource, ProfileName};
 pub use error::{Error, Result};

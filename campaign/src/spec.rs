@@ -23,7 +23,7 @@ use std::path::{Path, PathBuf};
 
 use serde::Deserialize;
 
-use crawler_twin::NoiseMode;
+use crawler_twin::{ConfigError, NoiseMode};
 
 use super::manifest::{Manifest, RunEntry, Setting};
 use super::seeds::{fnv1a, mix, unit};
@@ -84,46 +84,70 @@ impl CampaignSpec {
     pub fn read(path: &Path) -> Result<Self> {
         let text = std::fs::read_to_string(path).map_err(Error::io("reading", path))?;
         let spec: Self = toml::from_str(&text).map_err(|err| Error::format(path.display(), err))?;
-        spec.validate().map_err(|(field, detail)| {
-            Error::format(format!("{}: {field}", path.display()), detail)
-        })?;
+        spec.validate()
+            .map_err(|err| Error::format(path.display(), err))?;
         Ok(spec)
     }
 
-    fn validate(&self) -> std::result::Result<(), (String, String)> {
-        let bad = |field: &str, detail: &str| Err((field.to_owned(), detail.to_owned()));
+    /// `Ok`, or the error naming the field as the campaign file writes it
+    /// (`grid."profile.name"`).
+    fn validate(&self) -> std::result::Result<(), ConfigError> {
         if self.name.trim().is_empty() {
-            return bad("name", "empty");
+            return Err(ConfigError::new(
+                "name",
+                format!("'{}'", self.name),
+                "a name that is not empty",
+            ));
         }
         if self.scenarios.is_empty() {
-            return bad("scenarios", "at least one scenario file");
+            return Err(ConfigError::new(
+                "scenarios",
+                "[]",
+                "at least one scenario file",
+            ));
         }
         if self.replicates == 0 {
-            return bad("replicates", "at least 1");
+            return Err(ConfigError::new("replicates", 0, "at least 1"));
         }
         if self.noise.is_empty() {
-            return bad("noise", "at least one of \"default\", \"none\"");
+            return Err(ConfigError::new(
+                "noise",
+                "[]",
+                "at least one of \"default\", \"none\"",
+            ));
         }
         if let Some((field, _)) = self.grid.iter().find(|(_, values)| values.is_empty()) {
-            return Err((format!("grid.\"{field}\""), "no values".into()));
+            return Err(ConfigError::new(
+                format!("grid.\"{field}\""),
+                "[]",
+                "at least one value",
+            ));
         }
         if let Some(sample) = &self.sample {
             if !self.grid.is_empty() {
-                return bad("sample", "a campaign has a [grid] or a [sample], not both");
+                return Err(ConfigError::without_value(
+                    "sample",
+                    "no [sample] beside a [grid]: a campaign has a [grid] or a [sample], not both",
+                ));
             }
             if sample.count == 0 {
-                return bad("sample.count", "at least 1");
+                return Err(ConfigError::new("sample.count", 0, "at least 1"));
             }
             for (field, [low, high]) in &sample.ranges {
                 if !(low.is_finite() && high.is_finite() && low <= high) {
-                    return Err((
+                    return Err(ConfigError::new(
                         format!("sample.ranges.\"{field}\""),
-                        format!("[{low}, {high}]: finite, low <= high"),
+                        format!("[{low}, {high}]"),
+                        "a finite range, low <= high",
                     ));
                 }
             }
             if let Some((field, _)) = sample.choices.iter().find(|(_, values)| values.is_empty()) {
-                return Err((format!("sample.choices.\"{field}\""), "no values".into()));
+                return Err(ConfigError::new(
+                    format!("sample.choices.\"{field}\""),
+                    "[]",
+                    "at least one value",
+                ));
             }
         }
         Ok(())
@@ -316,6 +340,17 @@ mod tests {
     }
 
     #[test]
+    fn a_bad_range_is_a_config_error_with_its_field_value_and_what_it_must_be() {
+        let text = "name = \"x\"\nscenarios = [\"a\"]\n[sample]\ncount = 2\n\
+                    ranges = { \"mapping.drive.speed_mps\" = [0.8, 0.1] }\n";
+        let spec: CampaignSpec = toml::from_str(text).expect("parses");
+        let err = spec.validate().expect_err("low above high");
+        assert_eq!(err.field, "sample.ranges.\"mapping.drive.speed_mps\"");
+        assert_eq!(err.value, "[0.8, 0.1]");
+        assert_eq!(err.expected, "a finite range, low <= high");
+    }
+
+    #[test]
     fn a_bad_campaign_says_which_field() {
         for (text, field) in [
             ("name = \"x\"\nscenarios = []\n", "scenarios"),
@@ -333,8 +368,8 @@ mod tests {
             ),
         ] {
             let spec: CampaignSpec = toml::from_str(text).expect("parses");
-            let (got, detail) = spec.validate().expect_err(field);
-            assert_eq!(got, field, "{detail}");
+            let err = spec.validate().expect_err(field);
+            assert_eq!(err.field, field, "{err}");
         }
     }
 }

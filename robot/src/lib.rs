@@ -23,8 +23,10 @@ pub mod scip;
 pub mod sensing;
 pub mod time;
 
+mod config_error;
 mod error;
 #[cfg(test)]
 mod test_rng;
 
+pub use config_error::ConfigError;
 pub use error::{Error, Result};

@@ -133,10 +133,12 @@ mod tests {
             bias_sigma_mps2: -0.1,
             ..AccelerometerConfig::default()
         };
-        let (field, detail) = config
-            .validate("sensors.accelerometer")
+        let err = config
+            .validate()
+            .map_err(|err| err.in_table("sensors.accelerometer"))
             .expect_err("negative");
-        assert_eq!(field, "sensors.accelerometer.bias_sigma_mps2");
-        assert!(detail.contains("-0.1"), "{detail}");
+        assert_eq!(err.field, "sensors.accelerometer.bias_sigma_mps2");
+        assert!(err.to_string().contains("-0.1"), "{err}");
+        assert_eq!(err.value, "-0.1");
     }
 }

@@ -1,7 +1,7 @@
 //! Settings of a reference-point measurement.
 
 use super::RobustFitConfig;
-use super::config_error::{ConfigError, check_length};
+use crate::ConfigError;
 
 /// How [`measure_reference`](super::measure_reference) picks and fits the faces of a
 /// reference feature.
@@ -42,16 +42,10 @@ impl Default for MeasureConfig {
 impl MeasureConfig {
     /// An error naming the first field out of range.
     pub fn validate(&self) -> Result<(), ConfigError> {
-        check_length("band_m", self.band_m, false)?;
-        check_length("edge_margin_m", self.edge_margin_m, true)?;
-        check_length("radius_m", self.radius_m, false)?;
-        if !(self.min_independence.is_finite() && self.min_independence > 0.0) {
-            return Err(ConfigError {
-                field: "min_independence",
-                value: self.min_independence,
-                expected: "a finite value > 0",
-            });
-        }
-        self.fit.validate()
+        ConfigError::check_length("band_m", self.band_m, false)?;
+        ConfigError::check_length("edge_margin_m", self.edge_margin_m, true)?;
+        ConfigError::check_length("radius_m", self.radius_m, false)?;
+        ConfigError::check_positive("min_independence", self.min_independence)?;
+        self.fit.validate().map_err(|err| err.in_table("fit"))
     }
 }

@@ -12,7 +12,6 @@
 //! its diagnostics (points used, RMS, eigenvalue ratios, iterations).
 
 mod cloud_point;
-mod config_error;
 mod error;
 mod face;
 mod face_fit;
@@ -29,8 +28,8 @@ mod stairs;
 mod stairs_config;
 mod stairs_error;
 
+pub use crate::ConfigError;
 pub use cloud_point::{read_off_cloud, read_on_face};
-pub use config_error::ConfigError;
 pub use error::EvaluationError;
 pub use face::{Face, FaceError};
 pub use face_fit::{FaceFailure, FaceFit};

@@ -38,11 +38,11 @@ impl PlaneFitConfig {
         if self.min_aspect_ratio.is_finite() && self.min_aspect_ratio > 0.0 {
             Ok(())
         } else {
-            Err(ConfigError {
-                field: "min_aspect_ratio",
-                value: self.min_aspect_ratio,
-                expected: "a finite ratio > 0",
-            })
+            Err(ConfigError::new(
+                "min_aspect_ratio",
+                self.min_aspect_ratio,
+                "a finite ratio > 0",
+            ))
         }
     }
 }

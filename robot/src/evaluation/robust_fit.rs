@@ -3,7 +3,6 @@
 
 use nalgebra::Point3;
 
-use super::config_error::check_length;
 use super::{ConfigError, FitError, PlaneFit, PlaneFitConfig, fit_plane_with};
 
 /// Parameters of [`fit_plane_robust_with`].
@@ -38,14 +37,14 @@ impl RobustFitConfig {
     /// An error if a field is out of range.
     pub fn validate(&self) -> Result<(), ConfigError> {
         if !(self.k_sigma.is_finite() && self.k_sigma > 0.0) {
-            return Err(ConfigError {
-                field: "k_sigma",
-                value: self.k_sigma,
-                expected: "a finite factor > 0",
-            });
+            return Err(ConfigError::new(
+                "k_sigma",
+                self.k_sigma,
+                "a finite factor > 0",
+            ));
         }
-        check_length("rms_floor_m", self.rms_floor_m, true)?;
-        self.fit.validate()
+        ConfigError::check_length("rms_floor_m", self.rms_floor_m, true)?;
+        self.fit.validate().map_err(|err| err.in_table("fit"))
     }
 }
 

@@ -1,7 +1,7 @@
 //! Settings of a stairs measurement.
 
 use super::RobustFitConfig;
-use super::config_error::{ConfigError, check_length};
+use crate::ConfigError;
 
 /// How [`measure_stairs`](super::measure_stairs) picks and fits treads and risers.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -38,8 +38,8 @@ impl Default for StairsConfig {
 impl StairsConfig {
     /// An error naming the first field out of range.
     pub fn validate(&self) -> Result<(), ConfigError> {
-        check_length("band_m", self.band_m, false)?;
-        check_length("edge_margin_m", self.edge_margin_m, true)?;
-        self.fit.validate()
+        ConfigError::check_length("band_m", self.band_m, false)?;
+        ConfigError::check_length("edge_margin_m", self.edge_margin_m, true)?;
+        self.fit.validate().map_err(|err| err.in_table("fit"))
     }
 }

@@ -3,7 +3,8 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::mapping::{IcpConfig, InterpolatedModel};
+use crate::ConfigError;
+use crate::mapping::{IcpConfig, IcpError, InterpolatedModel};
 
 /// How scans are registered and when a registration is rejected. Every field has a
 /// default.
@@ -52,20 +53,27 @@ impl Default for MapperConfig {
 }
 
 impl MapperConfig {
-    /// Checks the bounds and the ICP settings; the error is the field and what is wrong.
-    pub fn validate(&self) -> Result<(), (String, String)> {
+    /// Checks the bounds and the ICP settings; the error names the field within the
+    /// mapper's table (`max_rms_m`, `icp.max_iterations`).
+    pub fn validate(&self) -> Result<(), ConfigError> {
         for (name, value) in [
             ("max_rms_m", self.max_rms_m),
             ("max_jump_m", self.max_jump_m),
             ("max_jump_deg", self.max_jump_deg),
             ("min_inlier_ratio", self.min_inlier_ratio),
         ] {
-            if !(value.is_finite() && value > 0.0) {
-                return Err((name.to_owned(), format!("{value} must be positive")));
-            }
+            ConfigError::check_positive(name, value)?;
         }
-        self.icp
-            .validate()
-            .map_err(|err| ("icp".to_owned(), err.to_string()))
+        self.icp.validate().map_err(|err| {
+            match err {
+                IcpError::InvalidConfig {
+                    field,
+                    value,
+                    expected,
+                } => ConfigError::new(field, value, expected),
+                other => ConfigError::without_value("", format!("usable ICP settings ({other})")),
+            }
+            .in_table("icp")
+        })
     }
 }

@@ -3,6 +3,8 @@
 
 use serde::{Deserialize, Serialize};
 
+use crate::ConfigError;
+
 /// How the robot drives and moves the sensor while mapping.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -58,8 +60,9 @@ impl DrivePlan {
         (self.low_above_top_mm + (self.high_above_top_mm - self.low_above_top_mm) * up_down) * 1e-3
     }
 
-    /// Checks the numbers; the error is the field and what is wrong.
-    pub fn validate(&self) -> Result<(), (String, String)> {
+    /// Checks the numbers; the error names the field within the plan's own table
+    /// (`speed_mps`), which the caller puts its table in front of.
+    pub fn validate(&self) -> Result<(), ConfigError> {
         let positive = [
             ("speed_mps", self.speed_mps),
             ("distance_m", self.distance_m),
@@ -70,27 +73,27 @@ impl DrivePlan {
             ("effective_tread_factor", self.effective_tread_factor),
         ];
         for (name, value) in positive {
-            if !(value.is_finite() && value > 0.0) {
-                return Err((
-                    format!("mapping.{name}"),
-                    format!("{value} must be positive"),
-                ));
-            }
+            ConfigError::check_positive(name, value)?;
         }
         if !(self.low_above_top_mm.is_finite()
             && self.high_above_top_mm.is_finite()
             && self.low_above_top_mm < self.high_above_top_mm)
         {
-            return Err((
-                "mapping.low_above_top_mm".to_owned(),
+            return Err(ConfigError::new(
+                "low_above_top_mm",
+                self.low_above_top_mm,
                 format!(
-                    "{}..{} mm must be finite with low < high",
-                    self.low_above_top_mm, self.high_above_top_mm
+                    "a finite height below high_above_top_mm ({}), mm",
+                    self.high_above_top_mm
                 ),
             ));
         }
         if !self.sensor_x_m.is_finite() {
-            return Err(("mapping.sensor_x_m".to_owned(), "must be finite".to_owned()));
+            return Err(ConfigError::new(
+                "sensor_x_m",
+                self.sensor_x_m,
+                "a finite position, m",
+            ));
         }
         Ok(())
     }

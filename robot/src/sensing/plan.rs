@@ -3,6 +3,11 @@
 
 use serde::{Deserialize, Serialize};
 
+use crate::ConfigError;
+
+/// Most angles one range may give.
+const MAX_ANGLES: usize = 10_000;
+
 /// An inclusive range of angles, deg: `from`, `from + step`, ... up to `to` (the last
 /// value is `to` itself when the span is a whole number of steps).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -17,18 +22,33 @@ pub struct AngleRange {
 }
 
 impl AngleRange {
-    /// The angles, rad; an error message if the range is not usable.
-    pub fn angles_rad(&self) -> Result<Vec<f64>, String> {
-        if !(self.from.is_finite() && self.to.is_finite() && self.step.is_finite()) {
-            return Err(format!("{self:?} must be finite"));
+    /// The angles, rad; an error naming the field of the range (`from`, `to`, `step`)
+    /// that makes it unusable.
+    pub fn angles_rad(&self) -> Result<Vec<f64>, ConfigError> {
+        for (field, angle_deg) in [("from", self.from), ("to", self.to)] {
+            if !angle_deg.is_finite() {
+                return Err(ConfigError::new(field, angle_deg, "a finite angle, deg"));
+            }
         }
-        if self.step <= 0.0 {
-            return Err(format!("step {} must be positive", self.step));
+        if !(self.step.is_finite() && self.step > 0.0) {
+            return Err(ConfigError::new(
+                "step",
+                self.step,
+                "a finite positive spacing, deg",
+            ));
         }
         let span = self.to - self.from;
         let count = (span.abs() / self.step + 1e-9).floor() as usize + 1;
-        if count > 10_000 {
-            return Err(format!("{count} angles is more than 10000"));
+        if count > MAX_ANGLES {
+            return Err(ConfigError::new(
+                "step",
+                self.step,
+                format!(
+                    "a spacing giving at most {MAX_ANGLES} angles from {} to {} deg (it gives \
+                     {count})",
+                    self.from, self.to
+                ),
+            ));
         }
         let direction = span.signum();
         Ok((0..count)
@@ -142,8 +162,9 @@ pub struct SensingPlan {
 }
 
 impl SensingPlan {
-    /// Checks the plan's numbers; the error is the field and what is wrong.
-    pub fn validate(&self) -> Result<(), (String, String)> {
+    /// Checks the plan's numbers; the error names the field as the scenario writes it
+    /// (`sensing.settle.hold_s`).
+    pub fn validate(&self) -> Result<(), ConfigError> {
         for (index, sweep) in self.sweeps.iter().enumerate() {
             let field = |name: &str| format!("sensing.sweep[{index}].{name}");
             match sweep {
@@ -152,14 +173,15 @@ impl SensingPlan {
                     heights_above_top_mm,
                 } => {
                     if !x_m.is_finite() {
-                        return Err((field("x_m"), format!("{x_m} must be finite")));
+                        return Err(ConfigError::new(field("x_m"), x_m, "a finite position, m"));
                     }
                     if heights_above_top_mm.is_empty()
                         || heights_above_top_mm.iter().any(|h| !h.is_finite())
                     {
-                        return Err((
+                        return Err(ConfigError::new(
                             field("heights_above_top_mm"),
-                            "must be a non-empty list of finite heights".to_owned(),
+                            format!("{heights_above_top_mm:?}"),
+                            "a non-empty list of finite heights, mm",
                         ));
                     }
                 }
@@ -168,12 +190,18 @@ impl SensingPlan {
                     z_m,
                     pitch_deg,
                 } => {
-                    if !(x_m.is_finite() && z_m.is_finite()) {
-                        return Err((field("x_m"), format!("({x_m}, {z_m}) must be finite")));
+                    for (name, position_m) in [("x_m", x_m), ("z_m", z_m)] {
+                        if !position_m.is_finite() {
+                            return Err(ConfigError::new(
+                                field(name),
+                                position_m,
+                                "a finite position, m",
+                            ));
+                        }
                     }
                     pitch_deg
                         .angles_rad()
-                        .map_err(|detail| (field("pitch_deg"), detail))?;
+                        .map_err(|err| err.in_table(&field("pitch_deg")))?;
                 }
             }
         }
@@ -186,37 +214,57 @@ impl SensingPlan {
             ("timeout_s", s.timeout_s),
             ("open_loop_wait_s", s.open_loop_wait_s),
         ] {
-            if !(value.is_finite() && value > 0.0) {
-                return Err((
-                    format!("sensing.settle.{name}"),
-                    format!("{value} must be positive"),
-                ));
-            }
+            ConfigError::check_positive(&format!("sensing.settle.{name}"), value)?;
         }
         if !(s.approach_overshoot_deg.is_finite()
             && (0.0..=30.0).contains(&s.approach_overshoot_deg))
         {
-            return Err((
-                "sensing.settle.approach_overshoot_deg".to_owned(),
-                format!("{} must be within 0..30", s.approach_overshoot_deg),
+            return Err(ConfigError::new(
+                "sensing.settle.approach_overshoot_deg",
+                s.approach_overshoot_deg,
+                "an angle within 0..30 deg",
             ));
         }
-        if !(self.tilt.interval_s.is_finite()
-            && self.tilt.interval_s > 0.0
-            && self.tilt.samples > 0)
-        {
-            return Err((
-                "sensing.tilt".to_owned(),
-                format!("{:?}: samples and interval_s must be positive", self.tilt),
+        if self.tilt.samples == 0 {
+            return Err(ConfigError::new(
+                "sensing.tilt.samples",
+                self.tilt.samples,
+                "at least 1 sample",
             ));
         }
-        Ok(())
+        ConfigError::check_positive("sensing.tilt.interval_s", self.tilt.interval_s)
     }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_bad_value_is_named_by_its_field_value_and_what_it_must_be() {
+        let mut plan = SensingPlan::default();
+        plan.settle.hold_s = -1.0;
+        let err = plan.validate().expect_err("a negative hold");
+        assert_eq!(err.field, "sensing.settle.hold_s");
+        assert_eq!(err.value, "-1");
+        assert_eq!(err.expected, "a finite value > 0");
+        let plan = SensingPlan {
+            sweeps: vec![Sweep::Tilt {
+                x_m: 0.3,
+                z_m: 0.5,
+                pitch_deg: AngleRange {
+                    from: 0.0,
+                    to: 90.0,
+                    step: 0.0,
+                },
+            }],
+            ..SensingPlan::default()
+        };
+        let err = plan.validate().expect_err("a zero step");
+        assert_eq!(err.field, "sensing.sweep[0].pitch_deg.step");
+        assert_eq!(err.value, "0");
+        assert!(err.expected.contains("positive"), "{err}");
+    }
 
     #[test]
     fn the_papers_tilt_ranges_have_the_papers_counts() {

@@ -450,7 +450,8 @@ mod tests {
         let unknown = [("top".to_owned(), Surface::Dark)].into_iter().collect();
         let message = mesh
             .with_group_surfaces(&unknown)
-            .expect_err("no such group");
+            .expect_err("no such group")
+            .to_string();
         assert!(
             message.contains("no group 'top'") && message.contains("left, right"),
             "{message}"

@@ -13,6 +13,7 @@ pub mod measured_04lx;
 mod params;
 mod perturb;
 
+use crawler_robot::ConfigError;
 use serde::{Deserialize, Serialize};
 
 pub use draw::{KinematicErrors, RobotErrors, ServoErrors};
@@ -192,29 +193,18 @@ impl ErrorProfile {
             .collect()
     }
 
-    /// `Ok`, or the dotted field and what is wrong with it.
-    pub(crate) fn validate(&self) -> Result<(), (String, String)> {
-        self.servo.validate("profile.servo")?;
-        self.kinematics.validate("profile.kinematics")?;
-        self.lrf.validate("profile.lrf")?;
-        self.accelerometer.validate("profile.accelerometer")
+    /// `Ok`, or the error naming the dotted field (`profile.lrf.warmup_settle_min`).
+    pub(crate) fn validate(&self) -> Result<(), ConfigError> {
+        let in_table = |table: &'static str| move |err: ConfigError| err.in_table(table);
+        self.servo.validate().map_err(in_table("profile.servo"))?;
+        self.kinematics
+            .validate()
+            .map_err(in_table("profile.kinematics"))?;
+        self.lrf.validate().map_err(in_table("profile.lrf"))?;
+        self.accelerometer
+            .validate()
+            .map_err(in_table("profile.accelerometer"))
     }
-}
-
-/// Checks each `(field, value, low, high)` lies in `[low, high]` (NaN does not).
-pub(crate) fn check_ranges(
-    prefix: &str,
-    ranges: &[(&str, f64, f64, f64)],
-) -> Result<(), (String, String)> {
-    for &(field, value, low, high) in ranges {
-        if !(value >= low && value <= high) {
-            return Err((
-                format!("{prefix}.{field}"),
-                format!("{value} is outside the allowed range [{low}, {high}]"),
-            ));
-        }
-    }
-    Ok(())
 }
 
 #[cfg(test)]

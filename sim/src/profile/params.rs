@@ -4,7 +4,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::check_ranges;
+use crawler_robot::ConfigError;
 
 /// The arm's RC servos. The paper names RC servos without their model; the values are
 /// those of the Hitec HS-645MG class (a standard-size analog servo of the paper's era).
@@ -41,20 +41,18 @@ impl Default for ServoParams {
 }
 
 impl ServoParams {
-    pub(super) fn validate(&self, prefix: &str) -> Result<(), (String, String)> {
-        check_ranges(
-            prefix,
-            &[
-                ("deadband_deg", self.deadband_deg, 0.0, 20.0),
-                ("backlash_deg", self.backlash_deg, 0.0, 20.0),
-                (
-                    "zero_offset_limit_deg",
-                    self.zero_offset_limit_deg,
-                    0.0,
-                    45.0,
-                ),
-            ],
-        )
+    /// `Ok`, or the error naming the field within this table.
+    pub(super) fn validate(&self) -> Result<(), ConfigError> {
+        ConfigError::check_ranges(&[
+            ("deadband_deg", self.deadband_deg, 0.0, 20.0),
+            ("backlash_deg", self.backlash_deg, 0.0, 20.0),
+            (
+                "zero_offset_limit_deg",
+                self.zero_offset_limit_deg,
+                0.0,
+                45.0,
+            ),
+        ])
     }
 }
 
@@ -93,17 +91,15 @@ impl Default for KinematicParams {
 }
 
 impl KinematicParams {
-    pub(super) fn validate(&self, prefix: &str) -> Result<(), (String, String)> {
-        check_ranges(
-            prefix,
-            &[
-                ("link_length_mm", self.link_length_mm, 0.0, 20.0),
-                ("shoulder_height_mm", self.shoulder_height_mm, 0.0, 20.0),
-                ("joint_zero_deg", self.joint_zero_deg, 0.0, 10.0),
-                ("sensor_mount_mm", self.sensor_mount_mm, 0.0, 20.0),
-                ("sensor_mount_deg", self.sensor_mount_deg, 0.0, 10.0),
-            ],
-        )
+    /// `Ok`, or the error naming the field within this table.
+    pub(super) fn validate(&self) -> Result<(), ConfigError> {
+        ConfigError::check_ranges(&[
+            ("link_length_mm", self.link_length_mm, 0.0, 20.0),
+            ("shoulder_height_mm", self.shoulder_height_mm, 0.0, 20.0),
+            ("joint_zero_deg", self.joint_zero_deg, 0.0, 10.0),
+            ("sensor_mount_mm", self.sensor_mount_mm, 0.0, 20.0),
+            ("sensor_mount_deg", self.sensor_mount_deg, 0.0, 10.0),
+        ])
     }
 }
 
@@ -153,27 +149,25 @@ impl Default for LrfErrorParams {
 }
 
 impl LrfErrorParams {
-    pub(super) fn validate(&self, prefix: &str) -> Result<(), (String, String)> {
-        check_ranges(
-            prefix,
-            &[
-                ("warmup_drift_pp_mm", self.warmup_drift_pp_mm, 0.0, 500.0),
-                ("warmup_settle_min", self.warmup_settle_min, 1e-3, 10_000.0),
-                ("warmup_elapsed_min", self.warmup_elapsed_min, 0.0, 1e6),
-                (
-                    "unit_offset_limit_mm",
-                    self.unit_offset_limit_mm,
-                    0.0,
-                    500.0,
-                ),
-                (
-                    "spot_divergence_mrad",
-                    self.spot_divergence_mrad,
-                    0.0,
-                    100.0,
-                ),
-            ],
-        )
+    /// `Ok`, or the error naming the field within this table.
+    pub(super) fn validate(&self) -> Result<(), ConfigError> {
+        ConfigError::check_ranges(&[
+            ("warmup_drift_pp_mm", self.warmup_drift_pp_mm, 0.0, 500.0),
+            ("warmup_settle_min", self.warmup_settle_min, 1e-3, 10_000.0),
+            ("warmup_elapsed_min", self.warmup_elapsed_min, 0.0, 1e6),
+            (
+                "unit_offset_limit_mm",
+                self.unit_offset_limit_mm,
+                0.0,
+                500.0,
+            ),
+            (
+                "spot_divergence_mrad",
+                self.spot_divergence_mrad,
+                0.0,
+                100.0,
+            ),
+        ])
     }
 }
 
@@ -197,10 +191,8 @@ impl Default for AccelerometerErrorParams {
 }
 
 impl AccelerometerErrorParams {
-    pub(super) fn validate(&self, prefix: &str) -> Result<(), (String, String)> {
-        check_ranges(
-            prefix,
-            &[("misalignment_deg", self.misalignment_deg, 0.0, 20.0)],
-        )
+    /// `Ok`, or the error naming the field within this table.
+    pub(super) fn validate(&self) -> Result<(), ConfigError> {
+        ConfigError::check_ranges(&[("misalignment_deg", self.misalignment_deg, 0.0, 20.0)])
     }
 }

@@ -77,9 +77,11 @@ fn names_parse_and_bad_values_are_named() {
     assert!("perfect".parse::<ProfileName>().is_err());
     let mut profile = real();
     profile.servo.deadband_deg = -1.0;
-    let (field, detail) = profile.validate().expect_err("negative");
-    assert_eq!(field, "profile.servo.deadband_deg");
-    assert!(detail.contains("-1"), "{detail}");
+    let err = profile.validate().expect_err("negative");
+    assert_eq!(err.field, "profile.servo.deadband_deg");
+    assert!(err.to_string().contains("-1"), "{err}");
+    assert_eq!(err.value, "-1");
+    assert_eq!(err.expected, "a value in the allowed range [0, 20]");
 }
 
 #[test]

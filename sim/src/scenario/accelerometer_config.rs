@@ -1,6 +1,7 @@
 //! The emulated accelerometer's error model as documented scenario data
 //! (`[sensors.accelerometer]`). Each default is stated on its field, with where it comes from.
 
+use crawler_robot::ConfigError;
 use serde::Deserialize;
 
 /// The accelerometer's error model. Every field is optional.
@@ -38,26 +39,17 @@ impl Default for AccelerometerConfig {
 }
 
 impl AccelerometerConfig {
-    /// `Ok`, or the dotted field (under `prefix`) and what is wrong with it.
-    pub(crate) fn validate(&self, prefix: &str) -> Result<(), (String, String)> {
-        for (field, value) in [
-            ("noise_sigma_mps2", self.noise_sigma_mps2),
-            ("bias_sigma_mps2", self.bias_sigma_mps2),
-        ] {
-            if !(0.0..=10.0).contains(&value) {
-                return Err((
-                    format!("{prefix}.{field}"),
-                    format!("{value} is outside the allowed range [0, 10]"),
-                ));
-            }
-        }
+    /// `Ok`, or the error naming the field within this table (`bandwidth_hz`).
+    pub(crate) fn validate(&self) -> Result<(), ConfigError> {
+        ConfigError::check_ranges(&[
+            ("noise_sigma_mps2", self.noise_sigma_mps2, 0.0, 10.0),
+            ("bias_sigma_mps2", self.bias_sigma_mps2, 0.0, 10.0),
+        ])?;
         if !(self.bandwidth_hz > 0.0 && self.bandwidth_hz <= 1e4) {
-            return Err((
-                format!("{prefix}.bandwidth_hz"),
-                format!(
-                    "{} is outside the allowed range (0, 10000]",
-                    self.bandwidth_hz
-                ),
+            return Err(ConfigError::new(
+                "bandwidth_hz",
+                self.bandwidth_hz,
+                "a value in the allowed range (0, 10000]",
             ));
         }
         Ok(())

@@ -1,10 +1,10 @@
 //! `[compare]`: how `twin compare` judges the arm against conventional rigs in this scene:
 //! the region whose faces count, and the standoff search.
 
+use crawler_robot::ConfigError;
 use serde::Deserialize;
 
 use super::Scene;
-use super::check_finite;
 use super::experiment::{FaceRef, check_face};
 
 /// `[compare]`.
@@ -63,14 +63,16 @@ fn default_max_mm() -> f64 {
 }
 
 impl CompareSpec {
-    pub(super) fn validate(&self, scene: &Scene) -> Result<(), (String, String)> {
+    /// `Ok`, or the error naming the field (`compare.standoff.step_mm`).
+    pub(super) fn validate(&self, scene: &Scene) -> Result<(), ConfigError> {
         let Region { min, max } = self.region_m;
-        check_finite("compare.region_m.min", &min)?;
-        check_finite("compare.region_m.max", &max)?;
+        ConfigError::check_finite("compare.region_m.min", &min)?;
+        ConfigError::check_finite("compare.region_m.max", &max)?;
         if (0..3).any(|i| min[i] >= max[i]) {
-            return Err((
-                "compare.region_m".to_owned(),
-                format!("min {min:?} must be below max {max:?} on every axis"),
+            return Err(ConfigError::new(
+                "compare.region_m.min",
+                format!("{min:?}"),
+                format!("a corner below compare.region_m.max ({max:?}) on every axis"),
             ));
         }
         check_face(scene, "compare.standoff.face", &self.standoff.face)?;
@@ -81,15 +83,17 @@ impl CompareSpec {
             ..
         } = self.standoff;
         if !(step_mm.is_finite() && step_mm >= 1.0) {
-            return Err((
-                "compare.standoff.step_mm".to_owned(),
-                format!("{step_mm} must be at least 1"),
+            return Err(ConfigError::new(
+                "compare.standoff.step_mm",
+                step_mm,
+                "a finite step of at least 1 mm",
             ));
         }
         if !(max_backing_mm.is_finite() && (0.0..=10_000.0).contains(&max_backing_mm)) {
-            return Err((
-                "compare.standoff.max_backing_mm".to_owned(),
-                format!("{max_backing_mm} must be within 0..10000"),
+            return Err(ConfigError::new(
+                "compare.standoff.max_backing_mm",
+                max_backing_mm,
+                "a distance within 0..10000 mm",
             ));
         }
         Ok(())

@@ -2,6 +2,8 @@
 
 use std::path::PathBuf;
 
+use crawler_robot::ConfigError;
+
 /// A scenario that could not be read or is not usable. Each names the file, and the line
 /// or field.
 #[derive(Debug, thiserror::Error)]
@@ -50,14 +52,13 @@ pub enum ScenarioError {
         #[source]
         err: super::SceneFileError,
     },
-    /// A value outside what the simulator accepts.
-    #[error("{}: field {field}: {detail}", path.display())]
+    /// A value outside what the simulator accepts: `<file>: field <field> = <value>:
+    /// expected <what>`.
+    #[error("{}: field {error}", path.display())]
     Invalid {
         /// The scenario path.
         path: PathBuf,
-        /// The dotted field name.
-        field: String,
-        /// What is wrong and what is allowed.
-        detail: String,
+        /// The field, its value and what it must be (part of this message, not a source).
+        error: ConfigError,
     },
 }

@@ -1,10 +1,10 @@
 //! What an experiment measures: reference points at corners and edges of the scene, and
 //! stairs whose steps are recovered from the cloud, each tied to scene faces by name.
 
+use crawler_robot::ConfigError;
 use serde::{Deserialize, Serialize};
 
 use super::Scene;
-use super::check_finite;
 
 /// A face of the scene, as a scenario names it: `ground`; `<box name>:<side>` with side
 /// one of `+x -x +y -y +z -z` (the box's own axes); `mesh:<mesh name>/<group>` for a named
@@ -197,8 +197,9 @@ pub struct DistanceOrigin {
 }
 
 impl DistanceOrigin {
-    pub(super) fn validate(&self) -> Result<(), (String, String)> {
-        check_finite("distance_origin.in_base_m", &self.in_base_m)
+    /// `Ok`, or the error naming `distance_origin.in_base_m`.
+    pub(super) fn validate(&self) -> Result<(), ConfigError> {
+        ConfigError::check_finite("distance_origin.in_base_m", &self.in_base_m)
     }
 }
 
@@ -244,50 +245,63 @@ pub struct StairsSpec {
     pub run_mm: f64,
 }
 
+/// Faces as a scenario lists them: `['step1:+z', 'ground']`.
+fn face_list(faces: &[FaceRef]) -> String {
+    let quoted: Vec<String> = faces.iter().map(|face| format!("'{face}'")).collect();
+    format!("[{}]", quoted.join(", "))
+}
+
 /// How far a reference point may lie from a face it names, m.
 const ON_FACE_TOLERANCE_M: f64 = 1e-3;
 
-/// Checks a face name against the scene: the box exists, the ground is enabled.
-pub(super) fn check_face(
-    scene: &Scene,
-    field: &str,
-    face: &FaceRef,
-) -> Result<(), (String, String)> {
+/// Checks a face name against the scene: the box exists, the ground is enabled, a mesh
+/// group or height map is there and flat.
+pub(super) fn check_face(scene: &Scene, field: &str, face: &FaceRef) -> Result<(), ConfigError> {
+    let value = format!("'{face}'");
     match face {
-        FaceRef::Ground if !scene.ground.enabled => Err((
-            field.to_owned(),
-            "names 'ground', but scene.ground.enabled is false".to_owned(),
+        FaceRef::Ground if !scene.ground.enabled => Err(ConfigError::new(
+            field,
+            value,
+            "a face of the scene, but scene.ground.enabled is false",
         )),
-        FaceRef::BoxSide { name, .. } if !scene.boxes.iter().any(|b| &b.name == name) => Err((
-            field.to_owned(),
-            format!("face '{face}' names box '{name}', which scene.box does not define"),
-        )),
-        FaceRef::Mesh { .. } | FaceRef::Heightmap { .. } => scene
-            .mesh_face(face)
-            .map(|_| ())
-            .map_err(|detail| (field.to_owned(), detail)),
+        FaceRef::BoxSide { name, .. } if !scene.boxes.iter().any(|b| &b.name == name) => {
+            Err(ConfigError::new(
+                field,
+                value,
+                format!(
+                    "a side of a box scene.box defines (it names box '{name}', which it does not)"
+                ),
+            ))
+        }
+        FaceRef::Mesh { .. } | FaceRef::Heightmap { .. } => {
+            scene.mesh_face(face).map(|_| ()).map_err(|detail| {
+                ConfigError::new(field, value, format!("a flat face of the scene ({detail})"))
+            })
+        }
         _ => Ok(()),
     }
 }
 
 impl ReferenceSpec {
-    pub(super) fn validate(&self, index: usize, scene: &Scene) -> Result<(), (String, String)> {
+    /// `Ok`, or the error naming the field (`reference[2] ('c').faces`).
+    pub(super) fn validate(&self, index: usize, scene: &Scene) -> Result<(), ConfigError> {
         let field = |name: &str| format!("reference[{index}] ('{}').{name}", self.name);
-        check_finite(&field("position_m"), &self.position_m)?;
+        ConfigError::check_finite(&field("position_m"), &self.position_m)?;
         for face in self.faces.faces() {
             check_face(scene, &field("faces"), face)?;
-            let (point, normal) = scene
-                .face_plane(face)
-                .ok_or_else(|| (field("faces"), format!("face '{face}' is not in the scene")))?;
+            let (point, normal) = scene.face_plane(face).ok_or_else(|| {
+                ConfigError::new(field("faces"), format!("'{face}'"), "a face of the scene")
+            })?;
             let p = nalgebra::Point3::from(self.position_m);
             let off_m = (p - point).dot(&normal);
             if off_m.abs() > ON_FACE_TOLERANCE_M {
-                return Err((
+                return Err(ConfigError::new(
                     field("position_m"),
+                    format!("{:?}", self.position_m),
                     format!(
-                        "{:?} is {:.1} mm off face '{face}'; a reference point must lie on every \
-                         face it names",
-                        self.position_m,
+                        "a point on every face it names, within {:.1} mm (it is {:.1} mm off \
+                         face '{face}')",
+                        ON_FACE_TOLERANCE_M * 1e3,
                         off_m * 1e3
                     ),
                 ));
@@ -298,40 +312,51 @@ impl ReferenceSpec {
 }
 
 impl StairsSpec {
-    pub(super) fn validate(&self, scene: &Scene) -> Result<(), (String, String)> {
+    /// `Ok`, or the error naming the field (`stairs.rise_mm`).
+    pub(super) fn validate(&self, scene: &Scene) -> Result<(), ConfigError> {
         if self.treads.len() < 2 || self.risers.is_empty() {
-            return Err((
-                "stairs".to_owned(),
-                "needs the floor and at least one tread, and at least one riser".to_owned(),
+            return Err(ConfigError::new(
+                "stairs",
+                format!(
+                    "{} treads and {} risers",
+                    self.treads.len(),
+                    self.risers.len()
+                ),
+                "the floor and at least one tread, and at least one riser",
             ));
         }
-        for face in self.treads.iter().chain(&self.risers) {
-            check_face(scene, "stairs", face)?;
+        for face in &self.treads {
+            check_face(scene, "stairs.treads", face)?;
+        }
+        for face in &self.risers {
+            check_face(scene, "stairs.risers", face)?;
         }
         if self.risers.len() + 1 != self.treads.len() {
-            return Err((
-                "stairs.risers".to_owned(),
+            return Err(ConfigError::new(
+                "stairs.risers",
                 format!(
-                    "{} risers for {} treads: one riser per step, the steps being the treads \
-                     after the floor",
+                    "{} risers for {} treads",
                     self.risers.len(),
                     self.treads.len()
+                ),
+                format!(
+                    "{} risers: one per step, the steps being the treads after the floor",
+                    self.treads.len().saturating_sub(1)
                 ),
             ));
         }
         if !(self.rise_mm.is_finite() && self.rise_mm != 0.0) {
-            return Err((
-                "stairs.rise_mm".to_owned(),
-                format!(
-                    "{} must be non-zero: positive for stairs going up, negative going down",
-                    self.rise_mm
-                ),
+            return Err(ConfigError::new(
+                "stairs.rise_mm",
+                self.rise_mm,
+                "a finite non-zero rise, mm: positive for stairs going up, negative going down",
             ));
         }
         if !(self.run_mm.is_finite() && self.run_mm > 0.0) {
-            return Err((
-                "stairs.run_mm".to_owned(),
-                format!("{} must be positive", self.run_mm),
+            return Err(ConfigError::new(
+                "stairs.run_mm",
+                self.run_mm,
+                "a finite positive run, mm",
             ));
         }
         self.check_against_scene(scene)
@@ -340,7 +365,7 @@ impl StairsSpec {
     /// Each step's rise and run as the scene's faces make them must be the declared ones
     /// (within 1 mm): the rise along the treads' common normal, the run between risers
     /// along their common horizontal normal, taken in the direction the stairs go.
-    fn check_against_scene(&self, scene: &Scene) -> Result<(), (String, String)> {
+    fn check_against_scene(&self, scene: &Scene) -> Result<(), ConfigError> {
         let faces = |refs: &[FaceRef]| -> Vec<super::SceneFace> {
             refs.iter().filter_map(|f| scene.face(f)).collect()
         };
@@ -349,23 +374,24 @@ impl StairsSpec {
             acc + f.normal.into_inner()
         });
         let Some(up) = nalgebra::Unit::try_new(up, 1e-6) else {
-            return Err((
-                "stairs.treads".to_owned(),
-                "the treads' normals cancel out".to_owned(),
+            return Err(ConfigError::new(
+                "stairs.treads",
+                face_list(&self.treads),
+                "treads whose normals do not cancel out",
             ));
         };
         for (k, pair) in treads.windows(2).enumerate() {
             let rise_mm = up.dot(&(pair[1].center_m - pair[0].center_m)) * 1e3;
             if (rise_mm - self.rise_mm).abs() > 1.0 {
-                return Err((
-                    "stairs.rise_mm".to_owned(),
+                return Err(ConfigError::new(
+                    "stairs.rise_mm",
+                    self.rise_mm,
                     format!(
-                        "step {} rises {rise_mm:.1} mm from tread '{}' to '{}', not {} \
-                         (stairs going down have a negative rise)",
+                        "the rise the faces give, within 1 mm: step {} rises {rise_mm:.1} mm \
+                         from tread '{}' to '{}' (stairs going down have a negative rise)",
                         k + 1,
                         self.treads[k],
                         self.treads[k + 1],
-                        self.rise_mm
                     ),
                 ));
             }
@@ -379,9 +405,10 @@ impl StairsSpec {
         };
         let along = last.center_m - first.center_m;
         let Some(mut forward) = nalgebra::Unit::try_new(horizontal, 1e-6) else {
-            return Err((
-                "stairs.risers".to_owned(),
-                "the risers' normals have no common horizontal direction".to_owned(),
+            return Err(ConfigError::new(
+                "stairs.risers",
+                face_list(&self.risers),
+                "risers whose normals have a common horizontal direction",
             ));
         };
         if forward.dot(&along) < 0.0 {
@@ -390,14 +417,15 @@ impl StairsSpec {
         for (k, pair) in risers.windows(2).enumerate() {
             let run_mm = forward.dot(&(pair[1].center_m - pair[0].center_m)) * 1e3;
             if (run_mm - self.run_mm).abs() > 1.0 {
-                return Err((
-                    "stairs.run_mm".to_owned(),
+                return Err(ConfigError::new(
+                    "stairs.run_mm",
+                    self.run_mm,
                     format!(
-                        "step {} runs {run_mm:.1} mm from riser '{}' to '{}', not {}",
+                        "the run the faces give, within 1 mm: step {} runs {run_mm:.1} mm \
+                         from riser '{}' to '{}'",
                         k + 1,
                         self.risers[k],
                         self.risers[k + 1],
-                        self.run_mm
                     ),
                 ));
             }

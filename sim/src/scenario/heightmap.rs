@@ -4,13 +4,13 @@
 use std::io::BufReader;
 use std::path::Path;
 
+use crawler_robot::ConfigError;
 use nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion, Vector3};
 use rapier3d::math::{Pose, Vector};
 use rapier3d::parry::shape::{HeightFieldFlags, SharedShape};
 use rapier3d::parry::utils::Array2;
 use serde::Deserialize;
 
-use super::check_finite;
 use super::mesh_file::SceneFileError;
 use super::surface::Surface;
 
@@ -55,37 +55,44 @@ pub struct HeightmapElement {
 }
 
 impl HeightmapElement {
-    pub(super) fn validate(&self, field: &dyn Fn(&str) -> String) -> Result<(), (String, String)> {
-        check_finite(&field("center_m"), &self.center_m)?;
-        check_finite(&field("rpy_deg"), &self.rpy_deg)?;
+    /// `Ok`, or the error naming the field as `field` spells it.
+    pub(super) fn validate(&self, field: &dyn Fn(&str) -> String) -> Result<(), ConfigError> {
+        ConfigError::check_finite(&field("center_m"), &self.center_m)?;
+        ConfigError::check_finite(&field("rpy_deg"), &self.rpy_deg)?;
         for (name, size) in [("size_x_m", self.size_x_m), ("size_y_m", self.size_y_m)] {
             if !(size.is_finite() && size > 0.0) {
-                return Err((field(name), format!("{size} must be a positive length")));
+                return Err(ConfigError::new(field(name), size, "a positive length, m"));
             }
         }
-        super::scene::check_friction(&field("friction"), self.friction)?;
+        ConfigError::check_non_negative(&field("friction"), self.friction)?;
         match (&self.heights_m, &self.png, self.height_scale_m) {
-            (Some(rows), None, None) => check_grid(rows).map_err(|d| (field("heights_m"), d)),
+            (Some(rows), None, None) => check_grid(rows).map_err(|err| ConfigError {
+                field: field("heights_m"),
+                ..err
+            }),
             (None, Some(_), Some(scale)) if scale.is_finite() && scale > 0.0 => Ok(()),
-            (None, Some(_), Some(scale)) => Err((
+            (None, Some(_), Some(scale)) => Err(ConfigError::new(
                 field("height_scale_m"),
-                format!("{scale} must be a positive number of metres per count"),
+                scale,
+                "a positive number of metres per count",
             )),
-            (None, Some(_), None) => Err((
+            (None, Some(_), None) => Err(ConfigError::without_value(
                 field("height_scale_m"),
-                "is required with `png`: the metres per count".to_owned(),
+                "the metres per count: it is required with `png`",
             )),
-            (Some(_), None, Some(_)) => Err((
+            (Some(_), None, Some(scale)) => Err(ConfigError::new(
                 field("height_scale_m"),
-                "applies to `png` only; `heights_m` are in metres".to_owned(),
+                scale,
+                "no value with `heights_m`: it applies to `png` only; `heights_m` are in metres",
             )),
-            (Some(_), Some(_), _) => Err((
+            (Some(_), Some(png), _) => Err(ConfigError::new(
                 field("png"),
-                "give either `heights_m` or `png`, not both".to_owned(),
+                format!("'{png}'"),
+                "no file with `heights_m`: give either `heights_m` or `png`, not both",
             )),
-            (None, None, _) => Err((
+            (None, None, _) => Err(ConfigError::without_value(
                 field("heights_m"),
-                "missing: give the heights as `heights_m` rows or a `png` file".to_owned(),
+                "the heights as `heights_m` rows or a `png` file: both are missing",
             )),
         }
     }
@@ -108,30 +115,39 @@ impl HeightmapElement {
     }
 }
 
-/// `Ok` for at least 2 x 2 finite heights in rows of one length.
-fn check_grid(rows: &[Vec<f64>]) -> Result<(), String> {
+/// `Ok` for at least 2 x 2 finite heights in rows of one length; the error names the
+/// field `heights_m`, its value the grid's shape or the row at fault.
+fn check_grid(rows: &[Vec<f64>]) -> Result<(), ConfigError> {
+    let field = "heights_m";
     let columns = rows.first().map_or(0, Vec::len);
     if rows.len() < 2 || columns < 2 {
-        return Err(format!(
-            "{} rows of {columns}: a height map needs at least 2 rows of 2 heights",
-            rows.len()
+        return Err(ConfigError::new(
+            field,
+            format!("{} rows of {columns}", rows.len()),
+            "at least 2 rows of 2 heights: a height map needs them",
         ));
     }
     if rows.len() * columns > MAX_HEIGHTMAP_SAMPLES {
-        return Err(format!(
-            "{} x {columns} samples: at most {MAX_HEIGHTMAP_SAMPLES}",
-            rows.len()
+        return Err(ConfigError::new(
+            field,
+            format!("{} x {columns} samples", rows.len()),
+            format!("at most {MAX_HEIGHTMAP_SAMPLES} samples"),
         ));
     }
     for (i, row) in rows.iter().enumerate() {
         if row.len() != columns {
-            return Err(format!(
-                "row {i} has {} heights, row 0 has {columns}: every row must be as long",
-                row.len()
+            return Err(ConfigError::new(
+                field,
+                format!("row {i} has {} heights", row.len()),
+                format!("every row as long as row 0 ({columns} heights)"),
             ));
         }
         if let Some(h) = row.iter().find(|h| !h.is_finite()) {
-            return Err(format!("row {i} holds {h}: heights must be finite"));
+            return Err(ConfigError::new(
+                field,
+                format!("row {i} holds {h}"),
+                "finite heights, m",
+            ));
         }
     }
     Ok(())
@@ -215,11 +231,12 @@ pub struct SceneHeightmap {
 }
 
 impl SceneHeightmap {
-    /// The element with its heights (checked by [`HeightmapElement::validate`]'s rules).
+    /// The element with its heights (checked by [`HeightmapElement::validate`]'s rules;
+    /// the error names the field `heights_m`).
     pub(super) fn new(
         element: &HeightmapElement,
         heights_m: Vec<Vec<f64>>,
-    ) -> Result<Self, String> {
+    ) -> Result<Self, ConfigError> {
         check_grid(&heights_m)?;
         let (rows, columns) = (heights_m.len(), heights_m[0].len());
         // parry's height field has y up, rows along its z and columns along its x; a
@@ -345,14 +362,15 @@ mod tests {
     #[test]
     fn rows_of_unequal_length_are_refused_by_row() {
         let bad = element(vec![vec![0.0, 0.1, 0.2], vec![0.0, 0.1]]);
-        let (field, detail) = bad.validate(&|f| f.to_owned()).expect_err("an error");
-        assert_eq!(field, "heights_m");
-        assert!(detail.contains("row 1 has 2 heights"), "{detail}");
+        let err = bad.validate(&|f| f.to_owned()).expect_err("an error");
+        assert_eq!(err.field, "heights_m");
+        assert!(err.to_string().contains("row 1 has 2 heights"), "{err}");
+        assert_eq!(err.expected, "every row as long as row 0 (3 heights)");
         let nan = element(vec![vec![0.0, 0.1], vec![f64::NAN, 0.1]]);
         assert!(
             nan.validate(&|f| f.to_owned())
                 .expect_err("an error")
-                .1
+                .expected
                 .contains("finite")
         );
     }

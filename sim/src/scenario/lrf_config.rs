@@ -1,6 +1,7 @@
 //! The emulated URG-04LX's error and noise model as documented scenario data
 //! (`[sensors.lrf]`). Each default is stated on its field, with where it comes from.
 
+use crawler_robot::ConfigError;
 use serde::Deserialize;
 
 /// The URG-04LX's 24-bit millisecond counter wraps at this, ms (the range of
@@ -81,8 +82,8 @@ impl Default for LrfConfig {
 }
 
 impl LrfConfig {
-    /// `Ok`, or the dotted field (under `prefix`) and what is wrong with it.
-    pub(crate) fn validate(&self, prefix: &str) -> Result<(), (String, String)> {
+    /// `Ok`, or the error naming the field within this table (`noise_scale`).
+    pub(crate) fn validate(&self) -> Result<(), ConfigError> {
         // (field, value, lowest allowed, highest allowed), both ends included.
         let ranges = [
             ("noise_scale", self.noise_scale, 0.0, 100.0),
@@ -99,7 +100,7 @@ impl LrfConfig {
             ("clock_drift_ppm", self.clock_drift_ppm, -1000.0, 1000.0),
             ("mirror_phase_ms", self.mirror_phase_ms, 0.0, 99.999),
         ];
-        crate::profile::check_ranges(prefix, &ranges)
+        ConfigError::check_ranges(&ranges)
     }
 }
 
@@ -111,7 +112,7 @@ mod tests {
     fn defaults_are_the_measured_noise_and_validate() {
         let config = LrfConfig::default();
         assert_eq!(config.noise_scale, 1.0);
-        assert_eq!(config.validate("sensors.lrf"), Ok(()));
+        assert_eq!(config.validate(), Ok(()));
     }
 
     #[test]
@@ -120,20 +121,24 @@ mod tests {
             grazing_limit_deg: 95.0,
             ..LrfConfig::default()
         };
-        let (field, detail) = config.validate("sensors.lrf").expect_err("95 deg");
-        assert_eq!(field, "sensors.lrf.grazing_limit_deg");
-        assert!(detail.contains("[0, 90]"), "{detail}");
+        let validate =
+            |config: &LrfConfig| config.validate().map_err(|e| e.in_table("sensors.lrf"));
+        let err = validate(&config).expect_err("95 deg");
+        assert_eq!(err.field, "sensors.lrf.grazing_limit_deg");
+        assert_eq!(err.value, "95");
+        assert!(err.expected.contains("[0, 90]"), "{err}");
         let config = LrfConfig {
             noise_scale: f64::NAN,
             ..LrfConfig::default()
         };
-        let (field, _) = config.validate("sensors.lrf").expect_err("NaN");
-        assert_eq!(field, "sensors.lrf.noise_scale");
+        let err = validate(&config).expect_err("NaN");
+        assert_eq!(err.field, "sensors.lrf.noise_scale");
+        assert_eq!(err.value, "NaN");
         let config = LrfConfig {
             mirror_phase_ms: 100.0,
             ..LrfConfig::default()
         };
-        let (field, _) = config.validate("sensors.lrf").expect_err("a whole period");
-        assert_eq!(field, "sensors.lrf.mirror_phase_ms");
+        let err = validate(&config).expect_err("a whole period");
+        assert_eq!(err.field, "sensors.lrf.mirror_phase_ms");
     }
 }

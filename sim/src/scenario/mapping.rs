@@ -1,6 +1,7 @@
 //! The moving-mapping experiment of a scenario: how the robot drives and scans, how the
 //! mapper is configured, and which scene faces the map is measured at.
 
+use crawler_robot::ConfigError;
 use crawler_robot::mapper::MapperConfig;
 use crawler_robot::sensing::DrivePlan;
 use serde::Deserialize;
@@ -32,11 +33,14 @@ pub struct MappingEvaluationSpec {
 }
 
 impl MappingSpec {
-    pub(super) fn validate(&self, scene: &Scene) -> Result<(), (String, String)> {
-        self.drive.validate()?;
+    /// `Ok`, or the error naming the field (`mapping.drive.speed_mps`).
+    pub(super) fn validate(&self, scene: &Scene) -> Result<(), ConfigError> {
+        self.drive
+            .validate()
+            .map_err(|err| err.in_table("mapping.drive"))?;
         self.mapper
             .validate()
-            .map_err(|(f, d)| (format!("mapping.mapper.{f}"), d))?;
+            .map_err(|err| err.in_table("mapping.mapper"))?;
         for face in &self.evaluation.obstacle_faces {
             check_face(scene, "mapping.evaluation.obstacle_faces", face)?;
         }

@@ -4,6 +4,7 @@
 
 use std::collections::{BTreeMap, HashMap};
 
+use crawler_robot::ConfigError;
 use rapier3d::parry::shape::SharedShape;
 
 use super::scene_mesh::MeshGroup;
@@ -21,7 +22,7 @@ fn key(corners: [[f32; 3]; 3]) -> CornerKey {
 
 /// The surface of each of `shape`'s triangles (a triangle mesh built from `vertices` and
 /// `triangles`), `default` except on the triangles of the groups `by_group` names. `Err`
-/// naming a group the mesh does not have.
+/// naming (as its field) a group the mesh does not have.
 pub(super) fn triangle_surfaces(
     shape: &SharedShape,
     vertices: &[[f32; 3]],
@@ -29,18 +30,21 @@ pub(super) fn triangle_surfaces(
     groups: &[MeshGroup],
     default: Surface,
     by_group: &BTreeMap<String, Surface>,
-) -> Result<Vec<Surface>, String> {
+) -> Result<Vec<Surface>, ConfigError> {
     let mut of_file = vec![default; triangles.len()];
     for (name, surface) in by_group {
         let group = groups.iter().find(|g| g.name == *name).ok_or_else(|| {
             let names: Vec<&str> = groups.iter().map(|g| g.name.as_str()).collect();
-            format!(
-                "the mesh has no group '{name}' (its groups: {})",
-                if names.is_empty() {
-                    "none".to_owned()
-                } else {
-                    names.join(", ")
-                }
+            ConfigError::without_value(
+                name.as_str(),
+                format!(
+                    "a group of the mesh, which has no group '{name}' (its groups: {})",
+                    if names.is_empty() {
+                        "none".to_owned()
+                    } else {
+                        names.join(", ")
+                    }
+                ),
             )
         })?;
         for &t in &group.triangles {

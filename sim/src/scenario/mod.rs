@@ -27,6 +27,7 @@ mod surface;
 
 use std::path::{Path, PathBuf};
 
+use crawler_robot::ConfigError;
 use serde::Deserialize;
 
 pub use accelerometer_config::AccelerometerConfig;
@@ -127,14 +128,22 @@ impl Scenario {
         folder.join(&self.robot.urdf)
     }
 
-    fn validate(&self) -> Result<(), ScenarioError> {
-        let invalid = |field: String, detail: String| ScenarioError::Invalid {
+    /// The error for `error`, a value of this scenario's file that cannot be used.
+    fn invalid(&self, error: ConfigError) -> ScenarioError {
+        ScenarioError::Invalid {
             path: self.source.clone(),
-            field,
-            detail,
-        };
+            error,
+        }
+    }
+
+    fn validate(&self) -> Result<(), ScenarioError> {
+        let invalid = |error| self.invalid(error);
         if self.name.trim().is_empty() {
-            return Err(invalid("name".into(), "must not be empty".into()));
+            return Err(invalid(ConfigError::new(
+                "name",
+                format!("'{}'", self.name),
+                "a name that is not empty",
+            )));
         }
         let urdf = self.urdf_path();
         if !urdf.is_file() {
@@ -144,12 +153,12 @@ impl Scenario {
                 resolved: urdf,
             });
         }
-        self.robot.validate().map_err(|(f, d)| invalid(f, d))?;
-        self.physics.validate().map_err(|(f, d)| invalid(f, d))?;
-        self.scene.validate().map_err(|(f, d)| invalid(f, d))?;
-        self.sensors.validate().map_err(|(f, d)| invalid(f, d))?;
-        self.profile.validate().map_err(|(f, d)| invalid(f, d))?;
-        self.sensing.validate().map_err(|(f, d)| invalid(f, d))?;
+        self.robot.validate().map_err(invalid)?;
+        self.physics.validate().map_err(invalid)?;
+        self.scene.validate().map_err(invalid)?;
+        self.sensors.validate().map_err(invalid)?;
+        self.profile.validate().map_err(invalid)?;
+        self.sensing.validate().map_err(invalid)?;
         Ok(())
     }
 
@@ -162,53 +171,25 @@ impl Scenario {
                 field,
                 err,
             },
-            scene::LoadError::Invalid(field, detail) => ScenarioError::Invalid {
-                path: self.source.clone(),
-                field,
-                detail,
-            },
+            scene::LoadError::Invalid(error) => self.invalid(error),
         })?;
-        let invalid = |field: String, detail: String| ScenarioError::Invalid {
-            path: self.source.clone(),
-            field,
-            detail,
-        };
+        let invalid = |error| self.invalid(error);
         if let Some(origin) = &self.distance_origin {
-            origin.validate().map_err(|(f, d)| invalid(f, d))?;
+            origin.validate().map_err(invalid)?;
         }
         for (index, reference) in self.reference.iter().enumerate() {
-            reference
-                .validate(index, &self.scene)
-                .map_err(|(f, d)| invalid(f, d))?;
+            reference.validate(index, &self.scene).map_err(invalid)?;
         }
         if let Some(stairs) = &self.stairs {
-            stairs
-                .validate(&self.scene)
-                .map_err(|(f, d)| invalid(f, d))?;
+            stairs.validate(&self.scene).map_err(invalid)?;
         }
         if let Some(mapping) = &self.mapping {
-            mapping
-                .validate(&self.scene)
-                .map_err(|(f, d)| invalid(f, d))?;
+            mapping.validate(&self.scene).map_err(invalid)?;
         }
         if let Some(compare) = &self.compare {
-            compare
-                .validate(&self.scene)
-                .map_err(|(f, d)| invalid(f, d))?;
+            compare.validate(&self.scene).map_err(invalid)?;
         }
         Ok(())
-    }
-}
-
-/// `Ok` if every value is finite, else the field and what is wrong.
-pub(crate) fn check_finite(field: &str, values: &[f64]) -> Result<(), (String, String)> {
-    if values.iter().all(|v| v.is_finite()) {
-        Ok(())
-    } else {
-        Err((
-            field.to_owned(),
-            format!("{values:?} must be finite numbers"),
-        ))
     }
 }
 

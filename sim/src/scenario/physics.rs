@@ -1,5 +1,6 @@
 //! Simulation settings.
 
+use crawler_robot::ConfigError;
 use serde::Deserialize;
 
 /// How the twin is simulated. Every field is optional; the default is on each field.
@@ -62,7 +63,8 @@ impl Default for PhysicsConfig {
 }
 
 impl PhysicsConfig {
-    pub(super) fn validate(&self) -> Result<(), (String, String)> {
+    /// `Ok`, or the error naming the dotted field (`physics.time_step_s`).
+    pub(super) fn validate(&self) -> Result<(), ConfigError> {
         let positive = [
             ("physics.time_step_s", self.time_step_s, 1e-5, 0.02),
             ("physics.track_friction", self.track_friction, 0.0, 10.0),
@@ -96,9 +98,10 @@ impl PhysicsConfig {
         ];
         for (field, value, low, high) in positive {
             if !(value > low && value <= high) {
-                return Err((
-                    field.to_owned(),
-                    format!("{value} is outside the allowed range ({low}, {high}]"),
+                return Err(ConfigError::new(
+                    field,
+                    value,
+                    format!("a value in the allowed range ({low}, {high}]"),
                 ));
             }
         }
@@ -107,18 +110,17 @@ impl PhysicsConfig {
             .iter()
             .all(|e| e.is_finite() && e.abs() < 0.2)
         {
-            return Err((
-                "physics.track_ground_speed_error".into(),
-                format!(
-                    "{:?} must be two errors of magnitude below 0.2",
-                    self.track_ground_speed_error
-                ),
+            return Err(ConfigError::new(
+                "physics.track_ground_speed_error",
+                format!("{:?}", self.track_ground_speed_error),
+                "two finite errors of magnitude below 0.2",
             ));
         }
         if !self.gravity_z_mps2.is_finite() {
-            return Err((
-                "physics.gravity_z_mps2".into(),
-                format!("{} must be finite", self.gravity_z_mps2),
+            return Err(ConfigError::new(
+                "physics.gravity_z_mps2",
+                self.gravity_z_mps2,
+                "a finite acceleration, m/s^2",
             ));
         }
         Ok(())

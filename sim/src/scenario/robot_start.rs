@@ -1,8 +1,7 @@
 //! The robot's description and start state.
 
+use crawler_robot::ConfigError;
 use serde::Deserialize;
-
-use super::check_finite;
 
 /// Which robot, and where and how it starts.
 #[derive(Debug, Clone, Deserialize)]
@@ -29,9 +28,10 @@ fn default_arm_deg() -> [f64; 3] {
 }
 
 impl RobotStart {
-    pub(super) fn validate(&self) -> Result<(), (String, String)> {
-        check_finite("robot.position_m", &self.position_m)?;
-        check_finite("robot.rpy_deg", &self.rpy_deg)?;
-        check_finite("robot.arm_deg", &self.arm_deg)
+    /// `Ok`, or the error naming the dotted field (`robot.rpy_deg`).
+    pub(super) fn validate(&self) -> Result<(), ConfigError> {
+        ConfigError::check_finite("robot.position_m", &self.position_m)?;
+        ConfigError::check_finite("robot.rpy_deg", &self.rpy_deg)?;
+        ConfigError::check_finite("robot.arm_deg", &self.arm_deg)
     }
 }

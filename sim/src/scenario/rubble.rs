@@ -3,6 +3,7 @@
 //! simulated time, then frozen as the scene's ordinary boxes and meshes. Rapier stepped on
 //! one thread is deterministic, so one seed gives one pile, bit for bit.
 
+use crawler_robot::ConfigError;
 use nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion, Vector3};
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -11,7 +12,6 @@ use rapier3d::prelude::*;
 use serde::Deserialize;
 
 use super::BoxObstacle;
-use super::check_finite;
 use super::heightmap::SceneHeightmap;
 use super::rubble_world::SettlingWorld;
 use super::scene_mesh::SceneMesh;
@@ -101,12 +101,14 @@ pub struct Rubble {
 }
 
 impl RubbleElement {
-    pub(super) fn validate(&self, field: &dyn Fn(&str) -> String) -> Result<(), (String, String)> {
-        check_finite(&field("center_m"), &self.center_m)?;
+    /// `Ok`, or the error naming the field as `field` spells it.
+    pub(super) fn validate(&self, field: &dyn Fn(&str) -> String) -> Result<(), ConfigError> {
+        ConfigError::check_finite(&field("center_m"), &self.center_m)?;
         if !self.footprint_m.iter().all(|s| s.is_finite() && *s > 0.0) {
-            return Err((
+            return Err(ConfigError::new(
                 field("footprint_m"),
-                format!("{:?} must be two positive lengths", self.footprint_m),
+                format!("{:?}", self.footprint_m),
+                "two positive lengths, m",
             ));
         }
         for (name, [low, high]) in [
@@ -114,37 +116,38 @@ impl RubbleElement {
             ("rock_size_m", self.rock_size_m),
         ] {
             if !(low.is_finite() && high.is_finite() && low > 0.0 && low <= high) {
-                return Err((
+                return Err(ConfigError::new(
                     field(name),
-                    format!("[{low}, {high}] must be a range of positive lengths, low first"),
+                    format!("[{low}, {high}]"),
+                    "a range of positive lengths, m, low first",
                 ));
             }
         }
         if self.boxes + self.rocks == 0 || self.boxes + self.rocks > MAX_RUBBLE_PIECES {
-            return Err((
+            return Err(ConfigError::new(
                 field("boxes"),
+                self.boxes,
                 format!(
-                    "{} boxes and {} rocks: a pile has 1..={MAX_RUBBLE_PIECES} pieces",
-                    self.boxes, self.rocks
+                    "a pile of 1..={MAX_RUBBLE_PIECES} pieces with the rocks (rocks = {})",
+                    self.rocks
                 ),
             ));
         }
         if self.rocks > 0 && !(4..=256).contains(&self.rock_points) {
-            return Err((
+            return Err(ConfigError::new(
                 field("rock_points"),
-                format!(
-                    "{} must be 4..=256 (a hull needs 4 points)",
-                    self.rock_points
-                ),
+                self.rock_points,
+                "4..=256 points (a hull needs 4 points)",
             ));
         }
         if !(self.settle_s.is_finite() && (0.0..=60.0).contains(&self.settle_s)) {
-            return Err((
+            return Err(ConfigError::new(
                 field("settle_s"),
-                format!("{} must be 0..=60 s", self.settle_s),
+                self.settle_s,
+                "a time within 0..=60 s",
             ));
         }
-        super::scene::check_friction(&field("friction"), self.friction)
+        ConfigError::check_non_negative(&field("friction"), self.friction)
     }
 
     /// Drops the pieces onto the ground plane z = 0 and the fixed scene (its boxes
@@ -300,7 +303,7 @@ impl RubbleElement {
                         Vec::new(),
                         (self.friction, self.surface),
                     )
-                    .map_err(|err| format!("{name}: {err}"))?;
+                    .map_err(|err| format!("{name}: not a usable triangle mesh: {err}"))?;
                     rubble.rocks.push(rock);
                 }
             }

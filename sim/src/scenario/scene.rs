@@ -6,10 +6,10 @@
 
 use std::path::Path;
 
+use crawler_robot::ConfigError;
 use nalgebra::{Isometry3, Translation3, UnitQuaternion};
 use serde::Deserialize;
 
-use super::check_finite;
 use super::heightmap::{HeightmapElement, SceneHeightmap};
 use super::mesh_file::{MeshFile, SceneFileError};
 use super::rubble::RubbleElement;
@@ -122,17 +122,6 @@ pub(super) fn default_friction() -> f64 {
     0.8
 }
 
-pub(super) fn check_friction(field: &str, friction: f64) -> Result<(), (String, String)> {
-    if friction.is_finite() && friction >= 0.0 {
-        Ok(())
-    } else {
-        Err((
-            field.to_owned(),
-            format!("{friction} must be a non-negative number"),
-        ))
-    }
-}
-
 impl BoxObstacle {
     /// The box's frame (centre, its own axes) in the world.
     pub fn world_from_box(&self) -> Isometry3<f64> {
@@ -163,13 +152,13 @@ fn reach_m(rubble: &super::Rubble, [cx, cy]: [f64; 2]) -> f64 {
         .fold(0.0, f64::max)
 }
 
-/// A scene element that could not be loaded: the field and what is wrong.
+/// A scene element that could not be loaded.
 #[derive(Debug)]
 pub(super) enum LoadError {
-    /// A file that could not be read or used.
+    /// A file that could not be read or used: the dotted field naming it, and why.
     File(String, SceneFileError),
     /// A value the loaded geometry cannot be made from.
-    Invalid(String, String),
+    Invalid(ConfigError),
 }
 
 impl Scene {
@@ -184,24 +173,21 @@ impl Scene {
         &self.boxes[self.first_rubble_box()..]
     }
 
-    pub(super) fn validate(&self) -> Result<(), (String, String)> {
-        if !(self.ground.friction.is_finite() && self.ground.friction >= 0.0) {
-            return Err((
-                "scene.ground.friction".into(),
-                format!("{} must be a non-negative number", self.ground.friction),
-            ));
-        }
+    /// `Ok`, or the error naming the dotted field (`scene.box[0] ('wall').size_m`).
+    pub(super) fn validate(&self) -> Result<(), ConfigError> {
+        ConfigError::check_non_negative("scene.ground.friction", self.ground.friction)?;
         for (index, obstacle) in self.boxes.iter().enumerate() {
             let field = |name: &str| format!("scene.box[{index}] ('{}').{name}", obstacle.name);
-            check_finite(&field("center_m"), &obstacle.center_m)?;
-            check_finite(&field("rpy_deg"), &obstacle.rpy_deg)?;
+            ConfigError::check_finite(&field("center_m"), &obstacle.center_m)?;
+            ConfigError::check_finite(&field("rpy_deg"), &obstacle.rpy_deg)?;
             if !obstacle.size_m.iter().all(|s| s.is_finite() && *s > 0.0) {
-                return Err((
+                return Err(ConfigError::new(
                     field("size_m"),
-                    format!("{:?} must be three positive lengths", obstacle.size_m),
+                    format!("{:?}", obstacle.size_m),
+                    "three positive lengths, m",
                 ));
             }
-            check_friction(&field("friction"), obstacle.friction)?;
+            ConfigError::check_non_negative(&field("friction"), obstacle.friction)?;
             obstacle.face_surface.validate(&field("face_surface"))?;
         }
         for (index, element) in self.mesh_elements.iter().enumerate() {
@@ -220,7 +206,7 @@ impl Scene {
     }
 
     /// Every box, mesh and height map has its own name (faces name them).
-    fn check_unique_names(&self) -> Result<(), (String, String)> {
+    fn check_unique_names(&self) -> Result<(), ConfigError> {
         let mut seen = std::collections::HashSet::new();
         let names = self
             .boxes
@@ -235,9 +221,10 @@ impl Scene {
             .chain(self.rubble.iter().map(|r| ("scene.rubble", &r.name)));
         for (table, name) in names {
             if !seen.insert(name.as_str()) {
-                return Err((
+                return Err(ConfigError::new(
                     format!("{table} ('{name}').name"),
-                    format!("'{name}' names two scene elements; faces need one name per element"),
+                    format!("'{name}'"),
+                    "a name no other scene element has: faces need one name per element",
                 ));
             }
         }
@@ -275,9 +262,15 @@ impl Scene {
                 groups,
                 (element.friction, element.surface),
             )
-            .map_err(|detail| LoadError::Invalid(field("file"), detail))?
+            .map_err(|detail| {
+                LoadError::Invalid(ConfigError::new(
+                    field("file"),
+                    format!("'{}'", element.file),
+                    format!("a usable triangle mesh ({detail})"),
+                ))
+            })?
             .with_group_surfaces(&element.group_surface)
-            .map_err(|detail| LoadError::Invalid(field("group_surface"), detail))?;
+            .map_err(|err| LoadError::Invalid(err.in_table(&field("group_surface"))))?;
             self.meshes.push(mesh);
         }
         for (index, element) in self.heightmap_elements.iter().enumerate() {
@@ -286,8 +279,12 @@ impl Scene {
             let heights = element
                 .heights(folder)
                 .map_err(|err| LoadError::File(field("png"), err))?;
-            let map = SceneHeightmap::new(element, heights)
-                .map_err(|detail| LoadError::Invalid(field("png"), detail))?;
+            let map = SceneHeightmap::new(element, heights).map_err(|err| {
+                LoadError::Invalid(ConfigError {
+                    field: field("png"),
+                    ..err
+                })
+            })?;
             self.heightmaps.push(map);
         }
         self.boxes
@@ -300,10 +297,10 @@ impl Scene {
             let rubble = element
                 .generate(&fixed_boxes, &fixed_meshes, &self.heightmaps)
                 .map_err(|detail| {
-                    LoadError::Invalid(
+                    LoadError::Invalid(ConfigError::without_value(
                         format!("scene.rubble[{index}] ('{}')", element.name),
-                        detail,
-                    )
+                        format!("settings a pile can be generated from ({detail})"),
+                    ))
                 })?;
             let box_ranges = rubble.boxes.iter().map(|b| {
                 let half = b.size_m.map(|s| s / 2.0);

@@ -75,7 +75,8 @@ impl Scene {
     }
 
     /// A mesh group's or height map's plane as a face rectangle (see [`planar_face`]);
-    /// `Err` says why there is none: no such mesh, group or height map, or not planar.
+    /// `Err` says why there is none (no such mesh, group or height map, or not planar), in
+    /// words that follow the face's name.
     pub fn mesh_face(&self, face: &FaceRef) -> Result<SceneFace, String> {
         let (vertices, triangles) = match face {
             FaceRef::Mesh { mesh, group } => {
@@ -84,14 +85,12 @@ impl Scene {
                     .iter()
                     .find(|m| &m.name == mesh)
                     .ok_or_else(|| {
-                        format!(
-                            "face '{face}' names mesh '{mesh}', which scene.mesh does not define"
-                        )
+                        format!("it names mesh '{mesh}', which scene.mesh does not define")
                     })?;
                 let triangles = found.group_triangles(group.as_deref()).ok_or_else(|| {
                     let groups: Vec<&str> = found.groups.iter().map(|g| g.name.as_str()).collect();
                     format!(
-                        "face '{face}': mesh '{mesh}' has no group '{}' (its groups: {})",
+                        "mesh '{mesh}' has no group '{}' (its groups: {})",
                         group.as_deref().unwrap_or(""),
                         if groups.is_empty() {
                             "none".to_owned()
@@ -109,8 +108,7 @@ impl Scene {
                     .find(|h| &h.name == name)
                     .ok_or_else(|| {
                         format!(
-                            "face '{face}' names height map '{name}', which scene.heightmap does \
-                             not define"
+                            "it names height map '{name}', which scene.heightmap does not define"
                         )
                     })?;
                 (found.vertices_m(), found.triangles())
@@ -118,11 +116,10 @@ impl Scene {
             _ => {
                 return self
                     .face(face)
-                    .ok_or_else(|| format!("face '{face}' is not in the scene"));
+                    .ok_or_else(|| "it is not in the scene".to_owned());
             }
         };
         planar_face(&vertices, &triangles)
-            .map_err(|why| format!("face '{face}' is used as a flat face, but {why}"))
     }
 
     /// Whether `point_m` (on the face's plane) lies on the face itself, not only in its

@@ -5,12 +5,12 @@
 
 use std::collections::BTreeMap;
 
+use crawler_robot::ConfigError;
 use nalgebra::{Isometry3, Point3, Translation3, Unit, UnitQuaternion, Vector3};
 use rapier3d::math::Vector;
 use rapier3d::parry::shape::{SharedShape, TriMeshFlags};
 use serde::Deserialize;
 
-use super::check_finite;
 use super::mesh_surfaces::triangle_surfaces;
 use super::scene_faces::SceneFace;
 use super::surface::Surface;
@@ -62,16 +62,18 @@ impl MeshElement {
         )
     }
 
-    pub(super) fn validate(&self, field: &dyn Fn(&str) -> String) -> Result<(), (String, String)> {
-        check_finite(&field("position_m"), &self.position_m)?;
-        check_finite(&field("rpy_deg"), &self.rpy_deg)?;
+    /// `Ok`, or the error naming the field as `field` spells it.
+    pub(super) fn validate(&self, field: &dyn Fn(&str) -> String) -> Result<(), ConfigError> {
+        ConfigError::check_finite(&field("position_m"), &self.position_m)?;
+        ConfigError::check_finite(&field("rpy_deg"), &self.rpy_deg)?;
         if !self.scale.iter().all(|s| s.is_finite() && *s > 0.0) {
-            return Err((
+            return Err(ConfigError::new(
                 field("scale"),
-                format!("{:?} must be three positive factors", self.scale),
+                format!("{:?}", self.scale),
+                "three positive factors",
             ));
         }
-        super::scene::check_friction(&field("friction"), self.friction)
+        ConfigError::check_non_negative(&field("friction"), self.friction)
     }
 }
 
@@ -114,7 +116,8 @@ pub const PLANAR_TOLERANCE_M: f64 = 1e-3;
 impl SceneMesh {
     /// A mesh from world-frame vertices and triangles. The parry mesh merges coincident
     /// vertices and fixes internal edges, so the tracks slide over the seams between
-    /// triangles instead of catching on them (parry's FIX_INTERNAL_EDGES).
+    /// triangles instead of catching on them (parry's FIX_INTERNAL_EDGES). `Err` is parry's
+    /// reason the triangles make no usable mesh.
     pub fn new(
         name: String,
         vertices_m: Vec<Point3<f64>>,
@@ -128,7 +131,7 @@ impl SceneMesh {
             .collect();
         let flags = TriMeshFlags::FIX_INTERNAL_EDGES | TriMeshFlags::DELETE_DEGENERATE_TRIANGLES;
         let shape = SharedShape::trimesh_with_flags(vertices, triangles.clone(), flags)
-            .map_err(|err| format!("not a usable triangle mesh: {err}"))?;
+            .map_err(|err| err.to_string())?;
         let (friction, surface) = surface;
         Ok(Self {
             name,
@@ -143,11 +146,11 @@ impl SceneMesh {
     }
 
     /// The same mesh with the groups `by_group` names given their own surfaces; `Err`
-    /// naming a group the mesh does not have.
+    /// naming (as its field) a group the mesh does not have.
     pub fn with_group_surfaces(
         mut self,
         by_group: &BTreeMap<String, Surface>,
-    ) -> Result<Self, String> {
+    ) -> Result<Self, ConfigError> {
         if by_group.is_empty() {
             return Ok(self);
         }

@@ -1,6 +1,7 @@
 //! The emulated sensors' models: documented configuration with defaults, one section per
 //! sensor (`[sensors.lrf]`, `[sensors.accelerometer]`).
 
+use crawler_robot::ConfigError;
 use serde::Deserialize;
 
 use super::{AccelerometerConfig, LrfConfig};
@@ -17,9 +18,14 @@ pub struct SensorsConfig {
 }
 
 impl SensorsConfig {
-    pub(super) fn validate(&self) -> Result<(), (String, String)> {
-        self.lrf.validate("sensors.lrf")?;
-        self.accelerometer.validate("sensors.accelerometer")
+    /// `Ok`, or the error naming the dotted field (`sensors.lrf.noise_scale`).
+    pub(super) fn validate(&self) -> Result<(), ConfigError> {
+        self.lrf
+            .validate()
+            .map_err(|err| err.in_table("sensors.lrf"))?;
+        self.accelerometer
+            .validate()
+            .map_err(|err| err.in_table("sensors.accelerometer"))
     }
 }
 

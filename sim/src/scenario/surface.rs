@@ -5,6 +5,7 @@
 
 use std::collections::BTreeMap;
 
+use crawler_robot::ConfigError;
 use serde::{Deserialize, Serialize};
 
 /// A surface's optical kind.
@@ -47,13 +48,13 @@ pub const BOX_FACE_KEYS: [&str; 6] = ["+x", "-x", "+y", "-y", "+z", "-z"];
 pub struct FaceSurfaces(pub BTreeMap<String, Surface>);
 
 impl FaceSurfaces {
-    /// `Ok`, or the field and the key that names no face.
-    pub(super) fn validate(&self, field: &str) -> Result<(), (String, String)> {
+    /// `Ok`, or the error naming the key (under `field`) that names no face.
+    pub(super) fn validate(&self, field: &str) -> Result<(), ConfigError> {
         match self.0.keys().find(|k| !BOX_FACE_KEYS.contains(&k.as_str())) {
-            Some(key) => Err((
+            Some(key) => Err(ConfigError::without_value(
                 format!("{field}.{key}"),
                 format!(
-                    "'{key}' is not a box face: one of {}",
+                    "a key naming a box face, one of {} ('{key}' is not a box face)",
                     BOX_FACE_KEYS.join(", ")
                 ),
             )),
@@ -90,8 +91,8 @@ mod tests {
             ]
         );
         let bad = FaceSurfaces(BTreeMap::from([("x".to_owned(), Surface::Shiny)]));
-        let (field, detail) = bad.validate("scene.box[0].face_surface").expect_err("x");
-        assert_eq!(field, "scene.box[0].face_surface.x");
-        assert!(detail.contains("+x, -x"), "{detail}");
+        let err = bad.validate("scene.box[0].face_surface").expect_err("x");
+        assert_eq!(err.field, "scene.box[0].face_surface.x");
+        assert!(err.expected.contains("+x, -x"), "{err}");
     }
 }

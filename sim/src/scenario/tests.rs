@@ -22,6 +22,57 @@ fn error_of(text: &str) -> String {
 }
 
 #[test]
+fn a_bad_value_is_a_config_error_with_its_field_value_and_range() {
+    let text = format!("{MINIMAL}\n[sensors.lrf]\nnoise_scale = -1\n");
+    let Err(ScenarioError::Invalid { path, error }) =
+        Scenario::from_toml_str(&text, &inline_source())
+    else {
+        panic!("expected ScenarioError::Invalid");
+    };
+    assert_eq!(path, inline_source());
+    assert_eq!(error.field, "sensors.lrf.noise_scale");
+    assert_eq!(error.value, "-1");
+    assert_eq!(error.expected, "a value in the allowed range [0, 100]");
+    let text = format!("{MINIMAL}\n[profile.lrf]\nwarmup_drift_pp_mm = 600.0\n");
+    let Err(ScenarioError::Invalid { error, .. }) =
+        Scenario::from_toml_str(&text, &inline_source())
+    else {
+        panic!("expected ScenarioError::Invalid");
+    };
+    assert_eq!(
+        (error.field.as_str(), error.value.as_str()),
+        ("profile.lrf.warmup_drift_pp_mm", "600")
+    );
+    let message = error_of(&text);
+    assert!(
+        message.ends_with(
+            "inline.toml: field profile.lrf.warmup_drift_pp_mm = 600: expected a value in the \
+             allowed range [0, 500]"
+        ),
+        "{message}"
+    );
+}
+
+#[test]
+fn a_relation_between_fields_names_the_other_field_in_what_is_expected() {
+    let text = format!(
+        "{MINIMAL}\n[mapping.drive]\nspeed_mps = 0.2\ndistance_m = 1.0\nsensor_x_m = 0.3\n\
+         low_above_top_mm = 300.0\nhigh_above_top_mm = 200.0\nperiod_s = 4.0\n"
+    );
+    let Err(ScenarioError::Invalid { error, .. }) =
+        Scenario::from_toml_str(&text, &inline_source())
+    else {
+        panic!("expected ScenarioError::Invalid");
+    };
+    assert_eq!(error.field, "mapping.drive.low_above_top_mm");
+    assert_eq!(error.value, "300");
+    assert_eq!(
+        error.expected,
+        "a finite height below high_above_top_mm (200), mm"
+    );
+}
+
+#[test]
 fn a_minimal_scenario_takes_every_default() {
     let scenario = Scenario::from_toml_str(MINIMAL, &inline_source()).expect("valid");
     assert!(scenario.scene.ground.enabled);
