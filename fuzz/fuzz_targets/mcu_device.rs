@@ -4,7 +4,7 @@
 #![no_main]
 
 use crawler_robot::mcu::{Frame, FrameReader};
-use crawler_sim::hw::{ArmHardware, ArmMcuDevice, BaseHardware, BaseMcuDevice};
+use crawler_sim::hw::{ArmHardware, ArmMcuDevice, BaseHardware, BaseMcuDevice, HardwareFault};
 use libfuzzer_sys::fuzz_target;
 
 /// Hardware that answers with fixed values.
@@ -19,7 +19,7 @@ impl BaseHardware for Hardware {
         (0.25, -0.5)
     }
 
-    fn specific_force_mps2(&mut self) -> Result<[f64; 3], String> {
+    fn specific_force_mps2(&mut self) -> Result<[f64; 3], HardwareFault> {
         Ok([0.1, 0.0, 9.8])
     }
 
@@ -30,11 +30,15 @@ impl BaseHardware for Hardware {
 }
 
 impl ArmHardware for Hardware {
-    fn set_targets_rad(&mut self, targets: [f64; 3]) -> Result<(), String> {
-        if targets.iter().all(|t| t.is_finite()) {
-            Ok(())
-        } else {
-            Err("not finite".to_owned())
+    fn set_targets_rad(&mut self, targets: [f64; 3]) -> Result<(), HardwareFault> {
+        match targets.iter().position(|t| !t.is_finite()) {
+            None => Ok(()),
+            Some(joint) => Err(HardwareFault::TargetOutOfLimits {
+                joint,
+                target_rad: targets[joint],
+                min_rad: f64::MIN,
+                max_rad: f64::MAX,
+            }),
         }
     }
 

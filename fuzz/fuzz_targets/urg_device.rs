@@ -4,7 +4,7 @@
 #![no_main]
 
 use crawler_robot::devices::ScanGeometry;
-use crawler_sim::hw::{ScanSource, UrgDevice};
+use crawler_sim::hw::{HardwareFault, ScanSource, UrgDevice};
 use libfuzzer_sys::fuzz_target;
 
 /// A device clock and ranges with no twin behind them.
@@ -17,7 +17,7 @@ impl ScanSource for Ranges {
         self.time_ms
     }
 
-    fn scan(&mut self) -> Result<(u32, Vec<u16>), String> {
+    fn scan(&mut self) -> Result<(u32, Vec<u16>), HardwareFault> {
         self.time_ms = self.time_ms.wrapping_add(100) & 0xFF_FFFF;
         let g = ScanGeometry::URG_04LX;
         Ok((self.time_ms, (g.first_step..=g.last_step).map(|s| s * 7 % 5600).collect()))

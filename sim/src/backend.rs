@@ -163,7 +163,7 @@ impl ArmServos for SimBackend {
     fn set_joint_targets(&mut self, targets: ArmJoints) -> Result<(), DeviceError> {
         for (servo, target_rad) in self.world.servos().iter().zip(targets.to_array()) {
             let limits = servo.limits();
-            if !(target_rad >= limits.lower_rad && target_rad <= limits.upper_rad) {
+            if !limits.admits(target_rad) {
                 return Err(DeviceError::Rejected {
                     device: "arm",
                     detail: format!(

@@ -37,6 +37,14 @@ pub struct ServoLimits {
     pub velocity_radps: f64,
 }
 
+impl ServoLimits {
+    /// Whether the servo takes `target_rad` as a target: within its lowest and highest
+    /// angle, ends included (NaN is not).
+    pub fn admits(&self, target_rad: f64) -> bool {
+        target_rad >= self.lower_rad && target_rad <= self.upper_rad
+    }
+}
+
 /// PD gains of the servo's position loop.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ServoGains {

@@ -9,7 +9,9 @@ use crawler_robot::devices::Clock;
 use crawler_robot::scip::{Reply, ReplyReader, ScanRequest, decode_scan};
 use crawler_sim::{NoiseMode, SimBackend};
 
-use super::twin_devices::SharedTwin;
+use crawler_sim::hw::{ArmHardware, HardwareFault};
+
+use super::twin_devices::{SharedTwin, TwinArm};
 use super::urg_session::UrgSession;
 use crawler_twin::session::{LANDING, Loaded};
 
@@ -20,6 +22,11 @@ fn twin(speed: f64) -> SharedTwin {
 
 /// The same with `extra` TOML appended to the scenario.
 fn twin_with(speed: f64, extra: &str) -> SharedTwin {
+    SharedTwin::new(landed_backend(extra), speed, None).expect("served twin")
+}
+
+/// The flat scene's twin with `extra` TOML appended, landed on the ground.
+fn landed_backend(extra: &str) -> SimBackend {
     let root = std::path::Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/.."));
     let path = root.join("scenarios/flat.toml");
     let text = std::fs::read_to_string(&path).expect("flat.toml") + extra;
@@ -29,7 +36,7 @@ fn twin_with(speed: f64, extra: &str) -> SharedTwin {
         SimBackend::from_scenario(&loaded.scenario, &loaded.description, 0, NoiseMode::None)
             .expect("twin");
     backend.wait(LANDING).expect("landing");
-    SharedTwin::new(backend, speed, None).expect("served twin")
+    backend
 }
 
 /// Every whole reply in `bytes`.
@@ -252,5 +259,31 @@ fn a_client_gone_mid_stream_releases_the_twins_clock() {
         twin.lock().stream_hold,
         None,
         "the clock runs on for the others"
+    );
+}
+
+#[test]
+fn the_twins_arm_refuses_a_target_outside_its_limits_naming_the_joint_and_the_limits() {
+    let mut backend = landed_backend("");
+    let limits = backend
+        .world()
+        .servos()
+        .each_ref()
+        .map(|servo| servo.limits());
+    let middle = limits.map(|l| (l.lower_rad + l.upper_rad) / 2.0);
+    let mut arm = TwinArm(&mut backend);
+    arm.set_targets_rad(middle).expect("within every limit");
+    let beyond_rad = limits[2].upper_rad + 0.1;
+    let fault = arm
+        .set_targets_rad([middle[0], middle[1], beyond_rad])
+        .expect_err("the wrist beyond its limit");
+    assert_eq!(
+        fault,
+        HardwareFault::TargetOutOfLimits {
+            joint: 2,
+            target_rad: beyond_rad,
+            min_rad: limits[2].lower_rad,
+            max_rad: limits[2].upper_rad,
+        }
     );
 }

@@ -12,7 +12,7 @@ use crawler_robot::devices::{
 use crawler_robot::kinematics::ArmJoints;
 use crawler_robot::time::Timestamp;
 use crawler_sim::SimBackend;
-use crawler_sim::hw::{ArmHardware, BaseHardware, BaseMcuDevice, ScanSource};
+use crawler_sim::hw::{ArmHardware, BaseHardware, BaseMcuDevice, HardwareFault, ScanSource};
 
 use crawler_twin::formats::{StoredPose, TruthLine};
 use crawler_twin::{Error, Result};
@@ -216,8 +216,8 @@ impl ScanSource for TwinUrg<'_> {
         self.0.lrf().clock().reading_ms(self.1)
     }
 
-    fn scan(&mut self) -> Result<(u32, Vec<u16>), String> {
-        let scan = self.0.scan().map_err(|err| err.to_string())?;
+    fn scan(&mut self) -> Result<(u32, Vec<u16>), HardwareFault> {
+        let scan = self.0.scan()?;
         let stamp_ms = scan
             .device_stamp_ms
             .unwrap_or_else(|| self.0.lrf().clock().reading_ms(scan.stamp));
@@ -248,8 +248,8 @@ impl BaseHardware for TwinBase<'_> {
             .map_or((0.0, 0.0), |t| (t.left_m, t.right_m))
     }
 
-    fn specific_force_mps2(&mut self) -> Result<[f64; 3], String> {
-        let sample = self.0.read_acceleration().map_err(|err| err.to_string())?;
+    fn specific_force_mps2(&mut self) -> Result<[f64; 3], HardwareFault> {
+        let sample = self.0.read_acceleration()?;
         Ok(sample.specific_force_mps2.into())
     }
 
@@ -262,15 +262,28 @@ impl BaseHardware for TwinBase<'_> {
 pub struct TwinArm<'a>(pub &'a mut SimBackend);
 
 impl ArmHardware for TwinArm<'_> {
-    fn set_targets_rad(&mut self, targets: [f64; 3]) -> Result<(), String> {
+    /// Refuses a target outside its servo's limits, naming the joint and the limits; the
+    /// twin then takes the targets as the arm does.
+    fn set_targets_rad(&mut self, targets: [f64; 3]) -> Result<(), HardwareFault> {
+        let servos = self.0.world().servos();
+        for (joint, (servo, target_rad)) in servos.iter().zip(targets).enumerate() {
+            let limits = servo.limits();
+            if !limits.admits(target_rad) {
+                return Err(HardwareFault::TargetOutOfLimits {
+                    joint,
+                    target_rad,
+                    min_rad: limits.lower_rad,
+                    max_rad: limits.upper_rad,
+                });
+            }
+        }
         let [shoulder_rad, elbow_rad, wrist_rad] = targets;
-        self.0
-            .set_joint_targets(ArmJoints {
-                shoulder_rad,
-                elbow_rad,
-                wrist_rad,
-            })
-            .map_err(|err| err.to_string())
+        self.0.set_joint_targets(ArmJoints {
+            shoulder_rad,
+            elbow_rad,
+            wrist_rad,
+        })?;
+        Ok(())
     }
 
     fn angles_rad(&mut self) -> [f64; 3] {

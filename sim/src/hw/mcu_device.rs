@@ -4,22 +4,26 @@
 
 use crawler_robot::mcu::{Frame, FrameReader, McuError, Request, Response, WATCHDOG_MS};
 
+use super::HardwareFault;
+
 /// What the base MCU drives and reads (the twin's tracks, encoders and accelerometer).
 pub trait BaseHardware {
     /// Sets the belt speeds, m/s.
     fn set_tracks_mps(&mut self, left_mps: f64, right_mps: f64);
     /// Belt travel since power-up, m.
     fn travel_m(&mut self) -> (f64, f64);
-    /// The accelerometer's specific force, m/s², in its own frame.
-    fn specific_force_mps2(&mut self) -> Result<[f64; 3], String>;
+    /// The accelerometer's specific force, m/s², in its own frame; a fault is answered
+    /// with `NAK FAULT`.
+    fn specific_force_mps2(&mut self) -> Result<[f64; 3], HardwareFault>;
     /// The MCU's millisecond clock.
     fn time_ms(&mut self) -> u32;
 }
 
 /// What the arm MCU drives and reads (the twin's servos).
 pub trait ArmHardware {
-    /// Sets the three servo targets, rad; an error if one is outside its limits.
-    fn set_targets_rad(&mut self, targets: [f64; 3]) -> Result<(), String>;
+    /// Sets the three servo targets, rad; a fault (a target outside its limits) is
+    /// answered with `NAK RANGE`.
+    fn set_targets_rad(&mut self, targets: [f64; 3]) -> Result<(), HardwareFault>;
     /// The three servo angles, rad.
     fn angles_rad(&mut self) -> [f64; 3];
     /// The MCU's millisecond clock.
@@ -153,7 +157,7 @@ impl BaseMcuDevice {
                     mmps2: force.map(|f| (f * 1000.0).round() as i32),
                     ms: hw.time_ms(),
                 },
-                Err(reason) => nak("FAULT", reason),
+                Err(fault) => nak("FAULT", fault.to_string()),
             },
             Request::Status => Response::Status {
                 watchdog_stopped: self.watchdog_stopped,
@@ -189,7 +193,7 @@ impl ArmMcuDevice {
                 Ok(Request::SetServos { mdeg }) => {
                     match hw.set_targets_rad(mdeg.map(|v| (f64::from(v) / 1000.0).to_radians())) {
                         Ok(()) => Response::Ack,
-                        Err(reason) => nak("RANGE", reason),
+                        Err(fault) => nak("RANGE", fault.to_string()),
                     }
                 }
                 Ok(Request::ReadServos) => Response::Servos {

@@ -10,9 +10,10 @@ use crawler_robot::devices::{Accelerometer, ArmServos, DeviceError, TrackDrive, 
 use crawler_robot::drivers::{ArmMcu, BaseMcu, McuConfig, McuLink};
 use crawler_robot::kinematics::ArmJoints;
 use crawler_robot::link::Transport;
+use crawler_robot::mcu::{Frame, FrameReader, Request, Response};
 use crawler_robot::time::Timestamp;
 
-use super::{ArmHardware, ArmMcuDevice, BaseHardware, BaseMcuDevice};
+use super::{ArmHardware, ArmMcuDevice, BaseHardware, BaseMcuDevice, HardwareFault};
 
 #[derive(Debug, Default)]
 struct FakeBase {
@@ -28,7 +29,7 @@ impl BaseHardware for FakeBase {
     fn travel_m(&mut self) -> (f64, f64) {
         self.travel_m
     }
-    fn specific_force_mps2(&mut self) -> Result<[f64; 3], String> {
+    fn specific_force_mps2(&mut self) -> Result<[f64; 3], HardwareFault> {
         Ok([0.1, -0.2, 9.81])
     }
     fn time_ms(&mut self) -> u32 {
@@ -42,12 +43,15 @@ struct FakeArm {
 }
 
 impl ArmHardware for FakeArm {
-    fn set_targets_rad(&mut self, targets: [f64; 3]) -> Result<(), String> {
-        if targets[1].abs() > 170_f64.to_radians() {
-            return Err(format!(
-                "elbow {:.1} deg beyond 170",
-                targets[1].to_degrees()
-            ));
+    fn set_targets_rad(&mut self, targets: [f64; 3]) -> Result<(), HardwareFault> {
+        let limit_rad = 170_f64.to_radians();
+        if targets[1].abs() > limit_rad {
+            return Err(HardwareFault::TargetOutOfLimits {
+                joint: 1,
+                target_rad: targets[1],
+                min_rad: -limit_rad,
+                max_rad: limit_rad,
+            });
         }
         self.angles_rad = targets;
         Ok(())
@@ -183,7 +187,7 @@ fn a_corrupted_reply_is_dropped_and_the_request_repeated() {
 fn the_watchdog_stops_the_tracks_without_track_commands() {
     let mut hw = FakeBase::default();
     let mut device = BaseMcuDevice::new(2000.0);
-    let frame = crawler_robot::mcu::Request::SetTracks {
+    let frame = Request::SetTracks {
         left_mmps: 200,
         right_mmps: 200,
     }
@@ -199,9 +203,7 @@ fn the_watchdog_stops_the_tracks_without_track_commands() {
     assert_eq!(hw.tracks_mps, (0.0, 0.0), "stopped after 500 ms");
     assert!(device.watchdog_stopped());
     // Reading the encoders does not feed the watchdog; only a track command restarts.
-    let read = crawler_robot::mcu::Request::ReadEncoders
-        .to_frame(2)
-        .encode();
+    let read = Request::ReadEncoders.to_frame(2).encode();
     device.receive(&read, &mut hw);
     assert_eq!(hw.tracks_mps, (0.0, 0.0));
 }
@@ -225,4 +227,56 @@ fn the_arm_driver_sets_and_reads_servos_and_reports_refusals() {
     };
     let err = driver.set_joint_targets(beyond).expect_err("refused");
     assert!(format!("{err:?}").contains("RANGE"), "{err:?}");
+}
+
+/// A base whose accelerometer has failed.
+struct FailedAccelerometer;
+
+impl BaseHardware for FailedAccelerometer {
+    fn set_tracks_mps(&mut self, _left_mps: f64, _right_mps: f64) {}
+    fn travel_m(&mut self) -> (f64, f64) {
+        (0.0, 0.0)
+    }
+    fn specific_force_mps2(&mut self) -> Result<[f64; 3], HardwareFault> {
+        Err(HardwareFault::Failed {
+            device: "accelerometer",
+            detail: "the twin tipped over".into(),
+        })
+    }
+    fn time_ms(&mut self) -> u32 {
+        0
+    }
+}
+
+/// The one reply in `bytes`.
+fn only_reply(bytes: &[u8]) -> Response {
+    let lines = FrameReader::new().push(bytes);
+    assert_eq!(lines.len(), 1, "{bytes:?}");
+    Response::from_frame(&Frame::decode(&lines[0]).expect("a frame")).expect("a reply")
+}
+
+#[test]
+fn a_hardware_fault_is_answered_with_its_nak_code_and_its_text() {
+    let mut base = BaseMcuDevice::new(2000.0);
+    let read = Request::ReadAccel.to_frame(1).encode();
+    assert_eq!(
+        only_reply(&base.receive(&read, &mut FailedAccelerometer)),
+        Response::Nak {
+            code: "FAULT".into(),
+            reason: "accelerometer failed: the twin tipped over".into(),
+        }
+    );
+    let mut arm = ArmMcuDevice::new();
+    let set = Request::SetServos {
+        mdeg: [0, 171_887, 0],
+    }
+    .to_frame(2)
+    .encode();
+    assert_eq!(
+        only_reply(&arm.receive(&set, &mut FakeArm::default())),
+        Response::Nak {
+            code: "RANGE".into(),
+            reason: "servo 1 target 171.89 deg outside -170.00..170.00 deg".into(),
+        }
+    );
 }

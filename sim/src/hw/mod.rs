@@ -3,9 +3,11 @@
 //! (`docs/mcu-protocol.md`), with the base's watchdog. Pure protocol state machines over
 //! bytes; the server that puts them on pseudo-terminals or TCP lives in the `twin` program.
 
+mod fault;
 mod mcu_device;
 mod urg_device;
 
+pub use fault::HardwareFault;
 pub use mcu_device::{ArmHardware, ArmMcuDevice, BaseHardware, BaseMcuDevice};
 pub use urg_device::{ScanSource, UrgDevice};
 

@@ -7,13 +7,15 @@ use crawler_robot::scip::{
     ScanRequest, checksum, encode_scan_lines, encode_value, info_line, valid_tag, with_checksum,
 };
 
+use super::HardwareFault;
+
 /// Where the device's scans and clock come from (the twin's emulated URG-04LX).
 pub trait ScanSource {
     /// The device's millisecond counter now.
     fn time_ms(&mut self) -> u32;
     /// One scan: the counter at step 0 and one raw value (mm, or an error code) per
-    /// measurable step, `first_step..=last_step`.
-    fn scan(&mut self) -> Result<(u32, Vec<u16>), String>;
+    /// measurable step, `first_step..=last_step`; a fault is answered with status `0L`.
+    fn scan(&mut self) -> Result<(u32, Vec<u16>), HardwareFault>;
     /// Restarts the counter from 0 (`RS` resets the timer).
     fn reset_time(&mut self);
 }

@@ -12,7 +12,7 @@ use crawler_robot::drivers::{UrgConfig, UrgDriver, UrgError, UrgStats};
 use crawler_robot::link::Transport;
 use crawler_robot::time::Timestamp;
 
-use super::{ScanSource, UrgDevice};
+use super::{HardwareFault, ScanSource, UrgDevice};
 
 /// Ranges that encode their step, so a shifted or corrupted value shows.
 struct StepRanges {
@@ -24,7 +24,7 @@ impl ScanSource for StepRanges {
         self.time_ms
     }
 
-    fn scan(&mut self) -> Result<(u32, Vec<u16>), String> {
+    fn scan(&mut self) -> Result<(u32, Vec<u16>), HardwareFault> {
         self.time_ms += 100;
         let g = ScanGeometry::URG_04LX;
         Ok((
@@ -437,4 +437,39 @@ fn the_device_answers_every_request_and_never_stays_silent() {
         "{tm1:?}"
     );
     assert_eq!(ask("TM2"), "TM2\n00P\n\n");
+}
+
+/// A range finder whose scans fail, as the twin's does once it has tipped over.
+struct FailingScans;
+
+impl ScanSource for FailingScans {
+    fn time_ms(&mut self) -> u32 {
+        0
+    }
+
+    fn scan(&mut self) -> Result<(u32, Vec<u16>), HardwareFault> {
+        Err(HardwareFault::Failed {
+            device: "range finder",
+            detail: "the twin tipped over".into(),
+        })
+    }
+
+    fn reset_time(&mut self) {}
+}
+
+#[test]
+fn a_scan_that_fails_is_answered_with_status_0l() {
+    let mut device = UrgDevice::new(ScanGeometry::URG_04LX);
+    let mut source = FailingScans;
+    let mut ask = |line: &str| {
+        String::from_utf8(device.handle_line(line.as_bytes(), &mut source)).expect("valid")
+    };
+    assert_eq!(ask("BM"), "BM\n00P\n\n");
+    assert_eq!(ask("GD0044072501"), "GD0044072501\n0Ll\n\n");
+    assert_eq!(ask("MD0044072501001"), "MD0044072501001\n00P\n\n");
+    let frame = device.stream_frame(&mut source).expect("a frame");
+    assert_eq!(
+        String::from_utf8(frame).expect("valid"),
+        "MD0044072501000\n0Ll\n\n"
+    );
 }
