@@ -16,6 +16,7 @@ pub mod link;
 pub mod mapper;
 pub mod mapping;
 pub mod mcu;
+#[cfg(feature = "host")]
 pub mod monotonic;
 pub mod odometry;
 pub mod rig;

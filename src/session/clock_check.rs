@@ -3,9 +3,21 @@
 //! so the time a scan's step 0 passed in the twin is known on the host's time line too.
 
 use crate::formats::{ScanLine, TruthLog};
-use crawler_robot::monotonic::monotonic_ns;
 
 use super::robot::HostClockState;
+
+/// `at` on the machine's monotonic clock, ns; `None` without the `serial` feature (the
+/// host's clock is read through nix), so the check is then not made.
+#[cfg(feature = "serial")]
+fn host_monotonic_ns(at: std::time::Instant) -> Option<u64> {
+    crawler_robot::monotonic::monotonic_ns(at)
+}
+
+/// Without the `serial` feature the host's monotonic clock is not read.
+#[cfg(not(feature = "serial"))]
+fn host_monotonic_ns(_at: std::time::Instant) -> Option<u64> {
+    None
+}
 
 /// The host's step-0 stamps against the server's truth.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -25,7 +37,7 @@ pub struct ClockCheck {
 impl ClockCheck {
     /// The check of `lines` against `log`; `None` when the log times no scan of them.
     pub fn measure(lines: &[ScanLine], log: &TruthLog, clock: &HostClockState) -> Option<Self> {
-        let start_ns = monotonic_ns(clock.start)? as f64;
+        let start_ns = host_monotonic_ns(clock.start)? as f64;
         let mut errors_ms: Vec<f64> = lines
             .iter()
             .filter_map(|line| {

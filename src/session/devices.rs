@@ -8,7 +8,9 @@ use std::time::Instant;
 use crawler_robot::drivers::{
     ArmMcu, BaseMcu, HardwareRobot, HostClock, McuConfig, McuLink, UrgConfig, UrgDriver,
 };
-use crawler_robot::link::{SerialTransport, TcpTransport, Transport};
+#[cfg(feature = "serial")]
+use crawler_robot::link::SerialTransport;
+use crawler_robot::link::{TcpTransport, Transport};
 use serde::Deserialize;
 
 use super::SessionRobot;
@@ -116,8 +118,15 @@ fn open(name: &str, spec: &LinkSpec) -> Result<Box<dyn Transport>> {
         }
     };
     match (&spec.serial, spec.tcp) {
+        #[cfg(feature = "serial")]
         (Some(path), None) => Ok(Box::new(
             SerialTransport::open(path, spec.baud).map_err(failed(format!("the {name}")))?,
+        )),
+        #[cfg(not(feature = "serial"))]
+        (Some(path), None) => Err(Error::setting(
+            format!("{name}.serial = {path}"),
+            "this build of crawler-twin has no serial links: enable its `serial` feature, \
+             or reach the device over tcp",
         )),
         (None, Some(address)) => Ok(Box::new(
             TcpTransport::connect(address)

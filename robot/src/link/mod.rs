@@ -1,12 +1,14 @@
 //! Byte links to devices: the [`Transport`] the drivers speak through, over a serial port
 //! (USB CDC-ACM, Bluetooth SPP via rfcomm, RS-232) or a TCP socket.
 
+#[cfg(feature = "host")]
 mod serial;
 mod tcp;
 
 use std::io;
 use std::time::Duration;
 
+#[cfg(feature = "host")]
 pub use serial::SerialTransport;
 pub use tcp::TcpTransport;
 
