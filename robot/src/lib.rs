@@ -4,6 +4,10 @@
 //! The controller and the mapper are written against the device traits in [`devices`]; the
 //! simulator (`crawler-sim`) and the hardware drivers implement them. This crate never
 //! depends on a physics engine or a viewer.
+//!
+//! Role and layers: the bottom of the workspace. It depends on nalgebra, urdf-rs, serde,
+//! toml and a kd-tree, and behind its `host` feature on serialport and nix (serial ports,
+//! the machine's monotonic clock); no crate of the workspace is below it.
 
 pub mod calibration;
 pub mod cloud;

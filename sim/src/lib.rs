@@ -1,6 +1,10 @@
 //! The crawler's digital twin: a rapier3d world built from the robot's URDF and a scenario,
 //! with conveyor-belt tracks, force-limited servo joints and a simulated clock, behind the
 //! device traits of `crawler-robot`, with an emulated URG-04LX ([`lrf`]) and accelerometer.
+//!
+//! Role and layers: the simulator. It depends on `crawler-robot` (the traits it implements,
+//! the protocols its virtual devices answer in), rapier3d (and its parry3d), rand and the
+//! mesh and image readers; never on the experiment library, the outputs or a viewer.
 
 pub mod hw;
 pub mod lrf;
