@@ -154,10 +154,9 @@ enum Command {
     /// tilted sensors) in one scene, each moved exactly: per rig, the coverage of each face
     /// and of the whole region, the reference points, the point density, and the standoff
     /// (the farthest border distance at which it still sees what matters); prints the
-    /// table and writes compare.json.
+    /// table and writes compare.json. The scenario needs a [compare] table; no error
+    /// profile applies (every rig is moved exactly), so --profile is refused.
     Compare {
-        /// The scenario (with a [compare] table), e.g. scenarios/valley.toml; its error
-        /// profile is not used (every rig is exact).
         #[command(flatten)]
         experiment: ExperimentArgs,
         /// The rigs, comma-separated, from arm, nodding, rolling, fixed.
@@ -631,6 +630,12 @@ fn compare(
     out: Option<PathBuf>,
     record: &RecordOptions,
 ) -> anyhow::Result<()> {
+    if let Some(profile) = experiment.profile {
+        anyhow::bail!(
+            "--profile {}: twin compare moves every rig exactly, so no error profile applies",
+            profile.name().key()
+        );
+    }
     let experiment = experiment.load()?;
     let rigs = rigs
         .iter()

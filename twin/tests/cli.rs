@@ -371,4 +371,8 @@ fn compare_writes_each_rigs_coverage_and_refuses_what_it_cannot_judge() {
     let outcome = twin(["compare", "scenarios/flat.toml"]);
     assert!(!outcome.success && !outcome.stderr.contains("panicked"));
     names(&outcome.stderr, &["no [compare] table", "region_m"]);
+    // Every rig is exact: an error profile would change nothing, so asking for one is refused.
+    let outcome = twin(["compare", "scenarios/cave.toml", "--profile", "real"]);
+    assert!(!outcome.success && !outcome.stderr.contains("panicked"));
+    names(&outcome.stderr, &["--profile real", "exactly"]);
 }

@@ -156,14 +156,7 @@ fn a_constant_range_offset_alone_lengthens_every_distance_from_the_sensor_by_its
     // distance from the sensor grows by d and nothing else changes.
     for seed in [1, 2] {
         let report = valley_with(&[ErrorSource::UnitOffset, ErrorSource::WarmupDrift], seed);
-        let offset_mm = report
-            .header
-            .robot_errors
-            .as_ref()
-            .expect("errors")
-            .lrf
-            .constant_offset_m()
-            * 1e3;
+        let offset_mm = seeded_range_offset_mm(&report.header);
         for row in &report.reference_points {
             let moved_mm = row.from_sensor.signed_error_mm;
             println!(
@@ -466,15 +459,7 @@ fn a_calibration_of_the_whole_real_robot_finds_its_range_offset_and_cuts_the_val
                 .with_seed(seed)
         };
         let (_dir, outcome) = calibrated_from_sweeps(&real);
-        let seeded_mm = outcome
-            .before
-            .header
-            .robot_errors
-            .as_ref()
-            .expect("errors")
-            .lrf
-            .constant_offset_m()
-            * 1e3;
+        let seeded_mm = seeded_range_offset_mm(&outcome.before.header);
         let fitted_mm = outcome.fit.calibration.range_offset_m * 1e3;
         println!("seed {seed}: {:?}", outcome.fit);
         assert!(
@@ -488,4 +473,16 @@ fn a_calibration_of_the_whole_real_robot_finds_its_range_offset_and_cuts_the_val
             "seed {seed}: {before:.2} mm -> {after:.2} mm"
         );
     }
+}
+
+/// The constant range offset the seed drew for the run of `header` (unit offset and the
+/// warm-up left at the start), mm.
+fn seeded_range_offset_mm(header: &crawler_twin::RunHeader) -> f64 {
+    header
+        .robot_errors
+        .as_ref()
+        .expect("errors")
+        .lrf
+        .constant_offset_m()
+        * 1e3
 }

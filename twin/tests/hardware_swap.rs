@@ -11,7 +11,7 @@ use common::hardware::{
     SPEED, report, run_hw, run_hw_with, serve, serve_at, serve_pty, try_run_hw_with,
 };
 use common::recording::{entity, read_recording, urdf_links};
-use common::{report_without_wall_time, temp_files, twin};
+use common::{Outcome, report_without_wall_time, temp_files, twin};
 use crawler_robot::mapper::MappingMethod;
 use crawler_twin::formats::report::{MappingReport, SensingReport};
 use crawler_twin::{NoiseLabel, RunReport};
@@ -449,20 +449,25 @@ fn assert_recording_of_a_device_run(rrd: &Path, report: &RunReport) {
 const UNREACHABLE_DEVICES: &str = "[urg]\ntcp = \"127.0.0.1:9\"\n[base]\ntcp = \"127.0.0.1:9\"\n\
 counts_per_m = 2000\n[arm]\ntcp = \"127.0.0.1:9\"\n";
 
-#[test]
-fn the_mapping_run_on_hardware_without_truth_says_what_it_needs() {
+/// `twin run SCENARIO --backend hw` against [`UNREACHABLE_DEVICES`].
+fn run_on_unreachable_devices(scenario: &str) -> Outcome {
     let dir = temp_files(&[("devices.toml", UNREACHABLE_DEVICES)]);
     let devices = dir.path().join("devices.toml");
-    let outcome = twin([
+    twin([
         "run".as_ref(),
-        "scenarios/corridor.toml".as_ref(),
+        scenario.as_ref(),
         "--backend".as_ref(),
         "hw".as_ref(),
         "--hw".as_ref(),
         devices.as_os_str(),
         "--out".as_ref(),
         dir.path().as_os_str(),
-    ]);
+    ])
+}
+
+#[test]
+fn the_mapping_run_on_hardware_without_truth_says_what_it_needs() {
+    let outcome = run_on_unreachable_devices("scenarios/corridor.toml");
     assert!(
         !outcome.success && outcome.stderr.contains("--truth"),
         "{}",
@@ -472,18 +477,7 @@ fn the_mapping_run_on_hardware_without_truth_says_what_it_needs() {
 
 #[test]
 fn a_device_that_is_not_there_is_named() {
-    let dir = temp_files(&[("devices.toml", UNREACHABLE_DEVICES)]);
-    let devices = dir.path().join("devices.toml");
-    let outcome = twin([
-        "run".as_ref(),
-        "scenarios/valley.toml".as_ref(),
-        "--backend".as_ref(),
-        "hw".as_ref(),
-        "--hw".as_ref(),
-        devices.as_os_str(),
-        "--out".as_ref(),
-        dir.path().as_os_str(),
-    ]);
+    let outcome = run_on_unreachable_devices("scenarios/valley.toml");
     assert!(!outcome.success, "{}", outcome.stdout);
     assert!(
         outcome.stderr.contains("the urg at tcp 127.0.0.1:9")

@@ -11,23 +11,22 @@ use super::{RecordOptions, Recording};
 #[derive(Debug)]
 pub struct CompareRecording {
     recording: Option<Recording>,
+    /// The recording's title, and its report's.
+    title: String,
 }
 
 impl CompareRecording {
     /// Opens the recording `options` ask for (nothing, a file, a viewer) of a comparison
     /// in `scenario`'s scene, and logs the scene.
     pub fn open(options: &RecordOptions, scenario: &Scenario) -> Result<Self> {
-        let recording = Recording::open(options, &title(scenario))?;
+        let title = format!("{} compare", scenario.name);
+        let recording = Recording::open(options, &title)?;
         recording.log_scene(scenario);
         Ok(Self {
             recording: Some(recording),
+            title,
         })
     }
-}
-
-/// The recording's title and the report's.
-fn title(scenario: &Scenario) -> String {
-    format!("{} compare", scenario.name)
 }
 
 impl CompareObserver for CompareRecording {
@@ -47,10 +46,7 @@ impl CompareObserver for CompareRecording {
         let Some(recording) = self.recording.take() else {
             return Ok(());
         };
-        recording.log_report_text(
-            &format!("{} compare", comparison.scenario),
-            &comparison.table(),
-        );
+        recording.log_report_text(&self.title, &comparison.table());
         recording.finish()
     }
 }
