@@ -5,20 +5,20 @@
 //! [`Metric::PointToPlane`], the target normals); then, until the step is small or the
 //! iterations run out, pair every source point (moved by the current estimate) with its
 //! nearest target point within the correspondence distance, drop the outliers, check that
-//! the pairs still fix the pose, and apply the step on the left of the estimate: closed
-//! form for [`Metric::PointToPoint`], Gauss-Newton for [`Metric::PointToPlane`], each for
-//! [`Dof::Full6`](super::Dof) or [`Dof::Planar`](super::Dof). A last pass pairs the points
-//! at the returned pose for the diagnostics.
+//! the pairs still fix the pose (or a prior does), and apply a weighted Gauss-Newton step
+//! on the left of the estimate (both metrics, [`Dof::Full6`](super::Dof) or
+//! [`Dof::Planar`](super::Dof)), each pair weighted by the sensor's range noise and the
+//! robust kernel. A last pass pairs the points at the returned pose for the diagnostics and
+//! the information the scene gives about the pose.
 
-use nalgebra::{Isometry3, Point3, Unit, Vector3};
+use nalgebra::{Isometry3, Matrix6, Point3, SymmetricEigen, Unit, Vector3, Vector6};
 
-use super::align_planes::{PlaneStepError, align_planes};
-use super::align_points::align_points;
 use super::correspondences::{Correspondence, find_correspondences, reject_outliers, rms_m};
 use super::nearest::NearestPoints;
 use super::normals::estimate_normals;
 use super::spread::spread_ratio;
-use super::{IcpConfig, IcpError, IcpResult, MAX_COORDINATE_M, Metric, PointSet};
+use super::step::{Rows, Step, StepError, StepInput, StepPrior, gauss_newton_step};
+use super::{IcpConfig, IcpContext, IcpError, IcpResult, MAX_COORDINATE_M, Metric, PointSet};
 
 /// Registers `source_m` (source frame, m) onto `target_m` (target frame, m), starting from
 /// `target_from_source_guess`, and returns the refined `target_from_source` with its
@@ -41,14 +41,42 @@ pub fn register_icp(
     target_from_source_guess: &Isometry3<f64>,
     config: &IcpConfig,
 ) -> Result<IcpResult, IcpError> {
+    register_icp_in(
+        source_m,
+        target_m,
+        target_from_source_guess,
+        &IcpContext::default(),
+        config,
+    )
+}
+
+/// [`register_icp`] with what is known besides the points: where the sensor stood and, as
+/// a prior, how sure the guess is ([`IcpContext`]). With a prior, the degeneracy checks
+/// (collinear sets, unconstrained directions) no longer fail the registration: the prior
+/// holds what the scene cannot fix, and [`IcpResult::information`] says which directions
+/// the scene did fix.
+///
+/// Errors: those of [`register_icp`], and a prior that is not finite, symmetric and
+/// positive semi-definite.
+pub fn register_icp_in(
+    source_m: &[Point3<f64>],
+    target_m: &[Point3<f64>],
+    target_from_source_guess: &Isometry3<f64>,
+    context: &IcpContext,
+    config: &IcpConfig,
+) -> Result<IcpResult, IcpError> {
     config.validate()?;
     check_guess(target_from_source_guess)?;
+    check_context(context)?;
     check_points(source_m, PointSet::Source, config)?;
     check_points(target_m, PointSet::Target, config)?;
-    check_spread(target_m.iter().copied(), PointSet::Target, 0, config)?;
-    let source_in_target = source_m.iter().map(|p| target_from_source_guess * p);
-    check_spread(source_in_target, PointSet::Source, 0, config)?;
-    let model = Model::new(target_m, config)?;
+    let has_prior = context.prior_information.is_some();
+    if !has_prior {
+        check_spread(target_m.iter().copied(), PointSet::Target, 0, config)?;
+        let source_in_target = source_m.iter().map(|p| target_from_source_guess * p);
+        check_spread(source_in_target, PointSet::Source, 0, config)?;
+    }
+    let model = Model::new(target_m, config, context, target_from_source_guess)?;
     let start_m = config.max_correspondence_distance_m;
     let final_distance_m = config.distance_schedule.final_distance_m(start_m);
     let mut target_from_source = *target_from_source_guess;
@@ -65,11 +93,15 @@ pub fn register_icp(
             distance_m,
             iterations,
         )?;
-        let matched_source = pairs.iter().map(|p| p.source_in_target_m);
-        check_spread(matched_source, PointSet::MatchedSource, iterations, config)?;
-        let matched_target = pairs.iter().map(|p| p.target_m);
-        check_spread(matched_target, PointSet::MatchedTarget, iterations, config)?;
-        let step = model.align(&pairs, iterations)?;
+        if !has_prior {
+            let matched_source = pairs.iter().map(|p| p.source_in_target_m);
+            check_spread(matched_source, PointSet::MatchedSource, iterations, config)?;
+            let matched_target = pairs.iter().map(|p| p.target_m);
+            check_spread(matched_target, PointSet::MatchedTarget, iterations, config)?;
+        }
+        let step = model
+            .align(&pairs, &target_from_source, distance_m, iterations)?
+            .delta;
         target_from_source = step * target_from_source;
         target_from_source.rotation.renormalize();
         translation_step_m = step.translation.vector.norm();
@@ -85,8 +117,13 @@ pub fn register_icp(
         distance_m,
         iterations + 1,
     )?;
+    // What the scene alone says at the answer: the rows' information, without the prior.
+    let last = model.rows_at(&pairs, &target_from_source, distance_m, iterations + 1)?;
     Ok(IcpResult {
         target_from_source,
+        sensor_in_target_m: target_from_source * context.sensor_in_source_m,
+        information: last.information,
+        constraint_ratio: last.constraint_ratio,
         iterations,
         converged,
         rms_m: model.rms_m(&pairs),
@@ -105,11 +142,18 @@ struct Model<'a> {
     tree: NearestPoints,
     normals: Vec<Option<Unit<Vector3<f64>>>>,
     config: &'a IcpConfig,
+    context: &'a IcpContext,
+    guess: &'a Isometry3<f64>,
 }
 
 impl<'a> Model<'a> {
     /// The tree and, for point-to-plane, the normals over `target_m`.
-    fn new(target_m: &'a [Point3<f64>], config: &'a IcpConfig) -> Result<Self, IcpError> {
+    fn new(
+        target_m: &'a [Point3<f64>],
+        config: &'a IcpConfig,
+        context: &'a IcpContext,
+        guess: &'a Isometry3<f64>,
+    ) -> Result<Self, IcpError> {
         let tree =
             NearestPoints::new(target_m).ok_or(IcpError::NumericalFailure { iteration: 0 })?;
         let normals = match config.metric {
@@ -123,6 +167,8 @@ impl<'a> Model<'a> {
             tree,
             normals,
             config,
+            context,
+            guess,
         })
     }
 
@@ -183,34 +229,109 @@ impl<'a> Model<'a> {
         }
     }
 
-    /// The step of iteration `iteration` from `pairs` with the configured metric.
+    /// The step of iteration `iteration` from `pairs` at `target_from_source`, with the
+    /// prior when there is one; without one, an error for a direction the rows leave
+    /// unconstrained.
     fn align(
         &self,
         pairs: &[Correspondence],
+        target_from_source: &Isometry3<f64>,
+        distance_m: f64,
         iteration: usize,
-    ) -> Result<Isometry3<f64>, IcpError> {
-        let config = self.config;
-        match config.metric {
-            Metric::PointToPoint => {
-                align_points(pairs, config.dof).ok_or(IcpError::NumericalFailure { iteration })
-            }
-            Metric::PointToPlane { .. } => {
-                let min_constraint_ratio = config.min_constraint_ratio;
-                align_planes(pairs, &self.normals, config.dof, min_constraint_ratio).map_err(
-                    |err| match err {
-                        PlaneStepError::Unconstrained { constraint_ratio } => {
-                            IcpError::Unconstrained {
-                                iteration,
-                                constraint_ratio,
-                                min_constraint_ratio,
-                            }
-                        }
-                        PlaneStepError::NoAnswer => IcpError::NumericalFailure { iteration },
-                    },
-                )
-            }
-        }
+    ) -> Result<Step, IcpError> {
+        let prior = self.context.prior_information.map(|information| StepPrior {
+            information,
+            offset: self.prior_offset(target_from_source),
+        });
+        self.step(pairs, target_from_source, prior, distance_m, iteration)
     }
+
+    /// The rows' own step and information at `target_from_source` (no prior, and no
+    /// refusal of an unconstrained direction: the information tells).
+    fn rows_at(
+        &self,
+        pairs: &[Correspondence],
+        target_from_source: &Isometry3<f64>,
+        distance_m: f64,
+        iteration: usize,
+    ) -> Result<Step, IcpError> {
+        let no_prior = StepPrior {
+            information: Matrix6::zeros(),
+            offset: Vector6::zeros(),
+        };
+        self.step(pairs, target_from_source, Some(no_prior), distance_m, iteration)
+    }
+
+    fn step(
+        &self,
+        pairs: &[Correspondence],
+        target_from_source: &Isometry3<f64>,
+        prior: Option<StepPrior>,
+        distance_m: f64,
+        iteration: usize,
+    ) -> Result<Step, IcpError> {
+        let config = self.config;
+        let rows = match config.metric {
+            Metric::PointToPoint => Rows::Points,
+            Metric::PointToPlane { .. } => Rows::Planes(&self.normals),
+        };
+        let input = StepInput {
+            rows,
+            dof: config.dof,
+            sensor_m: target_from_source * self.context.sensor_in_source_m,
+            noise: &config.range_noise,
+            kernel: config.kernel,
+            kernel_floor_m: distance_m / 3.0,
+            prior,
+            min_constraint_ratio: config.min_constraint_ratio,
+        };
+        gauss_newton_step(pairs, &input).map_err(|err| match err {
+            StepError::Unconstrained { constraint_ratio } => IcpError::Unconstrained {
+                iteration,
+                constraint_ratio,
+                min_constraint_ratio: config.min_constraint_ratio,
+            },
+            StepError::NoAnswer => IcpError::NumericalFailure { iteration },
+        })
+    }
+
+    /// How far `target_from_source` has moved the sensor from the guess: its translation
+    /// and rotation vector, target frame (the prior's mean is the guess).
+    fn prior_offset(&self, target_from_source: &Isometry3<f64>) -> Vector6<f64> {
+        let sensor = self.context.sensor_in_source_m;
+        let moved = target_from_source * sensor - self.guess * sensor;
+        let turned = (target_from_source.rotation * self.guess.rotation.inverse()).scaled_axis();
+        Vector6::new(moved.x, moved.y, moved.z, turned.x, turned.y, turned.z)
+    }
+}
+
+/// An error if the sensor is not finite or the prior's information is not finite,
+/// symmetric and positive semi-definite.
+fn check_context(context: &IcpContext) -> Result<(), IcpError> {
+    let invalid = |reason: String| Err(IcpError::InvalidPrior { reason });
+    if !context.sensor_in_source_m.iter().all(|c| c.is_finite()) {
+        return invalid(format!(
+            "the sensor position {:?} is not finite",
+            context.sensor_in_source_m
+        ));
+    }
+    let Some(information) = context.prior_information else {
+        return Ok(());
+    };
+    if !information.iter().all(|c| c.is_finite()) {
+        return invalid("its information has a non-finite entry".into());
+    }
+    let asymmetry = (information - information.transpose()).abs().max();
+    if asymmetry > 1e-9 * information.abs().max().max(1.0) {
+        return invalid(format!("its information is not symmetric (by {asymmetry:e})"));
+    }
+    let smallest = SymmetricEigen::new(information).eigenvalues.min();
+    if smallest < -1e-9 * information.abs().max().max(1.0) {
+        return invalid(format!(
+            "its information has a negative eigenvalue ({smallest:e})"
+        ));
+    }
+    Ok(())
 }
 
 /// An error if the guess is not finite.

@@ -3,7 +3,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::{DistanceSchedule, Dof, IcpError, Metric, OutlierRejection};
+use super::{DistanceSchedule, Dof, IcpError, Metric, OutlierRejection, RangeNoise, RobustKernel};
 
 /// Settings of [`register_icp`](super::register_icp). Every field has a default, stated
 /// on the field.
@@ -27,6 +27,15 @@ pub struct IcpConfig {
     /// Which correspondences within the distance are used. Default
     /// [`OutlierRejection::None`] (the shrinking distance gates the outliers).
     pub outlier_rejection: OutlierRejection,
+    /// How much a correspondence counts as its residual grows past the sensor's noise.
+    /// Default [`RobustKernel::Cauchy`] at 2.385 standard deviations (its 95 % efficiency
+    /// constant): a pair on a surface the other scan saw from elsewhere, or through a mixed
+    /// pixel, fades instead of pulling.
+    pub kernel: RobustKernel,
+    /// The expected noise of a reading: its repeatability and the bias a surface's readings
+    /// share set each pair's weight (see [`RangeNoise`]); the kernel's scale is in units of
+    /// their sum. Default the URG-04LX's ([`RangeNoise::default`]).
+    pub range_noise: RangeNoise,
     /// Fewest correspondences (after rejection) an iteration needs; below it the
     /// registration fails. Values below [`Dof::minimal_correspondences`] act as that.
     /// Default 20.
@@ -66,6 +75,8 @@ impl Default for IcpConfig {
             max_correspondence_distance_m: 0.3,
             distance_schedule: DistanceSchedule::default(),
             outlier_rejection: OutlierRejection::None,
+            kernel: RobustKernel::default(),
+            range_noise: RangeNoise::default(),
             min_correspondences: 20,
             translation_tolerance_m: 1e-4,
             rotation_tolerance_rad: 1e-4,
@@ -126,6 +137,23 @@ impl IcpConfig {
                     return invalid("outlier_rejection.factor", factor, "finite and >= 1");
                 }
             }
+        }
+        if let Some(scale) = self.kernel.scale()
+            && !(scale.is_finite() && scale > 0.0)
+        {
+            return invalid("kernel.scale", scale, "finite and > 0 (standard deviations)");
+        }
+        let floor_m = self.range_noise.floor_m;
+        if !(floor_m.is_finite() && floor_m > 0.0) {
+            return invalid("range_noise.floor_m", floor_m, "finite and > 0 m");
+        }
+        let repeatability_m = self.range_noise.repeatability_m;
+        if !(repeatability_m.is_finite() && repeatability_m >= 0.0) {
+            return invalid("range_noise.repeatability_m", repeatability_m, "finite and >= 0 m");
+        }
+        let fraction = self.range_noise.fraction;
+        if !(fraction.is_finite() && fraction >= 0.0) {
+            return invalid("range_noise.fraction", fraction, "finite and >= 0");
         }
         let tolerances = [
             ("translation_tolerance_m", self.translation_tolerance_m),

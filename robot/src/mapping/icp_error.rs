@@ -58,6 +58,13 @@ pub enum IcpError {
         /// Its z, m.
         z: f64,
     },
+    /// The prior's information is not finite, symmetric and positive semi-definite, or the
+    /// sensor position is not finite.
+    #[error("the prior is invalid: {reason}")]
+    InvalidPrior {
+        /// What is wrong with it.
+        reason: String,
+    },
     /// The initial guess has a non-finite translation or rotation.
     #[error("the initial guess target_from_source {guess} is not finite")]
     NonFiniteGuess {

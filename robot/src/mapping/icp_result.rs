@@ -1,6 +1,6 @@
 //! What a registration returns: the pose and the diagnostics that say how far to trust it.
 
-use nalgebra::Isometry3;
+use nalgebra::{Isometry3, Matrix6, Point3};
 
 /// A registration's answer with its diagnostics. Every number is finite.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -8,6 +8,20 @@ pub struct IcpResult {
     /// The estimated pose of the source frame in the target frame:
     /// `point_in_target = target_from_source * point_in_source`.
     pub target_from_source: Isometry3<f64>,
+    /// The sensor at the answer, target frame, m (the context's sensor moved by
+    /// `target_from_source`): the point `information` turns about.
+    pub sensor_in_target_m: Point3<f64>,
+    /// How well the scene alone fixes the answer: the information (inverse covariance,
+    /// Gauss-Newton's approximation, the robust weights included) of the final
+    /// correspondences about the sensor, target frame's axes, order `[x, y, z (m),
+    /// rotation vector (rad)]`, m⁻² and rad⁻². For [`Dof::Planar`](super::Dof) only the x,
+    /// y and z-rotation rows and columns are filled. The prior is not in it, so it says
+    /// which directions the scene constrained: see [`IcpResult::constrained`].
+    pub information: Matrix6<f64>,
+    /// Weakest over strongest eigenvalue of those final normal equations (rotation scaled
+    /// to metres by the points' RMS distance from the sensor), in [0, 1]: near 0 when a
+    /// direction is unconstrained.
+    pub constraint_ratio: f64,
     /// Iterations carried out (closed-form steps taken), 1 ..= `max_iterations`.
     pub iterations: usize,
     /// Whether the last step was below both tolerances (with the distance schedule at its
@@ -29,4 +43,25 @@ pub struct IcpResult {
     pub last_translation_step_m: f64,
     /// Rotation angle of the last step, rad.
     pub last_rotation_step_rad: f64,
+}
+
+impl IcpResult {
+    /// The scene's information along `direction` (`[x, y, z, rotation]` as in
+    /// `information`, normalised or not): `d' I d`. Divided by `|d|²` it is the inverse
+    /// variance of the answer along the unit direction, other directions held.
+    pub fn information_along(&self, direction: &nalgebra::Vector6<f64>) -> f64 {
+        (direction.transpose() * self.information * direction)[(0, 0)]
+    }
+
+    /// The standard deviation the scene alone gives the answer along unit `direction`
+    /// (other directions held), m or rad; infinite where it gives no information.
+    pub fn sigma_along(&self, direction: &nalgebra::Vector6<f64>) -> f64 {
+        let norm_sq = direction.norm_squared();
+        let information = self.information_along(direction) / norm_sq.max(f64::MIN_POSITIVE);
+        if information > 0.0 {
+            information.sqrt().recip()
+        } else {
+            f64::INFINITY
+        }
+    }
 }

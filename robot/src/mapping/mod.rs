@@ -11,8 +11,6 @@
 //! metres and radians, with frames in the names, returning its diagnostics
 //! ([`IcpResult`]).
 
-mod align_planes;
-mod align_points;
 mod bracket;
 mod correspondences;
 mod distance_schedule;
@@ -20,6 +18,7 @@ mod dof;
 mod error;
 mod icp;
 mod icp_config;
+mod icp_context;
 mod icp_error;
 mod icp_result;
 mod interpolation;
@@ -29,14 +28,18 @@ mod model_scan;
 mod nearest;
 mod normals;
 mod outlier_rejection;
+mod range_noise;
+mod robust_kernel;
 mod spread;
+mod step;
 
 pub use bracket::{Bracket, BracketError, choose_bracket, nearest_height};
 pub use distance_schedule::DistanceSchedule;
 pub use dof::Dof;
 pub use error::MappingError;
-pub use icp::register_icp;
+pub use icp::{register_icp, register_icp_in};
 pub use icp_config::IcpConfig;
+pub use icp_context::IcpContext;
 pub use icp_error::{IcpError, MAX_COORDINATE_M, PointSet};
 pub use icp_result::IcpResult;
 pub use interpolation::{interpolate_pose, interpolation_ratio};
@@ -44,6 +47,8 @@ pub use interpolation_error::{HeightRole, InterpolationError, ScanPose};
 pub use metric::Metric;
 pub use model_scan::{InterpolatedModel, ModelScan, ModelSide, PlacedScan, VERTICAL_MATCH_M};
 pub use outlier_rejection::OutlierRejection;
+pub use range_noise::RangeNoise;
+pub use robust_kernel::RobustKernel;
 
 #[cfg(test)]
 mod tests;

@@ -8,7 +8,9 @@ use super::{
     XorShift64, assert_pose_near, planar_pose, pose, pose_error, transformed, with_outliers,
     with_range_noise,
 };
-use crate::mapping::{Dof, IcpConfig, IcpResult, Metric, OutlierRejection, register_icp};
+use crate::mapping::{
+    Dof, IcpConfig, IcpResult, Metric, OutlierRejection, RangeNoise, register_icp,
+};
 
 /// The corridor motion of the tests: 0.12 m, -0.05 m, 4 deg yaw.
 fn corridor_motion() -> Isometry3<f64> {
@@ -177,7 +179,15 @@ fn planar_icp_registers_ray_cast_scans_with_one_centimetre_range_noise() {
         let noisy_source_m = with_range_noise(&source_m, 0.01, &mut rng);
         let noisy_target_m = with_range_noise(&target_m, 0.01, &mut rng);
         let what = format!("ray-cast, 1 cm noise, seed {seed}");
-        let config = IcpConfig::default();
+        // The registration told the noise these scans have: 1 cm at every range.
+        let config = IcpConfig {
+            range_noise: RangeNoise {
+                repeatability_m: 0.01,
+                floor_m: 1e-4,
+                fraction: 0.0,
+            },
+            ..IcpConfig::default()
+        };
         let result = register(&noisy_source_m, &noisy_target_m, &expected, &config, &what);
         assert_pose_near(&result.target_from_source, &expected, 0.012, 0.15, &what);
         errors_m.push(pose_error(&result.target_from_source, &expected).0);

@@ -1,7 +1,6 @@
 //! Tests of the mapping functions on synthetic scans: a corridor with boxes against its
 //! walls, a room with a box, seeded outliers, and the paper's interpolation cases.
 
-mod align;
 mod bracket;
 mod full_scan_pair;
 mod icp_failures;
