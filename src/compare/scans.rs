@@ -68,6 +68,8 @@ pub fn take_scans(
             base_from_laser: StoredPose::from_isometry(&planned.base_from_laser),
             map_from_base: StoredPose::from_isometry(&tilt.map_from_base()),
             range_offset_m: 0.0,
+            // scan_still_at: the rig stands still during the sweep.
+            motion: Default::default(),
             truth: Some(StoredTruth {
                 world_from_base: StoredPose::from_isometry(&stand.world_from_base),
                 world_from_laser: StoredPose::from_isometry(&world_from_laser),

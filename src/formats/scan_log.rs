@@ -6,7 +6,7 @@ use std::io::{BufRead, Write};
 
 use crawler_robot::devices::{LaserScan, ScanGeometry};
 use crawler_robot::kinematics::ArmJoints;
-use crawler_robot::sensing::{RecordedScan, ScanTarget, TiltEstimate};
+use crawler_robot::sensing::{RecordedScan, ScanMotion, ScanTarget, TiltEstimate};
 use crawler_robot::time::Timestamp;
 use serde::{Deserialize, Serialize};
 
@@ -54,6 +54,9 @@ pub struct ScanLine {
     /// The calibrated range offset eq. (1) took off every reading, m (absent: none).
     #[serde(default, skip_serializing_if = "is_zero")]
     pub range_offset_m: f64,
+    /// How the robot and the arm moved during the sweep (absent: standing still).
+    #[serde(default, skip_serializing_if = "ScanMotion::is_still")]
+    pub motion: ScanMotion,
     /// Ground truth, when the run's robot (the twin, or a server's truth log) knows it.
     #[serde(default)]
     pub truth: Option<StoredTruth>,
@@ -76,6 +79,7 @@ impl ScanLine {
             base_from_laser: StoredPose::from_isometry(&scan.base_from_laser),
             map_from_base: StoredPose::from_isometry(&scan.map_from_base),
             range_offset_m: scan.range_offset_m,
+            motion: scan.motion,
             truth: None,
         }
     }
@@ -114,6 +118,7 @@ impl ScanLine {
             base_from_laser: self.base_from_laser.to_isometry(),
             map_from_base: self.map_from_base.to_isometry(),
             range_offset_m: self.range_offset_m,
+            motion: self.motion,
         })
     }
 }

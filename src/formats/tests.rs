@@ -3,9 +3,11 @@
 use std::collections::BTreeMap;
 
 use crawler_robot::evaluation::{Distances, ReferenceRow};
-use crawler_robot::mapper::{MappingMethod, ModelUsed, Registration, Rejection, ScanOutcome};
+use crawler_robot::mapper::{
+    MappingMethod, ModelUsed, Registration, Rejection, ScanOutcome, SceneShare,
+};
 use crawler_robot::mapping::{IcpError, InterpolationError, PointSet};
-use crawler_robot::sensing::{ScanTarget, TiltEstimate};
+use crawler_robot::sensing::{ScanMotion, ScanTarget, TiltEstimate};
 use crawler_sim::scenario::PaperRow;
 use nalgebra::{Isometry3, Vector3};
 
@@ -66,6 +68,15 @@ fn line(index: u32, with_truth: bool) -> ScanLine {
         map_from_base: pose(0.0, -0.001),
         // A calibrated range offset on every other line (absent from the file when 0).
         range_offset_m: if index % 2 == 1 { -0.0042 } else { 0.0 },
+        motion: if index % 2 == 1 {
+            ScanMotion {
+                base_velocity_mps: [0.2, 0.001, 0.0],
+                base_yaw_rate_radps: 0.002,
+                laser_velocity_mps: [0.0, 0.0, 0.18],
+            }
+        } else {
+            ScanMotion::default()
+        },
         truth: with_truth.then(|| StoredTruth {
             world_from_base: pose(1.0, 0.2),
             world_from_laser: pose(1.3, 0.2),
@@ -278,7 +289,21 @@ fn mapping_report() -> MappingReport {
             inlier_ratio: 0.9,
             correction_m: 0.02,
             correction_deg: 0.3,
+            prior_chi2: Some(1.5),
+            scene_share: Some(SceneShare {
+                along: 0.05,
+                across: 0.9,
+                yaw: 0.8,
+            }),
         }),
+        ScanOutcome::Rejected {
+            rejection: Rejection::InconsistentWithPrior {
+                chi2: 40.0,
+                max_chi2: 16.27,
+                correction_m: 0.05,
+                correction_deg: 0.9,
+            },
+        },
         ScanOutcome::Rejected {
             rejection: Rejection::RegistrationFailed {
                 error: IcpError::TooFewPoints {
@@ -378,20 +403,36 @@ fn reports_read_back_equal_and_keep_their_keys() {
         assert!(value.get(key).is_some(), "report.json has no '{key}'");
     }
     let methods = &value["mapping"];
-    for key in ["odometry", "icp_nearest", "icp_interpolated"] {
+    for key in [
+        "odometry",
+        "icp_nearest",
+        "icp_interpolated",
+        "icp_local_map",
+    ] {
         assert!(methods.get(key).is_some(), "mapping has no '{key}'");
     }
     let scans = &methods["icp_nearest"]["scans"];
     assert_eq!(scans[0]["outcome"]["kind"], "first_scan");
     assert_eq!(scans[1]["outcome"]["kind"], "registered");
     assert_eq!(scans[1]["outcome"]["iterations"], 7);
-    assert_eq!(scans[3]["outcome"]["kind"], "rejected");
+    assert_eq!(scans[1]["outcome"]["prior_chi2"], 1.5);
+    assert_eq!(scans[1]["outcome"]["scene_share"]["along"], 0.05);
     assert_eq!(
-        scans[3]["outcome"]["reason"],
+        scans[2]["outcome"]["rejection"]["kind"],
+        "inconsistent_with_prior"
+    );
+    assert_eq!(
+        scans[2]["outcome"]["reason"],
+        "the correction (50 mm, 0.90 deg) disagrees with the odometry: chi2 40.0 under the \
+         prior exceeds 16.3"
+    );
+    assert_eq!(scans[4]["outcome"]["kind"], "rejected");
+    assert_eq!(
+        scans[4]["outcome"]["reason"],
         "the correction (300 mm, 1.0 deg) exceeds 250 mm / 10.0 deg"
     );
-    assert_eq!(scans[3]["outcome"]["rejection"]["max_jump_m"], 0.25);
-    assert_eq!(scans[4]["outcome"]["kind"], "model_failed");
+    assert_eq!(scans[4]["outcome"]["rejection"]["max_jump_m"], 0.25);
+    assert_eq!(scans[5]["outcome"]["kind"], "model_failed");
     let sensing: serde_json::Value = serde_json::from_str(
         &RunReport::Sensing(Box::new(sensing_report()))
             .to_json()

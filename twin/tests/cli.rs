@@ -300,7 +300,15 @@ fn a_mapping_study_summarises_each_method_over_the_seeds() {
         .iter()
         .filter_map(|m| m["method"].as_str())
         .collect();
-    assert_eq!(keys, ["odometry", "icp_nearest", "icp_interpolated"]);
+    assert_eq!(
+        keys,
+        [
+            "odometry",
+            "icp_nearest",
+            "icp_interpolated",
+            "icp_local_map"
+        ]
+    );
     let ate = |i: usize| methods[i]["ate_rms_mm"]["mean"].as_f64().expect("ATE");
     assert!(
         ate(1) < ate(0) / 2.0,

@@ -135,7 +135,7 @@ fn the_corridor_run_measures_every_method_and_both_icp_methods_remove_the_drift(
         -25.0,
         25.0,
     );
-    assert_eq!(report.ate_order.get(2), Some(&MappingMethod::Odometry));
+    assert_eq!(report.ate_order.last(), Some(&MappingMethod::Odometry));
 
     // Every obstacle face of the paper's method's map is found where it stands (measured:
     // within 39 mm, the faces crossed by enough lines within 4 deg).
@@ -151,6 +151,7 @@ fn the_corridor_run_measures_every_method_and_both_icp_methods_remove_the_drift(
                 ModelUsed::Nearest { .. } => "nearest",
                 ModelUsed::Interpolated { .. } => "interpolated",
                 ModelUsed::NoBracket { .. } => "no_bracket",
+                ModelUsed::LocalMap { .. } => "local_map",
             },
             ScanOutcome::FirstScan => "first_scan",
             ScanOutcome::Odometry => "odometry",

@@ -61,5 +61,6 @@ pub fn method(method: crawler_robot::mapper::MappingMethod) -> Rgba32 {
         MappingMethod::Odometry => ODOMETRY,
         MappingMethod::IcpNearest => Rgba32::from_rgb(60, 140, 250),
         MappingMethod::IcpInterpolated => Rgba32::from_rgb(250, 90, 200),
+        MappingMethod::IcpLocalMap => Rgba32::from_rgb(60, 200, 120),
     }
 }

@@ -3,6 +3,7 @@
 
 use serde::{Deserialize, Serialize};
 
+use super::OdometryNoise;
 use crate::ConfigError;
 use crate::mapping::{IcpConfig, IcpError, InterpolatedModel};
 
@@ -36,6 +37,23 @@ pub struct MapperConfig {
     /// correspondence is rejected: the scan and its model see too little in common (other
     /// heights, other obstacles) for a trustworthy fit. Default 0.5.
     pub min_inlier_ratio: f64,
+    /// How far the odometry and tilt may err between scans: the prior each registration is
+    /// combined with, by information, so that what the scene cannot fix (a corridor's
+    /// length) stays with the odometry. Default [`OdometryNoise::default`].
+    pub odometry_noise: OdometryNoise,
+    /// Only earlier scans whose base stood within this distance of the new scan's prior
+    /// can be its model, m. Default 2.0: a scan from further back shares little of the
+    /// scene within the URG-04LX's 4 m guaranteed range, and less where walls are seen at
+    /// grazing incidence (measured on the corridor: 4-36 % of the points matched a model
+    /// 3-5 m back).
+    pub model_window_m: f64,
+    /// `icp_local_map`: how many of the latest scans in the window make its model.
+    /// Default 4. At least 1.
+    pub local_map_scans: usize,
+    /// A registration whose correction lies further than this under the prior (squared
+    /// Mahalanobis distance) is rejected as a wrong match. Default 16.27, the 99.9 %
+    /// quantile of chi-squared with 3 degrees of freedom (planar); 22.46 is that of 6.
+    pub max_prior_chi2: f64,
 }
 
 impl Default for MapperConfig {
@@ -48,6 +66,10 @@ impl Default for MapperConfig {
             max_jump_m: 0.25,
             max_jump_deg: 10.0,
             min_inlier_ratio: 0.5,
+            odometry_noise: OdometryNoise::default(),
+            model_window_m: 2.0,
+            local_map_scans: 4,
+            max_prior_chi2: 16.27,
         }
     }
 }
@@ -61,9 +83,17 @@ impl MapperConfig {
             ("max_jump_m", self.max_jump_m),
             ("max_jump_deg", self.max_jump_deg),
             ("min_inlier_ratio", self.min_inlier_ratio),
+            ("max_prior_chi2", self.max_prior_chi2),
+            ("model_window_m", self.model_window_m),
         ] {
             ConfigError::check_positive(name, value)?;
         }
+        if self.local_map_scans == 0 {
+            return Err(ConfigError::new("local_map_scans", 0.0, "at least 1"));
+        }
+        self.odometry_noise
+            .validate()
+            .map_err(|err| err.in_table("odometry_noise"))?;
         self.icp.validate().map_err(|err| {
             match err {
                 IcpError::InvalidConfig {

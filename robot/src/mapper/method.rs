@@ -1,4 +1,4 @@
-//! The three ways of placing a scan the twin compares.
+//! The ways of placing a scan the twin compares.
 
 use serde::{Deserialize, Serialize};
 
@@ -13,11 +13,19 @@ pub enum MappingMethod {
     /// ICP against the interpolated model scan between the bracketing earlier scans (the
     /// paper's method).
     IcpInterpolated,
+    /// ICP against the last few earlier scans together (a local map), on the same core:
+    /// the method beyond the paper, robust to one poor scan in the model.
+    IcpLocalMap,
 }
 
 impl MappingMethod {
-    /// All three, in the order reports list them.
-    pub const ALL: [Self; 3] = [Self::Odometry, Self::IcpNearest, Self::IcpInterpolated];
+    /// All of them, in the order reports list them.
+    pub const ALL: [Self; 4] = [
+        Self::Odometry,
+        Self::IcpNearest,
+        Self::IcpInterpolated,
+        Self::IcpLocalMap,
+    ];
 
     /// The report key.
     pub fn key(self) -> &'static str {
@@ -25,6 +33,7 @@ impl MappingMethod {
             Self::Odometry => "odometry",
             Self::IcpNearest => "icp_nearest",
             Self::IcpInterpolated => "icp_interpolated",
+            Self::IcpLocalMap => "icp_local_map",
         }
     }
 }

@@ -12,6 +12,7 @@ mod config;
 mod method;
 mod online;
 mod outcome;
+mod prior;
 mod registration;
 mod rejection;
 
@@ -19,7 +20,8 @@ pub use batch::{MapResult, map_scans};
 pub use config::MapperConfig;
 pub use method::MappingMethod;
 pub use online::{AddedScan, MappedScan, Mapper};
-pub use outcome::{ModelError, ModelUsed, Registration, ScanOutcome};
+pub use outcome::{ModelError, ModelUsed, Registration, ScanOutcome, SceneShare};
+pub use prior::OdometryNoise;
 pub use rejection::Rejection;
 
 #[cfg(test)]

@@ -1,9 +1,9 @@
 //! The incremental mapper: scans added one at a time, as the robot takes them, each placed
 //! at once against the scans placed before it.
 
-use nalgebra::{Isometry3, Point3};
+use nalgebra::{Isometry3, Matrix6, Point3, Vector3};
 
-use super::registration::register;
+use super::registration::{ScanPrior, register};
 use super::{MapperConfig, MappingMethod, ModelError, ModelUsed, ScanOutcome};
 use crate::cloud::CloudPoint;
 use crate::mapping::{Bracket, ModelScan, PlacedScan, choose_bracket, nearest_height};
@@ -46,6 +46,9 @@ pub struct Mapper {
     /// The scan indices of `placed`, in order.
     indices: Vec<u32>,
     map_from_odometry: Isometry3<f64>,
+    /// The odometry pose of the previous scan and the covariance of its placement (about
+    /// its sensor, map axes): where the next prior starts.
+    previous: Option<(Isometry3<f64>, Matrix6<f64>)>,
 }
 
 impl Mapper {
@@ -57,6 +60,7 @@ impl Mapper {
             placed: Vec::new(),
             indices: Vec::new(),
             map_from_odometry: Isometry3::identity(),
+            previous: None,
         }
     }
 
@@ -82,27 +86,60 @@ impl Mapper {
         let prior_laser = prior_base * scan.base_from_laser;
         let points_in_laser: Vec<(u16, Point3<f64>)> = scan.laser_points().collect();
         let height_m = prior_laser.translation.z;
+        // The prior: the previous placement's uncertainty plus the odometry's since.
+        let noise = &self.config.odometry_noise;
+        let dof = self.config.icp.dof;
+        let covariance = match &self.previous {
+            Some((odometry, covariance)) => {
+                covariance + noise.covariance_between(odometry, &scan.map_from_base, dof)
+            }
+            None => Matrix6::zeros(),
+        };
+        let heading = prior_base.rotation * Vector3::x();
+        let prior = ScanPrior {
+            sensor_m: Point3::from(prior_laser.translation.vector),
+            heading: Vector3::new(heading.x, heading.y, 0.0)
+                .try_normalize(1e-12)
+                .unwrap_or_else(Vector3::x),
+            covariance,
+        };
         let model = match self.method {
             MappingMethod::Odometry => Err(ScanOutcome::Odometry),
             _ if self.placed.is_empty() => Err(ScanOutcome::FirstScan),
-            MappingMethod::IcpNearest => self.nearest_model(height_m),
-            MappingMethod::IcpInterpolated => self.interpolated_model(height_m),
+            MappingMethod::IcpNearest => self.nearest_model(height_m, &prior_base),
+            MappingMethod::IcpInterpolated => self.interpolated_model(height_m, &prior_base),
+            MappingMethod::IcpLocalMap => self.local_map_model(&prior_base),
         };
-        let (outcome, correction) = match model {
-            Err(outcome) => (outcome, Isometry3::identity()),
+        let (outcome, correction, posterior) = match model {
+            Err(outcome) => (outcome, Isometry3::identity(), covariance),
             Ok((model_used, model_points)) => {
                 let source: Vec<Point3<f64>> = points_in_laser
                     .iter()
                     .map(|(_, p)| prior_laser * p)
                     .collect();
-                match register(&source, &model_points, model_used, &self.config) {
-                    Ok((registration, correction)) => {
-                        (ScanOutcome::Registered(registration), correction)
-                    }
-                    Err(rejection) => (ScanOutcome::Rejected { rejection }, Isometry3::identity()),
+                match register(
+                    &source,
+                    &model_points,
+                    model_used,
+                    Some(&prior),
+                    &self.config,
+                ) {
+                    Ok(accepted) => (
+                        ScanOutcome::Registered(accepted.registration),
+                        accepted.correction,
+                        accepted.covariance.unwrap_or(covariance),
+                    ),
+                    Err(rejection) => (
+                        ScanOutcome::Rejected { rejection },
+                        Isometry3::identity(),
+                        covariance,
+                    ),
                 }
             }
         };
+        if is_finite(&scan.map_from_base) && posterior.iter().all(|c| c.is_finite()) {
+            self.previous = Some((scan.map_from_base, posterior));
+        }
         let map_from_base = correction * prior_base;
         let map_from_laser = correction * prior_laser;
         if matches!(outcome, ScanOutcome::Registered(_)) {
@@ -134,22 +171,71 @@ impl Mapper {
         }
     }
 
-    fn heights(&self) -> Vec<f64> {
-        self.placed.iter().map(|p| p.height_m).collect()
+    /// The placed scans that can serve as a model for a scan at `prior_base`: those whose
+    /// base stood within [`MapperConfig::model_window_m`] of it, in order.
+    fn candidates(&self, prior_base: &Isometry3<f64>) -> Vec<usize> {
+        let here = prior_base.translation.vector.xy();
+        let window_m = self.config.model_window_m;
+        (0..self.placed.len())
+            .filter(|&i| {
+                (self.placed[i].world_from_base.translation.vector.xy() - here).norm() <= window_m
+            })
+            .collect()
+    }
+
+    /// The heights of `candidates`.
+    fn heights(&self, candidates: &[usize]) -> Vec<f64> {
+        candidates
+            .iter()
+            .map(|&i| self.placed[i].height_m)
+            .collect()
     }
 
     /// The earlier scan nearest in height, as placed.
-    fn nearest_model(&self, height_m: f64) -> Result<(ModelUsed, Vec<Point3<f64>>), ScanOutcome> {
-        match nearest_height(&self.heights(), height_m) {
-            Ok(Some(nearest)) => Ok((
-                ModelUsed::Nearest {
-                    scan: self.indices[nearest],
-                },
-                self.placed[nearest].points_in_world_m(),
-            )),
-            Ok(None) => Err(ScanOutcome::FirstScan),
+    fn nearest_model(
+        &self,
+        height_m: f64,
+        prior_base: &Isometry3<f64>,
+    ) -> Result<(ModelUsed, Vec<Point3<f64>>), ScanOutcome> {
+        let candidates = self.candidates(prior_base);
+        match nearest_height(&self.heights(&candidates), height_m) {
+            Ok(Some(nearest)) => {
+                let nearest = candidates[nearest];
+                Ok((
+                    ModelUsed::Nearest {
+                        scan: self.indices[nearest],
+                    },
+                    self.placed[nearest].points_in_world_m(),
+                ))
+            }
+            Ok(None) => Err(no_model_in_window(self.config.model_window_m)),
             Err(err) => Err(model_failed(err.into())),
         }
+    }
+
+    /// The last [`MapperConfig::local_map_scans`] candidates together, as placed.
+    fn local_map_model(
+        &self,
+        prior_base: &Isometry3<f64>,
+    ) -> Result<(ModelUsed, Vec<Point3<f64>>), ScanOutcome> {
+        let candidates = self.candidates(prior_base);
+        let take = self.config.local_map_scans.min(candidates.len());
+        let chosen = &candidates[candidates.len() - take..];
+        let (Some(&first), Some(&last)) = (chosen.first(), chosen.last()) else {
+            return Err(no_model_in_window(self.config.model_window_m));
+        };
+        let points = chosen
+            .iter()
+            .flat_map(|&i| self.placed[i].points_in_world_m())
+            .collect();
+        Ok((
+            ModelUsed::LocalMap {
+                first: self.indices[first],
+                last: self.indices[last],
+                scans: u32::try_from(take).unwrap_or(u32::MAX),
+            },
+            points,
+        ))
     }
 
     /// The model of eq. 2-8 between the bracketing earlier scans, or the nearest-height one
@@ -157,9 +243,12 @@ impl Mapper {
     fn interpolated_model(
         &self,
         height_m: f64,
+        prior_base: &Isometry3<f64>,
     ) -> Result<(ModelUsed, Vec<Point3<f64>>), ScanOutcome> {
-        match choose_bracket(&self.heights(), height_m) {
+        let candidates = self.candidates(prior_base);
+        match choose_bracket(&self.heights(&candidates), height_m) {
             Ok(Bracket::Interpolated { lower, upper, .. }) => {
+                let (lower, upper) = (candidates[lower], candidates[upper]);
                 let model = ModelScan::interpolate(
                     &self.placed[lower],
                     &self.placed[upper],
@@ -176,13 +265,16 @@ impl Mapper {
                     model.points_in_world_m,
                 ))
             }
-            Ok(Bracket::NoBracket { nearest }) => Ok((
-                ModelUsed::NoBracket {
-                    scan: self.indices[nearest],
-                },
-                self.placed[nearest].points_in_world_m(),
-            )),
-            Ok(Bracket::Empty) => Err(ScanOutcome::FirstScan),
+            Ok(Bracket::NoBracket { nearest }) => {
+                let nearest = candidates[nearest];
+                Ok((
+                    ModelUsed::NoBracket {
+                        scan: self.indices[nearest],
+                    },
+                    self.placed[nearest].points_in_world_m(),
+                ))
+            }
+            Ok(Bracket::Empty) => Err(no_model_in_window(self.config.model_window_m)),
             Err(err) => Err(model_failed(err.into())),
         }
     }
@@ -191,6 +283,11 @@ impl Mapper {
 fn is_finite(pose: &Isometry3<f64>) -> bool {
     pose.translation.vector.iter().all(|c| c.is_finite())
         && pose.rotation.coords.iter().all(|c| c.is_finite())
+}
+
+/// No earlier scan stood within the window.
+fn no_model_in_window(window_m: f64) -> ScanOutcome {
+    model_failed(ModelError::NoScanInWindow { window_m })
 }
 
 fn model_failed(error: ModelError) -> ScanOutcome {

@@ -29,6 +29,15 @@ pub enum ModelUsed {
         /// Its index in the run.
         scan: u32,
     },
+    /// The last few earlier scans together, as placed.
+    LocalMap {
+        /// The first of them.
+        first: u32,
+        /// The last of them.
+        last: u32,
+        /// How many.
+        scans: u32,
+    },
 }
 
 /// Why no model could be built for a scan.
@@ -41,6 +50,13 @@ pub enum ModelError {
     /// The interpolated model of eq. 2-8 is not defined for the chosen scans.
     #[error(transparent)]
     Interpolation(#[from] InterpolationError),
+    /// Every earlier scan stood further away than the model window: none shares enough of
+    /// the scene with this one.
+    #[error("no earlier scan stood within {window_m} m (the mapper's model_window_m)")]
+    NoScanInWindow {
+        /// The window, m.
+        window_m: f64,
+    },
 }
 
 /// An accepted registration: the model and the ICP's diagnostics.
@@ -58,6 +74,13 @@ pub struct Registration {
     pub correction_m: f64,
     /// The correction's rotation, deg.
     pub correction_deg: f64,
+    /// The correction's squared Mahalanobis distance under the prior (how many prior
+    /// standard deviations, squared, the scene moved the pose); absent without a prior.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub prior_chi2: Option<f64>,
+    /// Which directions the scene fixed and which the prior held; absent without a prior.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub scene_share: Option<SceneShare>,
 }
 
 /// What became of one scan.
@@ -139,6 +162,42 @@ impl From<OutcomeRecord> for ScanOutcome {
             OutcomeRecord::Registered(registration) => Self::Registered(registration),
             OutcomeRecord::ModelFailed { error, .. } => Self::ModelFailed { error },
             OutcomeRecord::Rejected { rejection, .. } => Self::Rejected { rejection },
+        }
+    }
+}
+
+/// Which directions of a scan's pose the scene fixed: for each of the robot's axes the
+/// share of the combined information (scene and prior) that came from the scene, in
+/// [0, 1]. Near 1 the registration decided; near 0 the odometry (and tilt) prior held it:
+/// in a corridor with bare walls `along` is near 0 while `across` and `yaw` are near 1.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct SceneShare {
+    /// Along the robot's heading.
+    pub along: f64,
+    /// Across it, in the ground plane.
+    pub across: f64,
+    /// The heading itself.
+    pub yaw: f64,
+}
+
+impl SceneShare {
+    /// The shares of `scene` in `scene + prior` (informations about the sensor, map axes,
+    /// `[x, y, z, rotation]`) along `heading` (unit, map x-y plane), across it, and in yaw.
+    pub fn of(
+        scene: &nalgebra::Matrix6<f64>,
+        prior: &nalgebra::Matrix6<f64>,
+        heading: &nalgebra::Vector3<f64>,
+    ) -> Self {
+        use nalgebra::Vector6;
+        let share = |direction: Vector6<f64>| {
+            let s = super::registration::along(scene, &direction);
+            let p = super::registration::along(prior, &direction);
+            if s + p > 0.0 { s / (s + p) } else { 0.0 }
+        };
+        Self {
+            along: share(Vector6::new(heading.x, heading.y, 0.0, 0.0, 0.0, 0.0)),
+            across: share(Vector6::new(-heading.y, heading.x, 0.0, 0.0, 0.0, 0.0)),
+            yaw: share(Vector6::new(0.0, 0.0, 0.0, 0.0, 0.0, 1.0)),
         }
     }
 }

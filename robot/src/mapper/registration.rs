@@ -1,26 +1,74 @@
-//! One registration of a scan onto its model, and the mapper's bounds that accept it.
+//! One registration of a scan onto its model, combined with the scan's prior, and the
+//! mapper's bounds that accept it.
 
-use nalgebra::{Isometry3, Point3};
+use nalgebra::{Isometry3, Matrix6, Point3, Vector3, Vector6};
 
-use super::{MapperConfig, ModelUsed, Registration, Rejection};
-use crate::mapping::{Dof, register_icp};
+use super::prior::inverse_block;
+use super::{MapperConfig, ModelUsed, Registration, Rejection, SceneShare};
+use crate::mapping::{Dof, IcpContext, register_icp_in};
 
-/// Registers `source` (the scan at its prior, map frame) onto `model`: the registration
-/// and the correction to apply to the prior, or why it is rejected.
+/// What the mapper knows of a scan's pose before registering it: where its sensor stands
+/// at the prior (map frame) and the prior's covariance about it (`[x, y, z, rotation]`,
+/// map axes).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(super) struct ScanPrior {
+    /// The sensor at the prior, map frame, m.
+    pub(super) sensor_m: Point3<f64>,
+    /// The robot's heading at the prior (unit, map x-y plane): the axes the outcome reports
+    /// its shares in.
+    pub(super) heading: Vector3<f64>,
+    /// The prior's covariance.
+    pub(super) covariance: Matrix6<f64>,
+}
+
+/// An accepted registration: the record, the correction to apply to the prior, and the
+/// covariance of the corrected pose (prior and scene combined).
+#[derive(Debug)]
+pub(super) struct Accepted {
+    pub(super) registration: Registration,
+    pub(super) correction: Isometry3<f64>,
+    pub(super) covariance: Option<Matrix6<f64>>,
+}
+
+/// Registers `source` (the scan at its prior, map frame) onto `model`, with `prior` when
+/// given: the registration and the correction to apply to the prior, or why it is
+/// rejected.
 pub(super) fn register(
     source: &[Point3<f64>],
     model: &[Point3<f64>],
     model_used: ModelUsed,
+    prior: Option<&ScanPrior>,
     config: &MapperConfig,
-) -> Result<(Registration, Isometry3<f64>), Rejection> {
+) -> Result<Accepted, Rejection> {
+    let dof = config.icp.dof;
     // A levelled planar registration (x, y, yaw) matches the scans as 2-d shapes: a model
     // taken at another height pairs with the scan by its outline, not by the height gap.
-    let (source, model) = match config.icp.dof {
-        Dof::Planar if config.level_scans => (level(source), level(model)),
-        Dof::Planar | Dof::Full6 => (source.to_vec(), model.to_vec()),
+    let levelled = dof == Dof::Planar && config.level_scans;
+    let (source, model) = if levelled {
+        (level(source), level(model))
+    } else {
+        (source.to_vec(), model.to_vec())
     };
-    let result = register_icp(&source, &model, &Isometry3::identity(), &config.icp)
-        .map_err(|error| Rejection::RegistrationFailed { error })?;
+    let prior_information = prior.and_then(|p| inverse_block(&p.covariance, dof));
+    let sensor_m = prior.map_or(Point3::origin(), |p| {
+        if levelled {
+            Point3::new(p.sensor_m.x, p.sensor_m.y, 0.0)
+        } else {
+            p.sensor_m
+        }
+    });
+    let context = IcpContext {
+        sensor_in_source_m: sensor_m,
+        prior_information,
+    };
+    let result = register_icp_in(
+        &source,
+        &model,
+        &Isometry3::identity(),
+        &context,
+        &config.icp,
+    )
+    .map_err(|error| Rejection::RegistrationFailed { error })?;
     let correction = result.target_from_source;
     let correction_m = correction.translation.vector.norm();
     let correction_deg = correction.rotation.angle().to_degrees();
@@ -49,20 +97,105 @@ pub(super) fn register(
             max_jump_deg: config.max_jump_deg,
         });
     }
-    Ok((
-        Registration {
+    let (prior_chi2, share, covariance) = match (prior, prior_information) {
+        (Some(prior), Some(information)) => {
+            let chi2 = innovation_chi2(
+                &correction,
+                sensor_m,
+                &result.information,
+                &information,
+                dof,
+            );
+            if chi2.is_nan() || chi2 > config.max_prior_chi2 {
+                return Err(Rejection::InconsistentWithPrior {
+                    chi2,
+                    max_chi2: config.max_prior_chi2,
+                    correction_m,
+                    correction_deg,
+                });
+            }
+            let posterior = inverse_block(&(information + result.information), dof);
+            let share = SceneShare::of(&result.information, &information, &prior.heading);
+            (Some(chi2), Some(share), posterior)
+        }
+        _ => (None, None, None),
+    };
+    Ok(Accepted {
+        registration: Registration {
             model: model_used,
             iterations: result.iterations,
             rms_m: result.rms_m,
             inlier_ratio: result.inlier_ratio,
             correction_m,
             correction_deg,
+            prior_chi2,
+            scene_share: share,
         },
         correction,
-    ))
+        covariance,
+    })
+}
+
+/// How far the scene's own answer lies from the prior, in their combined uncertainty: the
+/// squared Mahalanobis distance of the innovation. `correction` is the combined answer
+/// (about `sensor_m`); to first order the scene alone would have moved the pose by
+/// `x_s = H⁺ (H + Λ) x` (H the scene's information, Λ the prior's), with covariance
+/// `H⁺`, so the innovation's covariance is `Λ⁻¹ + H⁺`. Directions the scene leaves
+/// unconstrained contribute nothing.
+fn innovation_chi2(
+    correction: &Isometry3<f64>,
+    sensor_m: Point3<f64>,
+    scene: &Matrix6<f64>,
+    prior: &Matrix6<f64>,
+    dof: Dof,
+) -> f64 {
+    let moved = correction * sensor_m - sensor_m;
+    let turned = correction.rotation.scaled_axis();
+    let fused = Vector6::new(moved.x, moved.y, moved.z, turned.x, turned.y, turned.z);
+    let scene_inverse = pseudo_inverse(scene, dof);
+    let scene_only = scene_inverse * ((scene + prior) * fused);
+    let Some(prior_covariance) = inverse_block(prior, dof) else {
+        return f64::INFINITY;
+    };
+    match inverse_block(&(prior_covariance + scene_inverse), dof) {
+        Some(inverse) => (scene_only.transpose() * inverse * scene_only)[(0, 0)],
+        None => f64::INFINITY,
+    }
+}
+
+/// The pseudo-inverse of symmetric `m` over the estimated block: directions with an
+/// eigenvalue below 1e-9 of the largest get none.
+fn pseudo_inverse(m: &Matrix6<f64>, dof: Dof) -> Matrix6<f64> {
+    let indices = super::prior::estimated(dof);
+    let block = nalgebra::DMatrix::from_fn(indices.len(), indices.len(), |a, b| {
+        m[(indices[a], indices[b])]
+    });
+    let mut out = Matrix6::zeros();
+    let Some(eigen) = nalgebra::SymmetricEigen::try_new(block, f64::EPSILON, 1000) else {
+        return out;
+    };
+    let largest = eigen.eigenvalues.max();
+    for (k, value) in eigen.eigenvalues.iter().enumerate() {
+        if value.is_nan() || *value <= largest * 1e-9 {
+            continue;
+        }
+        let v = eigen.eigenvectors.column(k);
+        for (a, &i) in indices.iter().enumerate() {
+            for (b, &j) in indices.iter().enumerate() {
+                out[(i, j)] += v[a] * v[b] / value;
+            }
+        }
+    }
+    out
 }
 
 /// `points` moved onto the plane z = 0.
 fn level(points: &[Point3<f64>]) -> Vec<Point3<f64>> {
     points.iter().map(|p| Point3::new(p.x, p.y, 0.0)).collect()
+}
+
+/// The information `scene` and `prior` (about the sensor, map axes) give along the robot's
+/// axes, as a matrix's quadratic form along each.
+pub(super) fn along(information: &Matrix6<f64>, direction: &Vector6<f64>) -> f64 {
+    (direction.transpose() * information * direction)[(0, 0)]
 }

@@ -34,6 +34,18 @@ pub enum Rejection {
         /// The largest accepted ([`MapperConfig::max_rms_m`](super::MapperConfig)), m.
         max_rms_m: f64,
     },
+    /// The scene moved the pose further than the prior allows: the registration disagrees
+    /// with the odometry by more than its uncertainty explains (a wrong match).
+    InconsistentWithPrior {
+        /// The correction's squared Mahalanobis distance under the prior.
+        chi2: f64,
+        /// The largest accepted ([`MapperConfig::max_prior_chi2`](super::MapperConfig)).
+        max_chi2: f64,
+        /// The correction's translation, m.
+        correction_m: f64,
+        /// The correction's rotation, deg.
+        correction_deg: f64,
+    },
     /// The correction moves the prior further than odometry can drift between two scans.
     JumpTooLarge {
         /// The correction's translation, m.
@@ -68,6 +80,17 @@ impl std::fmt::Display for Rejection {
                 "RMS {:.1} mm exceeds {:.1} mm",
                 rms_m * 1e3,
                 max_rms_m * 1e3
+            ),
+            Self::InconsistentWithPrior {
+                chi2,
+                max_chi2,
+                correction_m,
+                correction_deg,
+            } => write!(
+                f,
+                "the correction ({:.0} mm, {correction_deg:.2} deg) disagrees with the odometry: \
+                 chi2 {chi2:.1} under the prior exceeds {max_chi2:.1}",
+                correction_m * 1e3
             ),
             Self::JumpTooLarge {
                 correction_m,

@@ -2,7 +2,7 @@
 //! method uses, that ICP removes an odometry error, and that a diverging registration is
 //! rejected with the odometry pose kept.
 
-use nalgebra::{Isometry3, Point2, Translation3, UnitQuaternion, Vector3};
+use nalgebra::{Isometry3, Point2, Point3, Translation3, UnitQuaternion, Vector3};
 
 use super::*;
 use crate::devices::{LaserScan, ScanGeometry};
@@ -93,6 +93,21 @@ fn recorded(
             UnitQuaternion::from_euler_angles(0.0, 0.0, (yaw_deg + eyaw_deg).to_radians()),
         ),
         range_offset_m: 0.0,
+        motion: crate::sensing::ScanMotion::default(),
+    }
+}
+
+/// The mapper with a prior as loose as these tests' odometry errors (3-5 cm and 1-1.5 deg
+/// over 0.4 m, or 0.2 m), so that the scene decides.
+fn loose_prior() -> MapperConfig {
+    MapperConfig {
+        odometry_noise: OdometryNoise {
+            along_per_m: 0.5,
+            across_per_m: 0.5,
+            yaw_deg_per_m: 5.0,
+            ..OdometryNoise::default()
+        },
+        ..MapperConfig::default()
     }
 }
 
@@ -109,7 +124,7 @@ fn each_method_picks_its_model_and_icp_removes_the_odometry_error() {
         recorded(1, (0.4, 0.0, 0.0), 0.4, (0.03, -0.02, 1.0)),
         recorded(2, (0.8, 0.0, 0.0), 0.3, (0.05, 0.03, -1.5)),
     ];
-    let config = MapperConfig::default();
+    let config = loose_prior();
     let odometry = map_scans(&scans, MappingMethod::Odometry, &config);
     assert!(
         odometry
@@ -176,7 +191,7 @@ fn a_registration_past_the_jump_bound_is_rejected_and_the_odometry_pose_kept() {
     ];
     let config = MapperConfig {
         max_jump_m: 0.1,
-        ..MapperConfig::default()
+        ..loose_prior()
     };
     let map = map_scans(&scans, MappingMethod::IcpNearest, &config);
     match &map.scans[1].outcome {
@@ -201,13 +216,62 @@ fn a_registration_past_the_jump_bound_is_rejected_and_the_odometry_pose_kept() {
 }
 
 #[test]
+fn in_a_bare_corridor_the_prior_holds_the_length_and_the_walls_fix_the_rest() {
+    // Two parallel walls and nothing across them: the scene fixes the position across
+    // and the heading, not the position along. With the prior the scan is registered
+    // (not refused as unconstrained) and the outcome says which directions the scene
+    // fixed.
+    let wall = |y: f64| (0..=600).map(move |i| Point3::new(-3.0 + f64::from(i) * 0.01, y, 0.0));
+    let model: Vec<Point3<f64>> = wall(1.0).chain(wall(-1.0)).collect();
+    // The scan: the same walls seen from 2 cm to the side and 0.5 deg turned.
+    let truth = Isometry3::from_parts(
+        Translation3::new(0.0, 0.02, 0.0),
+        UnitQuaternion::from_euler_angles(0.0, 0.0, 0.5f64.to_radians()),
+    );
+    let source: Vec<Point3<f64>> = model.iter().map(|p| truth * p).collect();
+    let prior = registration::ScanPrior {
+        sensor_m: Point3::origin(),
+        heading: Vector3::x(),
+        covariance: OdometryNoise::default().covariance_between(
+            &Isometry3::translation(-0.4, 0.0, 0.0),
+            &Isometry3::identity(),
+            crate::mapping::Dof::Planar,
+        ) * 25.0,
+    };
+    let config = MapperConfig::default();
+    let used = ModelUsed::Nearest { scan: 0 };
+    let accepted = registration::register(&source, &model, used, Some(&prior), &config)
+        .unwrap_or_else(|rejection| panic!("{rejection}"));
+    let share = accepted
+        .registration
+        .scene_share
+        .unwrap_or_else(|| panic!("no share"));
+    println!("scene share {share:?}");
+    assert!(share.along < 0.05, "along {share:?}");
+    // Each wall's readings share one bias (the sensor's accuracy), so the walls fix the
+    // position across to about a centimetre, comparable to this prior; the heading they
+    // fix far better than the prior.
+    assert!(share.across > 0.2 && share.yaw > 0.9, "{share:?}");
+    // The combined answer takes each direction from the scene by its share: the length
+    // stays, the heading is removed, the 20 mm across are removed by the across share.
+    let corrected = accepted.correction * truth;
+    let (x, y) = (corrected.translation.x, corrected.translation.y);
+    let expected_y = (1.0 - share.across) * 0.02;
+    let yaw_deg = corrected.rotation.angle().to_degrees();
+    assert!(
+        x.abs() < 1e-3 && (y - expected_y).abs() < 2e-3 && yaw_deg < 0.05,
+        "corrected scan origin at ({x}, {y}) m (expected y {expected_y}), {yaw_deg} deg"
+    );
+}
+
+#[test]
 fn the_incremental_mapper_places_each_scan_as_the_batch_does() {
     let scans = [
         recorded(0, (0.0, 0.0, 0.0), 0.2, (0.0, 0.0, 0.0)),
         recorded(1, (0.4, 0.0, 0.0), 0.4, (0.03, -0.02, 1.0)),
         recorded(2, (0.8, 0.0, 0.0), 0.3, (0.05, 0.03, -1.5)),
     ];
-    let config = MapperConfig::default();
+    let config = loose_prior();
     for method in MappingMethod::ALL {
         let batch = map_scans(&scans, method, &config);
         let mut mapper = Mapper::new(method, config);
@@ -256,7 +320,7 @@ fn the_first_scan_is_told_from_a_model_that_could_not_be_built() {
 /// The two earlier scans of the interpolated model, placed where they were taken (at 0.1
 /// and 0.3 m, the robot 0.4 m apart, flat sensors), and the current scan's points at
 /// 0.25 m from a prior off by (40 mm, -30 mm, 1.5 deg).
-fn lift_case() -> (PlacedScan, PlacedScan, Vec<nalgebra::Point3<f64>>) {
+fn lift_case() -> (PlacedScan, PlacedScan, Vec<Point3<f64>>) {
     let placed = |x: f64, height_m: f64| {
         let scan = recorded(0, (x, 0.0, 0.0), height_m, (0.0, 0.0, 0.0));
         PlacedScan {
@@ -287,12 +351,12 @@ fn with_levelled_pairing_lifting_the_model_changes_no_pair() {
     let config = MapperConfig::default();
     assert!(config.level_scans);
     let used = ModelUsed::Nearest { scan: 1 };
-    let (nearest_fit, nearest_correction) =
-        registration::register(&source, &upper.points_in_world_m(), used, &config)
-            .unwrap_or_else(|rejection| panic!("{rejection:?}"));
-    let (lifted_fit, lifted_correction) =
-        registration::register(&source, &lifted.points_in_world_m, used, &config)
-            .unwrap_or_else(|rejection| panic!("{rejection:?}"));
+    let nearest = registration::register(&source, &upper.points_in_world_m(), used, None, &config)
+        .unwrap_or_else(|rejection| panic!("{rejection:?}"));
+    let lifted = registration::register(&source, &lifted.points_in_world_m, used, None, &config)
+        .unwrap_or_else(|rejection| panic!("{rejection:?}"));
+    let (nearest_fit, nearest_correction) = (nearest.registration, nearest.correction);
+    let (lifted_fit, lifted_correction) = (lifted.registration, lifted.correction);
     assert_eq!(nearest_fit, lifted_fit);
     assert_eq!(nearest_correction, lifted_correction);
 }
@@ -310,11 +374,12 @@ fn pairing_in_3d_the_lift_decides_which_points_pair() {
         ..MapperConfig::default()
     };
     let used = ModelUsed::Nearest { scan: 1 };
-    let lifted_result = registration::register(&source, &lifted.points_in_world_m, used, &config);
-    let (lifted_fit, lifted_correction) =
-        lifted_result.unwrap_or_else(|rejection| panic!("{rejection:?}"));
+    let lifted_result =
+        registration::register(&source, &lifted.points_in_world_m, used, None, &config);
+    let lifted = lifted_result.unwrap_or_else(|rejection| panic!("{rejection:?}"));
+    let (lifted_fit, lifted_correction) = (lifted.registration, lifted.correction);
     // The unlifted model, 50 mm above: once the gate has shrunk to 50 mm no point pairs.
-    let unlifted = registration::register(&source, &upper.points_in_world_m(), used, &config);
+    let unlifted = registration::register(&source, &upper.points_in_world_m(), used, None, &config);
     assert!(
         matches!(
             unlifted,

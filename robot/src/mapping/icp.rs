@@ -259,7 +259,13 @@ impl<'a> Model<'a> {
             information: Matrix6::zeros(),
             offset: Vector6::zeros(),
         };
-        self.step(pairs, target_from_source, Some(no_prior), distance_m, iteration)
+        self.step(
+            pairs,
+            target_from_source,
+            Some(no_prior),
+            distance_m,
+            iteration,
+        )
     }
 
     fn step(
@@ -323,7 +329,9 @@ fn check_context(context: &IcpContext) -> Result<(), IcpError> {
     }
     let asymmetry = (information - information.transpose()).abs().max();
     if asymmetry > 1e-9 * information.abs().max().max(1.0) {
-        return invalid(format!("its information is not symmetric (by {asymmetry:e})"));
+        return invalid(format!(
+            "its information is not symmetric (by {asymmetry:e})"
+        ));
     }
     let smallest = SymmetricEigen::new(information).eigenvalues.min();
     if smallest < -1e-9 * information.abs().max().max(1.0) {

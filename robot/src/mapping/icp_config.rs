@@ -141,7 +141,11 @@ impl IcpConfig {
         if let Some(scale) = self.kernel.scale()
             && !(scale.is_finite() && scale > 0.0)
         {
-            return invalid("kernel.scale", scale, "finite and > 0 (standard deviations)");
+            return invalid(
+                "kernel.scale",
+                scale,
+                "finite and > 0 (standard deviations)",
+            );
         }
         let floor_m = self.range_noise.floor_m;
         if !(floor_m.is_finite() && floor_m > 0.0) {
@@ -149,7 +153,11 @@ impl IcpConfig {
         }
         let repeatability_m = self.range_noise.repeatability_m;
         if !(repeatability_m.is_finite() && repeatability_m >= 0.0) {
-            return invalid("range_noise.repeatability_m", repeatability_m, "finite and >= 0 m");
+            return invalid(
+                "range_noise.repeatability_m",
+                repeatability_m,
+                "finite and >= 0 m",
+            );
         }
         let fraction = self.range_noise.fraction;
         if !(fraction.is_finite() && fraction >= 0.0) {

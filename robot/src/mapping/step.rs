@@ -124,26 +124,31 @@ pub(super) fn gauss_newton_step(
             n / (1.0 + (n - 1.0) * bias_over_noise)
         })
         .sum();
-    let independence = if readings > 0.0 { effective / readings } else { 1.0 };
-    let noise = input.noise;
-    let mut add_row = |normal: &Vector3<f64>, lever: &Vector3<f64>, residual_m: f64, weight| {
-        if !(weight > 0.0) {
-            return;
-        }
-        let moment = lever.cross(normal) / lever_m;
-        let row = Vector6::new(normal.x, normal.y, normal.z, moment.x, moment.y, moment.z);
-        let row = mask(row, input.dof);
-        hessian += row * row.transpose() * weight;
-        gradient += row * (weight * residual_m);
-        total_weight += weight;
-        weighted_sum += (sensor.coords + lever) * weight;
+    let independence = if readings > 0.0 {
+        effective / readings
+    } else {
+        1.0
     };
+    let noise = input.noise;
+    let mut add_row =
+        |normal: &Vector3<f64>, lever: &Vector3<f64>, residual_m: f64, weight: f64| {
+            if weight.is_nan() || weight <= 0.0 {
+                return;
+            }
+            let moment = lever.cross(normal) / lever_m;
+            let row = Vector6::new(normal.x, normal.y, normal.z, moment.x, moment.y, moment.z);
+            let row = mask(row, input.dof);
+            hessian += row * row.transpose() * weight;
+            gradient += row * (weight * residual_m);
+            total_weight += weight;
+            weighted_sum += (sensor.coords + lever) * weight;
+        };
     for pair in pairs {
         let s = pair.source_in_target_m;
         let lever = planar_or_spatial(&(s - sensor), input.dof);
         // Both points carry the noise (the scan's and the model's reading).
-        let sigma_m = (2.0 * (noise.repeatability_m.powi(2) + noise.accuracy_m(lever.norm()).powi(2)))
-            .sqrt();
+        let sigma_m =
+            (2.0 * (noise.repeatability_m.powi(2) + noise.accuracy_m(lever.norm()).powi(2))).sqrt();
         let information = independence / sigma_m.powi(2);
         let weight_of = |distance_m: f64| {
             // The kernel's unit: the reading's noise, or while the estimate is still far
@@ -332,11 +337,7 @@ fn constraint_ratio(normal: &Matrix6<f64>, dof: Dof) -> Result<f64, StepError> {
 
 /// The least-squares `x` of `system x = right` over the estimated unknowns, through the
 /// eigen-decomposition (directions without information get no step).
-fn solve(
-    system: &Matrix6<f64>,
-    right: &Vector6<f64>,
-    dof: Dof,
-) -> Result<Vector6<f64>, StepError> {
+fn solve(system: &Matrix6<f64>, right: &Vector6<f64>, dof: Dof) -> Result<Vector6<f64>, StepError> {
     let indices = estimated(dof);
     let block = estimated_block(system, dof);
     let right = nalgebra::DVector::from_iterator(indices.len(), indices.iter().map(|&i| right[i]));
@@ -347,7 +348,7 @@ fn solve(
     let largest = eigen.eigenvalues.max();
     let mut x = Vector6::zeros();
     for (k, value) in eigen.eigenvalues.iter().enumerate() {
-        if !(*value > largest * 1e-12) {
+        if value.is_nan() || *value <= largest * 1e-12 {
             continue;
         }
         let direction = eigen.eigenvectors.column(k);

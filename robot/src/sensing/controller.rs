@@ -186,6 +186,7 @@ impl<'a> SensingController<'a> {
                     base_from_laser: self.arm.base_from_laser(measured),
                     map_from_base: tilt.map_from_base(),
                     range_offset_m: self.arm.range_offset_m(),
+                    motion: super::ScanMotion::default(),
                 };
                 on_scan(&recorded);
                 run.scans.push(recorded);

@@ -10,6 +10,7 @@ mod moving;
 mod plan;
 mod points;
 mod record;
+mod scan_motion;
 mod settle;
 mod tilt;
 
@@ -21,5 +22,6 @@ pub use moving::{MovingRun, run_moving};
 pub use plan::{AngleRange, SensingPlan, SettleConfig, Sweep, TiltConfig};
 pub use points::{ScanPointStats, laser_points, scan_points};
 pub use record::{RecordedScan, ScanTarget, SensingRun};
+pub use scan_motion::ScanMotion;
 pub use settle::wait_for_arm;
 pub use tilt::{TiltEstimate, estimate_tilt, tilt_from_specific_force};

@@ -12,6 +12,7 @@ use super::feedback::{ArmFeedback, angles_for_scan, read_if_measured, wait_open_
 use super::plan::SettleConfig;
 use super::plan::TiltConfig;
 use super::record::{RecordedScan, ScanTarget};
+use super::scan_motion::ScanMotion;
 use super::settle::{ArmSettle, wait_for_arm};
 use super::tilt::{estimate_tilt, tilt_from_specific_force};
 use crate::devices::{Robot, TrackSpeeds};
@@ -147,6 +148,18 @@ fn drive(
             );
             let joints = angles_for_scan(feedback, last_joints, before_joints, after_joints);
             let base_from_laser = arm.base_from_laser(joints);
+            let span_s = (after_travel.stamp - travel.stamp).as_secs_f64();
+            let laser_velocity_mps = match (before_joints, after_joints) {
+                // With feedback: the measured angles before and after the sweep.
+                (Some(before), Some(after)) if span_s > 0.0 => {
+                    (arm.base_from_laser(after).translation.vector
+                        - arm.base_from_laser(before).translation.vector)
+                        / span_s
+                }
+                // Without: the setpoint's rate over the sweep (the arm follows it).
+                _ => setpoint_rate(arm, plan, tilt.pitch_rad, &scan, start),
+            };
+            let motion = base_motion(&before_pose, &after_pose, span_s, laser_velocity_mps);
             let recorded = RecordedScan {
                 index: u32::try_from(run.scans.len()).unwrap_or(u32::MAX),
                 sweep: 0,
@@ -159,6 +172,7 @@ fn drive(
                 base_from_laser,
                 map_from_base: scan_pose.map_from_base(tilt.roll_rad, tilt.pitch_rad),
                 range_offset_m: arm.range_offset_m(),
+                motion,
             };
             on_scan(&recorded, &scan_pose);
             run.scans.push(recorded);
@@ -173,6 +187,54 @@ fn drive(
         }
     }
     Ok(run)
+}
+
+/// The base's motion between two odometry poses `span_s` apart (in base_link, at the
+/// later heading), with the laser's velocity on the arm.
+fn base_motion(
+    before: &Pose2,
+    after: &Pose2,
+    span_s: f64,
+    laser_velocity_mps: Vector3<f64>,
+) -> ScanMotion {
+    if span_s.is_nan() || span_s <= 0.0 {
+        return ScanMotion::default();
+    }
+    let (dx, dy) = (after.x_m - before.x_m, after.y_m - before.y_m);
+    let yaw = 0.5 * (before.yaw_rad + after.yaw_rad);
+    let (sin, cos) = yaw.sin_cos();
+    ScanMotion {
+        base_velocity_mps: [
+            (cos * dx + sin * dy) / span_s,
+            (-sin * dx + cos * dy) / span_s,
+            0.0,
+        ],
+        base_yaw_rate_radps: (after.yaw_rad - before.yaw_rad) / span_s,
+        laser_velocity_mps: laser_velocity_mps.into(),
+    }
+}
+
+/// The laser's velocity in base_link as the arm's setpoint moves over `scan`'s sweep (the
+/// plan's height profile, flat), m/s; zero where a height is out of reach.
+fn setpoint_rate(
+    arm: &ArmModel,
+    plan: &DrivePlan,
+    pitch_rad: f64,
+    scan: &crate::devices::LaserScan,
+    start: crate::time::Timestamp,
+) -> Vector3<f64> {
+    let geometry = scan.geometry;
+    let at = |step: u16| (scan.time_of_step(step) - start).as_secs_f64();
+    let (t0, t1) = (at(geometry.first_step), at(geometry.last_step));
+    let laser_at = |t_s: f64| {
+        arm.solve_flat_at_height(plan.height_above_top_m(t_s), plan.sensor_x_m, pitch_rad)
+            .ok()
+            .map(|joints| arm.base_from_laser(joints).translation.vector)
+    };
+    match (laser_at(t0), laser_at(t1)) {
+        (Some(a), Some(b)) if t1 > t0 => (b - a) / (t1 - t0),
+        _ => Vector3::zeros(),
+    }
 }
 
 /// The odometry pose at `time`, linearly between two stamped poses (clamped to them); the

@@ -39,10 +39,24 @@ pub fn laser_points(
 }
 
 impl RecordedScan {
-    /// The scan's valid beams as points in the laser frame, with their steps
-    /// ([`laser_points`], less the calibrated range offset).
+    /// The scan's valid beams as points in the laser frame at the front step's time, with
+    /// their steps ([`laser_points`], less the calibrated range offset): each beam moved
+    /// from where the sensor was when the mirror passed it by the scan's [`ScanMotion`]
+    /// (nothing moves for a scan taken still).
     pub fn laser_points(&self) -> impl Iterator<Item = (u16, Point3<f64>)> + '_ {
-        laser_points(&self.scan, self.range_offset_m)
+        let geometry = self.scan.geometry;
+        let front_s = geometry.time_of_step(geometry.front_step).as_secs_f64();
+        let still = self.motion.is_still();
+        laser_points(&self.scan, self.range_offset_m).map(move |(step, point)| {
+            if still {
+                return (step, point);
+            }
+            let dt_s = geometry.time_of_step(step).as_secs_f64() - front_s;
+            let then = self
+                .motion
+                .laser_ref_from_laser(&self.base_from_laser, dt_s);
+            (step, then * point)
+        })
     }
 }
 
@@ -94,6 +108,7 @@ mod tests {
             base_from_laser,
             map_from_base,
             range_offset_m,
+            motion: crate::sensing::ScanMotion::default(),
         }
     }
 

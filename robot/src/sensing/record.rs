@@ -3,6 +3,7 @@
 use nalgebra::Isometry3;
 use serde::{Deserialize, Serialize};
 
+use super::scan_motion::ScanMotion;
 use super::tilt::TiltEstimate;
 use crate::devices::LaserScan;
 use crate::kinematics::ArmJoints;
@@ -56,6 +57,9 @@ pub struct RecordedScan {
     /// The range finder's calibrated reading offset eq. (1) takes off every reading, m (0
     /// uncalibrated); the scan itself keeps the readings as the device gave them.
     pub range_offset_m: f64,
+    /// How the robot and the arm moved during the sweep; the poses above are at the time of
+    /// the front step, and each beam is placed by this motion at its own time.
+    pub motion: ScanMotion,
 }
 
 impl RecordedScan {
