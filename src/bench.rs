@@ -38,8 +38,8 @@ pub enum Bench {
     /// scenario taken 0.4 m apart at the same height, registered from an odometry-like
     /// guess with the mapper's default ICP settings (or with point-to-point).
     Icp {
-        /// Register point-to-point (closed-form steps) instead of the default
-        /// point-to-plane.
+        /// Register point-to-point (Gauss-Newton steps on the point differences) instead
+        /// of the default point-to-plane.
         point_to_point: bool,
         /// Number of timed batches.
         runs: usize,

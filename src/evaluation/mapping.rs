@@ -1,5 +1,6 @@
-//! A moving-mapping run evaluated (paper sec. VI): the scans placed three ways (odometry
-//! only, ICP against the nearest-height scan, ICP against the interpolated model) and each
+//! A moving-mapping run evaluated (paper sec. VI): the scans placed by every
+//! [`MappingMethod`] (odometry only, ICP against the nearest-height scan, against the
+//! interpolated model, against a local map of the last scans) and each
 //! map and trajectory measured against the ground truth the lines carry.
 
 use std::collections::BTreeMap;
@@ -50,7 +51,7 @@ impl MappingEvaluation {
     }
 }
 
-/// Maps `lines` three ways and measures each against their truth; the map frame lies at
+/// Maps `lines` by every method and measures each against their truth; the map frame lies at
 /// `world_from_map`. `header` describes the run; its scan and point counts (the paper's
 /// method's map) are filled in here. An error if a line has no truth.
 pub fn evaluate_mapping(

@@ -56,10 +56,11 @@ fn assert_obstacle_faces(report: &MappingReport, offset_mm: f64, angle_deg: f64)
 }
 
 /// Bounds from the measured values (ideal profile, default noise, seeds 0..7 at mirror
-/// phases 0, 25, 50 and 75 ms: ATE odometry 115.0..116.2 mm, ICP nearest 8.3..36.1 mm,
-/// interpolated 6.7..41.8 mm, at most 0.36 of the odometry's; map RMS at most 27.1 mm, p95
-/// 57.9 mm) with room for seed and platform, tight enough that a mapper that does not
-/// register (the odometry's 116 mm) fails.
+/// phases 0, 25, 50 and 75 ms: ATE odometry 115.0..116.2 mm, ICP nearest 2.5..4.3 mm,
+/// interpolated 2.8..4.8 mm, local map 2.9..3.9 mm, at most 0.041 of the odometry's; map
+/// RMS at most 5.4 mm, p95 10.6 mm; the bounds were set when the mapper had no odometry
+/// prior and reached 42 mm) with room for seed and platform, tight enough that a mapper
+/// that does not register (the odometry's 116 mm) fails.
 #[test]
 fn the_corridor_run_measures_every_method_and_both_icp_methods_remove_the_drift() {
     let dir = temp_files(&[]);
@@ -98,7 +99,11 @@ fn the_corridor_run_measures_every_method_and_both_icp_methods_remove_the_drift(
         150.0,
         450.0,
     );
-    for method in [MappingMethod::IcpNearest, MappingMethod::IcpInterpolated] {
+    for method in [
+        MappingMethod::IcpNearest,
+        MappingMethod::IcpInterpolated,
+        MappingMethod::IcpLocalMap,
+    ] {
         assert_within(
             &format!("{method} ATE, mm"),
             metrics(&report, method).ate_rms_mm,

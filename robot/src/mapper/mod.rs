@@ -1,8 +1,10 @@
 //! The mapper of paper sec. VI: every scan placed by odometry, then (for the ICP methods)
 //! corrected by registering it against a model built from earlier scans; the map is all
-//! scans at their corrected poses. Three methods share the code so that one run compares
-//! them: odometry only, ICP against the nearest-height earlier scan, and ICP against the
-//! paper's interpolated model scan (eq. 2-8).
+//! scans at their corrected poses. The methods share the code so that one run compares
+//! them: odometry only, ICP against the nearest-height earlier scan, ICP against the
+//! paper's interpolated model scan (eq. 2-8), and ICP against the last few scans together.
+//! Every ICP method combines its registration with an odometry prior by information, so
+//! what the scene cannot fix stays with the odometry.
 //!
 //! [`Mapper`] is incremental (one [`Mapper::add_scan`] per scan, as the robot takes them),
 //! so the same mapper runs online on the robot; [`map_scans`] is the batch loop over it.

@@ -1,8 +1,9 @@
 //! The incremental mapper: scans added one at a time, as the robot takes them, each placed
 //! at once against the scans placed before it.
 
-use nalgebra::{Isometry3, Matrix6, Point3, Vector3};
+use nalgebra::{Isometry3, Matrix6, Point3};
 
+use super::prior::planar_heading;
 use super::registration::{ScanPrior, register};
 use super::{MapperConfig, MappingMethod, ModelError, ModelUsed, ScanOutcome};
 use crate::cloud::CloudPoint;
@@ -95,13 +96,10 @@ impl Mapper {
             }
             None => Matrix6::zeros(),
         };
-        let heading = prior_base.rotation * Vector3::x();
         let prior = ScanPrior {
             sensor_m: Point3::from(prior_laser.translation.vector),
-            heading: Vector3::new(heading.x, heading.y, 0.0)
-                .try_normalize(1e-12)
-                .unwrap_or_else(Vector3::x),
-            covariance,
+            heading: planar_heading(&prior_base),
+            covariance: Some(covariance),
         };
         let model = match self.method {
             MappingMethod::Odometry => Err(ScanOutcome::Odometry),
@@ -117,13 +115,7 @@ impl Mapper {
                     .iter()
                     .map(|(_, p)| prior_laser * p)
                     .collect();
-                match register(
-                    &source,
-                    &model_points,
-                    model_used,
-                    Some(&prior),
-                    &self.config,
-                ) {
+                match register(&source, &model_points, model_used, &prior, &self.config) {
                     Ok(accepted) => (
                         ScanOutcome::Registered(accepted.registration),
                         accepted.correction,

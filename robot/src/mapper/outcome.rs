@@ -188,10 +188,11 @@ impl SceneShare {
         prior: &nalgebra::Matrix6<f64>,
         heading: &nalgebra::Vector3<f64>,
     ) -> Self {
+        use crate::mapping::pose_block::quadratic_form;
         use nalgebra::Vector6;
         let share = |direction: Vector6<f64>| {
-            let s = super::registration::along(scene, &direction);
-            let p = super::registration::along(prior, &direction);
+            let s = quadratic_form(scene, &direction);
+            let p = quadratic_form(prior, &direction);
             if s + p > 0.0 { s / (s + p) } else { 0.0 }
         };
         Self {

@@ -99,27 +99,11 @@ impl OdometryNoise {
     }
 }
 
-/// The unknowns `dof` estimates, as indices into `[x, y, z, rotation vector]`.
-pub(super) fn estimated(dof: Dof) -> &'static [usize] {
-    match dof {
-        Dof::Planar => &[0, 1, 5],
-        Dof::Full6 => &[0, 1, 2, 3, 4, 5],
-    }
-}
-
-/// The inverse of `m` over the estimated block (zero elsewhere), or `None` if that block is
-/// singular.
-pub(super) fn inverse_block(m: &Matrix6<f64>, dof: Dof) -> Option<Matrix6<f64>> {
-    let indices = estimated(dof);
-    let block = nalgebra::DMatrix::from_fn(indices.len(), indices.len(), |a, b| {
-        m[(indices[a], indices[b])]
-    });
-    let inverse = block.try_inverse()?;
-    let mut out = Matrix6::zeros();
-    for (a, &i) in indices.iter().enumerate() {
-        for (b, &j) in indices.iter().enumerate() {
-            out[(i, j)] = inverse[(a, b)];
-        }
-    }
-    out.iter().all(|c| c.is_finite()).then_some(out)
+/// The direction `pose`'s x axis points in the map's x-y plane (unit; x for a pose facing
+/// straight up or down).
+pub(super) fn planar_heading(pose: &Isometry3<f64>) -> Vector3<f64> {
+    let heading = pose.rotation * Vector3::x();
+    Vector3::new(heading.x, heading.y, 0.0)
+        .try_normalize(1e-12)
+        .unwrap_or_else(Vector3::x)
 }

@@ -3,13 +3,13 @@
 
 use nalgebra::{Isometry3, Matrix6, Point3, Vector3, Vector6};
 
-use super::prior::inverse_block;
 use super::{MapperConfig, ModelUsed, Registration, Rejection, SceneShare};
+use crate::mapping::pose_block::{inverse, pseudo_inverse};
 use crate::mapping::{Dof, IcpContext, register_icp_in};
 
 /// What the mapper knows of a scan's pose before registering it: where its sensor stands
-/// at the prior (map frame) and the prior's covariance about it (`[x, y, z, rotation]`,
-/// map axes).
+/// at the prior (map frame) and, when there is one, the prior's covariance about it
+/// (`[x, y, z, rotation]`, map axes).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(super) struct ScanPrior {
     /// The sensor at the prior, map frame, m.
@@ -17,8 +17,9 @@ pub(super) struct ScanPrior {
     /// The robot's heading at the prior (unit, map x-y plane): the axes the outcome reports
     /// its shares in.
     pub(super) heading: Vector3<f64>,
-    /// The prior's covariance.
-    pub(super) covariance: Matrix6<f64>,
+    /// The prior's covariance; `None` (or a singular one): no prior, the scene alone
+    /// decides.
+    pub(super) covariance: Option<Matrix6<f64>>,
 }
 
 /// An accepted registration: the record, the correction to apply to the prior, and the
@@ -30,14 +31,13 @@ pub(super) struct Accepted {
     pub(super) covariance: Option<Matrix6<f64>>,
 }
 
-/// Registers `source` (the scan at its prior, map frame) onto `model`, with `prior` when
-/// given: the registration and the correction to apply to the prior, or why it is
-/// rejected.
+/// Registers `source` (the scan at its prior, map frame) onto `model` from `prior`: the
+/// registration and the correction to apply to the prior, or why it is rejected.
 pub(super) fn register(
     source: &[Point3<f64>],
     model: &[Point3<f64>],
     model_used: ModelUsed,
-    prior: Option<&ScanPrior>,
+    prior: &ScanPrior,
     config: &MapperConfig,
 ) -> Result<Accepted, Rejection> {
     let dof = config.icp.dof;
@@ -49,14 +49,12 @@ pub(super) fn register(
     } else {
         (source.to_vec(), model.to_vec())
     };
-    let prior_information = prior.and_then(|p| inverse_block(&p.covariance, dof));
-    let sensor_m = prior.map_or(Point3::origin(), |p| {
-        if levelled {
-            Point3::new(p.sensor_m.x, p.sensor_m.y, 0.0)
-        } else {
-            p.sensor_m
-        }
-    });
+    let prior_information = prior.covariance.and_then(|c| inverse(&c, dof));
+    let sensor_m = if levelled {
+        Point3::new(prior.sensor_m.x, prior.sensor_m.y, 0.0)
+    } else {
+        prior.sensor_m
+    };
     let context = IcpContext {
         sensor_in_source_m: sensor_m,
         prior_information,
@@ -97,8 +95,8 @@ pub(super) fn register(
             max_jump_deg: config.max_jump_deg,
         });
     }
-    let (prior_chi2, share, covariance) = match (prior, prior_information) {
-        (Some(prior), Some(information)) => {
+    let (prior_chi2, share, covariance) = match prior_information {
+        Some(information) => {
             let chi2 = innovation_chi2(
                 &correction,
                 sensor_m,
@@ -114,11 +112,11 @@ pub(super) fn register(
                     correction_deg,
                 });
             }
-            let posterior = inverse_block(&(information + result.information), dof);
+            let posterior = inverse(&(information + result.information), dof);
             let share = SceneShare::of(&result.information, &information, &prior.heading);
             (Some(chi2), Some(share), posterior)
         }
-        _ => (None, None, None),
+        None => (None, None, None),
     };
     Ok(Accepted {
         registration: Registration {
@@ -152,50 +150,18 @@ fn innovation_chi2(
     let moved = correction * sensor_m - sensor_m;
     let turned = correction.rotation.scaled_axis();
     let fused = Vector6::new(moved.x, moved.y, moved.z, turned.x, turned.y, turned.z);
-    let scene_inverse = pseudo_inverse(scene, dof);
+    let scene_inverse = pseudo_inverse(scene, dof, 1e-9).unwrap_or_else(Matrix6::zeros);
     let scene_only = scene_inverse * ((scene + prior) * fused);
-    let Some(prior_covariance) = inverse_block(prior, dof) else {
+    let Some(prior_covariance) = inverse(prior, dof) else {
         return f64::INFINITY;
     };
-    match inverse_block(&(prior_covariance + scene_inverse), dof) {
+    match inverse(&(prior_covariance + scene_inverse), dof) {
         Some(inverse) => (scene_only.transpose() * inverse * scene_only)[(0, 0)],
         None => f64::INFINITY,
     }
 }
 
-/// The pseudo-inverse of symmetric `m` over the estimated block: directions with an
-/// eigenvalue below 1e-9 of the largest get none.
-fn pseudo_inverse(m: &Matrix6<f64>, dof: Dof) -> Matrix6<f64> {
-    let indices = super::prior::estimated(dof);
-    let block = nalgebra::DMatrix::from_fn(indices.len(), indices.len(), |a, b| {
-        m[(indices[a], indices[b])]
-    });
-    let mut out = Matrix6::zeros();
-    let Some(eigen) = nalgebra::SymmetricEigen::try_new(block, f64::EPSILON, 1000) else {
-        return out;
-    };
-    let largest = eigen.eigenvalues.max();
-    for (k, value) in eigen.eigenvalues.iter().enumerate() {
-        if value.is_nan() || *value <= largest * 1e-9 {
-            continue;
-        }
-        let v = eigen.eigenvectors.column(k);
-        for (a, &i) in indices.iter().enumerate() {
-            for (b, &j) in indices.iter().enumerate() {
-                out[(i, j)] += v[a] * v[b] / value;
-            }
-        }
-    }
-    out
-}
-
 /// `points` moved onto the plane z = 0.
 fn level(points: &[Point3<f64>]) -> Vec<Point3<f64>> {
     points.iter().map(|p| Point3::new(p.x, p.y, 0.0)).collect()
-}
-
-/// The information `scene` and `prior` (about the sensor, map axes) give along the robot's
-/// axes, as a matrix's quadratic form along each.
-pub(super) fn along(information: &Matrix6<f64>, direction: &Vector6<f64>) -> f64 {
-    (direction.transpose() * information * direction)[(0, 0)]
 }

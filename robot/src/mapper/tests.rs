@@ -232,15 +232,17 @@ fn in_a_bare_corridor_the_prior_holds_the_length_and_the_walls_fix_the_rest() {
     let prior = registration::ScanPrior {
         sensor_m: Point3::origin(),
         heading: Vector3::x(),
-        covariance: OdometryNoise::default().covariance_between(
-            &Isometry3::translation(-0.4, 0.0, 0.0),
-            &Isometry3::identity(),
-            crate::mapping::Dof::Planar,
-        ) * 25.0,
+        covariance: Some(
+            OdometryNoise::default().covariance_between(
+                &Isometry3::translation(-0.4, 0.0, 0.0),
+                &Isometry3::identity(),
+                crate::mapping::Dof::Planar,
+            ) * 25.0,
+        ),
     };
     let config = MapperConfig::default();
     let used = ModelUsed::Nearest { scan: 0 };
-    let accepted = registration::register(&source, &model, used, Some(&prior), &config)
+    let accepted = registration::register(&source, &model, used, &prior, &config)
         .unwrap_or_else(|rejection| panic!("{rejection}"));
     let share = accepted
         .registration
@@ -317,6 +319,14 @@ fn the_first_scan_is_told_from_a_model_that_could_not_be_built() {
     assert_eq!(odometry, ScanOutcome::Odometry);
 }
 
+/// The lift case's scan without a prior: its sensor at the prior, 0.25 m above
+/// (0.84, -0.03).
+const LIFT_CASE_SENSOR: registration::ScanPrior = registration::ScanPrior {
+    sensor_m: Point3::new(0.84, -0.03, 0.25),
+    heading: Vector3::new(1.0, 0.0, 0.0),
+    covariance: None,
+};
+
 /// The two earlier scans of the interpolated model, placed where they were taken (at 0.1
 /// and 0.3 m, the robot 0.4 m apart, flat sensors), and the current scan's points at
 /// 0.25 m from a prior off by (40 mm, -30 mm, 1.5 deg).
@@ -351,10 +361,22 @@ fn with_levelled_pairing_lifting_the_model_changes_no_pair() {
     let config = MapperConfig::default();
     assert!(config.level_scans);
     let used = ModelUsed::Nearest { scan: 1 };
-    let nearest = registration::register(&source, &upper.points_in_world_m(), used, None, &config)
-        .unwrap_or_else(|rejection| panic!("{rejection:?}"));
-    let lifted = registration::register(&source, &lifted.points_in_world_m, used, None, &config)
-        .unwrap_or_else(|rejection| panic!("{rejection:?}"));
+    let nearest = registration::register(
+        &source,
+        &upper.points_in_world_m(),
+        used,
+        &LIFT_CASE_SENSOR,
+        &config,
+    )
+    .unwrap_or_else(|rejection| panic!("{rejection:?}"));
+    let lifted = registration::register(
+        &source,
+        &lifted.points_in_world_m,
+        used,
+        &LIFT_CASE_SENSOR,
+        &config,
+    )
+    .unwrap_or_else(|rejection| panic!("{rejection:?}"));
     let (nearest_fit, nearest_correction) = (nearest.registration, nearest.correction);
     let (lifted_fit, lifted_correction) = (lifted.registration, lifted.correction);
     assert_eq!(nearest_fit, lifted_fit);
@@ -374,12 +396,23 @@ fn pairing_in_3d_the_lift_decides_which_points_pair() {
         ..MapperConfig::default()
     };
     let used = ModelUsed::Nearest { scan: 1 };
-    let lifted_result =
-        registration::register(&source, &lifted.points_in_world_m, used, None, &config);
+    let lifted_result = registration::register(
+        &source,
+        &lifted.points_in_world_m,
+        used,
+        &LIFT_CASE_SENSOR,
+        &config,
+    );
     let lifted = lifted_result.unwrap_or_else(|rejection| panic!("{rejection:?}"));
     let (lifted_fit, lifted_correction) = (lifted.registration, lifted.correction);
     // The unlifted model, 50 mm above: once the gate has shrunk to 50 mm no point pairs.
-    let unlifted = registration::register(&source, &upper.points_in_world_m(), used, None, &config);
+    let unlifted = registration::register(
+        &source,
+        &upper.points_in_world_m(),
+        used,
+        &LIFT_CASE_SENSOR,
+        &config,
+    );
     assert!(
         matches!(
             unlifted,

@@ -24,4 +24,21 @@ impl Dof {
             Self::Planar => 2,
         }
     }
+
+    /// The unknowns this mode estimates, as indices into `[x, y, z, rotation vector]`: x, y
+    /// and the z rotation for [`Dof::Planar`], all six for [`Dof::Full6`].
+    pub fn unknowns(self) -> &'static [usize] {
+        match self {
+            Self::Full6 => &[0, 1, 2, 3, 4, 5],
+            Self::Planar => &[0, 1, 5],
+        }
+    }
+
+    /// The unknowns this mode keeps at the guess (z, roll and pitch for planar).
+    pub fn fixed(self) -> &'static [usize] {
+        match self {
+            Self::Full6 => &[],
+            Self::Planar => &[2, 3, 4],
+        }
+    }
 }

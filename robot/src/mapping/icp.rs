@@ -11,13 +11,13 @@
 //! robust kernel. A last pass pairs the points at the returned pose for the diagnostics and
 //! the information the scene gives about the pose.
 
-use nalgebra::{Isometry3, Matrix6, Point3, SymmetricEigen, Unit, Vector3, Vector6};
+use nalgebra::{Isometry3, Point3, SymmetricEigen, Unit, Vector3, Vector6};
 
 use super::correspondences::{Correspondence, find_correspondences, reject_outliers, rms_m};
 use super::nearest::NearestPoints;
 use super::normals::estimate_normals;
 use super::spread::spread_ratio;
-use super::step::{Rows, Step, StepError, StepInput, StepPrior, gauss_newton_step};
+use super::step::{Rows, Step, StepInput, StepPrior, gauss_newton_step};
 use super::{IcpConfig, IcpContext, IcpError, IcpResult, MAX_COORDINATE_M, Metric, PointSet};
 
 /// Registers `source_m` (source frame, m) onto `target_m` (target frame, m), starting from
@@ -118,7 +118,13 @@ pub fn register_icp_in(
         iterations + 1,
     )?;
     // What the scene alone says at the answer: the rows' information, without the prior.
-    let last = model.rows_at(&pairs, &target_from_source, distance_m, iterations + 1)?;
+    let last = model.step(
+        &pairs,
+        &target_from_source,
+        None,
+        distance_m,
+        iterations + 1,
+    )?;
     Ok(IcpResult {
         target_from_source,
         sensor_in_target_m: target_from_source * context.sensor_in_source_m,
@@ -243,31 +249,22 @@ impl<'a> Model<'a> {
             information,
             offset: self.prior_offset(target_from_source),
         });
-        self.step(pairs, target_from_source, prior, distance_m, iteration)
+        let step = self.step(pairs, target_from_source, prior, distance_m, iteration)?;
+        let min_constraint_ratio = self.config.min_constraint_ratio;
+        let constraint_ratio = step.constraint_ratio;
+        let constrained = constraint_ratio >= min_constraint_ratio && constraint_ratio > 0.0;
+        if prior.is_none() && !constrained {
+            return Err(IcpError::Unconstrained {
+                iteration,
+                constraint_ratio,
+                min_constraint_ratio,
+            });
+        }
+        Ok(step)
     }
 
-    /// The rows' own step and information at `target_from_source` (no prior, and no
-    /// refusal of an unconstrained direction: the information tells).
-    fn rows_at(
-        &self,
-        pairs: &[Correspondence],
-        target_from_source: &Isometry3<f64>,
-        distance_m: f64,
-        iteration: usize,
-    ) -> Result<Step, IcpError> {
-        let no_prior = StepPrior {
-            information: Matrix6::zeros(),
-            offset: Vector6::zeros(),
-        };
-        self.step(
-            pairs,
-            target_from_source,
-            Some(no_prior),
-            distance_m,
-            iteration,
-        )
-    }
-
+    /// The step at `target_from_source` with `prior` (`None`: the rows alone), and what the
+    /// rows say about the pose; it refuses no direction (see `align`).
     fn step(
         &self,
         pairs: &[Correspondence],
@@ -289,16 +286,8 @@ impl<'a> Model<'a> {
             kernel: config.kernel,
             kernel_floor_m: distance_m / 3.0,
             prior,
-            min_constraint_ratio: config.min_constraint_ratio,
         };
-        gauss_newton_step(pairs, &input).map_err(|err| match err {
-            StepError::Unconstrained { constraint_ratio } => IcpError::Unconstrained {
-                iteration,
-                constraint_ratio,
-                min_constraint_ratio: config.min_constraint_ratio,
-            },
-            StepError::NoAnswer => IcpError::NumericalFailure { iteration },
-        })
+        gauss_newton_step(pairs, &input).map_err(|_| IcpError::NumericalFailure { iteration })
     }
 
     /// How far `target_from_source` has moved the sensor from the guess: its translation

@@ -60,9 +60,11 @@ pub struct IcpConfig {
     /// strongest eigenvalue of an iteration's normal equations (rotations scaled to metres
     /// by the matched points' RMS radius); below it a direction is unconstrained (parallel
     /// walls with nothing across them leave the position along them free) and the
-    /// registration fails. In [0, 1). Default 5e-3, between the measured ratios of two
-    /// bare parallel walls (0 noise-free, 3e-4 with 3 mm and 3.7e-3 with 1 cm range noise:
-    /// noisy normals lift it) and of the test corridor with three boxes (0.056-0.089).
+    /// registration fails, unless a prior holds that direction
+    /// ([`IcpContext`](super::IcpContext)). In [0, 1). Default 5e-3, between the measured
+    /// ratios of two bare parallel walls (0 noise-free, 1.7e-4..2.1e-4 with 3 mm and
+    /// 2.0e-3..2.5e-3 with 1 cm range noise over seeds 1-3: noisy normals lift it) and of
+    /// the test corridor with three boxes (0.12).
     pub min_constraint_ratio: f64,
 }
 

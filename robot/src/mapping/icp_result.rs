@@ -22,7 +22,7 @@ pub struct IcpResult {
     /// to metres by the points' RMS distance from the sensor), in [0, 1]: near 0 when a
     /// direction is unconstrained.
     pub constraint_ratio: f64,
-    /// Iterations carried out (closed-form steps taken), 1 ..= `max_iterations`.
+    /// Iterations carried out (steps taken), 1 ..= `max_iterations`.
     pub iterations: usize,
     /// Whether the last step was below both tolerances (with the distance schedule at its
     /// end). `false` means the iterations ran out: the pose is the last estimate.
@@ -46,22 +46,9 @@ pub struct IcpResult {
 }
 
 impl IcpResult {
-    /// The scene's information along `direction` (`[x, y, z, rotation]` as in
-    /// `information`, normalised or not): `d' I d`. Divided by `|d|²` it is the inverse
-    /// variance of the answer along the unit direction, other directions held.
+    /// The scene's information along unit `direction` (`[x, y, z, rotation]` as in
+    /// `information`): the inverse variance of the answer along it, other directions held.
     pub fn information_along(&self, direction: &nalgebra::Vector6<f64>) -> f64 {
-        (direction.transpose() * self.information * direction)[(0, 0)]
-    }
-
-    /// The standard deviation the scene alone gives the answer along unit `direction`
-    /// (other directions held), m or rad; infinite where it gives no information.
-    pub fn sigma_along(&self, direction: &nalgebra::Vector6<f64>) -> f64 {
-        let norm_sq = direction.norm_squared();
-        let information = self.information_along(direction) / norm_sq.max(f64::MIN_POSITIVE);
-        if information > 0.0 {
-            information.sqrt().recip()
-        } else {
-            f64::INFINITY
-        }
+        super::pose_block::quadratic_form(&self.information, direction)
     }
 }

@@ -28,6 +28,7 @@ mod model_scan;
 mod nearest;
 mod normals;
 mod outlier_rejection;
+pub(crate) mod pose_block;
 mod range_noise;
 mod robust_kernel;
 mod spread;

@@ -8,31 +8,21 @@
 //! registration reports are in the robot's own terms (where it stands, which way it
 //! faces). The normal equations also tell when a direction is not fixed by the scene
 //! (parallel walls and nothing across them): their smallest eigenvalue, with rotations
-//! scaled to metres by the points' RMS distance from the sensor, is then (near) zero.
-//! Without a prior such a step is refused; with one, the prior fixes that direction.
+//! scaled to metres by the points' RMS distance from the sensor, is then (near) zero. The
+//! step reports that ratio; the loop refuses such a step when there is no prior, and with
+//! one the prior fixes that direction.
 
 use std::collections::BTreeMap;
 
-use nalgebra::{
-    Isometry3, Matrix6, Point3, SymmetricEigen, Translation3, Unit, UnitQuaternion, Vector3,
-    Vector6,
-};
+use nalgebra::{Isometry3, Matrix6, Point3, Translation3, Unit, UnitQuaternion, Vector3, Vector6};
 
 use super::correspondences::Correspondence;
+use super::pose_block::{eigenvalue_ratio, mask, mask_matrix, pseudo_inverse};
 use super::{Dof, RangeNoise, RobustKernel};
 
-/// Why a step has no answer.
+/// A step without an answer: no pairs with weight, or no finite solution.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub(super) enum StepError {
-    /// Without a prior, the rows leave a direction unconstrained: the ratio of the weakest
-    /// to the strongest eigenvalue of the normal equations is below the minimum.
-    Unconstrained {
-        /// The ratio found.
-        constraint_ratio: f64,
-    },
-    /// No pairs with weight, or no finite solution.
-    NoAnswer,
-}
+pub(super) struct NoAnswer;
 
 /// What the rows are measured against.
 #[derive(Debug, Clone, Copy)]
@@ -66,7 +56,6 @@ pub(super) struct StepInput<'a> {
     /// The least standard deviation the kernel measures residuals in, m.
     pub(super) kernel_floor_m: f64,
     pub(super) prior: Option<StepPrior>,
-    pub(super) min_constraint_ratio: f64,
 }
 
 /// A step and what the rows alone say about the pose.
@@ -87,11 +76,11 @@ pub(super) struct Step {
 pub(super) fn gauss_newton_step(
     pairs: &[Correspondence],
     input: &StepInput<'_>,
-) -> Result<Step, StepError> {
+) -> Result<Step, NoAnswer> {
     let sensor = input.sensor_m;
     let lever_m = lever_m(pairs, sensor, input.dof);
     if !(lever_m > 0.0 && lever_m.is_finite()) {
-        return Err(StepError::NoAnswer);
+        return Err(NoAnswer);
     }
     // Normal equations in scaled unknowns [d (m), rotation * lever (m)].
     let mut hessian = Matrix6::<f64>::zeros();
@@ -181,34 +170,33 @@ pub(super) fn gauss_newton_step(
         }
     }
     if !(total_weight > 0.0 && total_weight.is_finite()) {
-        return Err(StepError::NoAnswer);
+        return Err(NoAnswer);
     }
     let scale = Vector6::new(1.0, 1.0, 1.0, lever_m, lever_m, lever_m);
     let unscale = scale.map(|s| 1.0 / s);
     // The same information about the rotation in radians rather than lever-metres.
     let information = rescale_rotation(&hessian, lever_m);
     let centroid = Point3::from(weighted_sum / total_weight);
-    let constraint_ratio = constraint_ratio(
+    let constraint_ratio = eigenvalue_ratio(
         &about_point(&information, sensor, centroid, pairs, input.dof),
         input.dof,
-    )?;
+    )
+    .ok_or(NoAnswer)?;
     let (mut system, mut right) = (hessian, -gradient);
-    match input.prior {
-        Some(prior) => {
-            // The prior in scaled unknowns: x_scaled = S x.
-            let s_inv = Matrix6::from_diagonal(&unscale);
-            let prior_scaled = mask_matrix(s_inv * prior.information * s_inv, input.dof);
-            let offset_scaled = mask(prior.offset.component_mul(&scale), input.dof);
-            system += prior_scaled;
-            right -= prior_scaled * offset_scaled;
-        }
-        None => {
-            if !(constraint_ratio >= input.min_constraint_ratio && constraint_ratio > 0.0) {
-                return Err(StepError::Unconstrained { constraint_ratio });
-            }
-        }
+    if let Some(prior) = input.prior {
+        // The prior in scaled unknowns: x_scaled = S x.
+        let s_inv = Matrix6::from_diagonal(&unscale);
+        let prior_scaled = mask_matrix(s_inv * prior.information * s_inv, input.dof);
+        let offset_scaled = mask(prior.offset.component_mul(&scale), input.dof);
+        system += prior_scaled;
+        right -= prior_scaled * offset_scaled;
     }
-    let x = solve(&system, &right, input.dof)?;
+    // The least-squares answer over the estimated unknowns: directions without
+    // information get no step.
+    if !right.iter().all(|c| c.is_finite()) {
+        return Err(NoAnswer);
+    }
+    let x = pseudo_inverse(&system, input.dof, 1e-12).ok_or(NoAnswer)? * right;
     let translation = Vector3::new(x[0], x[1], x[2]);
     let rotation = UnitQuaternion::from_scaled_axis(Vector3::new(x[3], x[4], x[5]) / lever_m);
     // delta: rotate about the sensor, then translate.
@@ -218,7 +206,7 @@ pub(super) fn gauss_newton_step(
     let finite = delta.translation.vector.iter().all(|c| c.is_finite())
         && delta.rotation.coords.iter().all(|c| c.is_finite());
     if !finite {
-        return Err(StepError::NoAnswer);
+        return Err(NoAnswer);
     }
     Ok(Step {
         delta,
@@ -316,85 +304,6 @@ fn lever_m(pairs: &[Correspondence], sensor: Point3<f64>, dof: Dof) -> f64 {
         .map(|pair| planar_or_spatial(&(pair.source_in_target_m - sensor), dof).norm_squared())
         .sum();
     (sum / pairs.len() as f64).sqrt()
-}
-
-/// Weakest over strongest eigenvalue of the estimated block of `normal` (0 when the
-/// decomposition fails to give a positive largest one).
-fn constraint_ratio(normal: &Matrix6<f64>, dof: Dof) -> Result<f64, StepError> {
-    let block = estimated_block(normal, dof);
-    if !block.iter().all(|c| c.is_finite()) {
-        return Err(StepError::NoAnswer);
-    }
-    let eigen = SymmetricEigen::try_new(block, f64::EPSILON, 1000).ok_or(StepError::NoAnswer)?;
-    let largest = eigen.eigenvalues.max();
-    let smallest = eigen.eigenvalues.min();
-    Ok(if largest > 0.0 {
-        (smallest / largest).max(0.0)
-    } else {
-        0.0
-    })
-}
-
-/// The least-squares `x` of `system x = right` over the estimated unknowns, through the
-/// eigen-decomposition (directions without information get no step).
-fn solve(system: &Matrix6<f64>, right: &Vector6<f64>, dof: Dof) -> Result<Vector6<f64>, StepError> {
-    let indices = estimated(dof);
-    let block = estimated_block(system, dof);
-    let right = nalgebra::DVector::from_iterator(indices.len(), indices.iter().map(|&i| right[i]));
-    if !(block.iter().all(|c| c.is_finite()) && right.iter().all(|c| c.is_finite())) {
-        return Err(StepError::NoAnswer);
-    }
-    let eigen = SymmetricEigen::try_new(block, f64::EPSILON, 1000).ok_or(StepError::NoAnswer)?;
-    let largest = eigen.eigenvalues.max();
-    let mut x = Vector6::zeros();
-    for (k, value) in eigen.eigenvalues.iter().enumerate() {
-        if value.is_nan() || *value <= largest * 1e-12 {
-            continue;
-        }
-        let direction = eigen.eigenvectors.column(k);
-        let weight = direction.dot(&right) / value;
-        for (slot, &index) in indices.iter().enumerate() {
-            x[index] += direction[slot] * weight;
-        }
-    }
-    Ok(x)
-}
-
-/// The unknowns `dof` estimates: x, y, yaw for planar, all six otherwise.
-fn estimated(dof: Dof) -> &'static [usize] {
-    match dof {
-        Dof::Planar => &[0, 1, 5],
-        Dof::Full6 => &[0, 1, 2, 3, 4, 5],
-    }
-}
-
-/// The block of `m` over the estimated unknowns.
-fn estimated_block(m: &Matrix6<f64>, dof: Dof) -> nalgebra::DMatrix<f64> {
-    let indices = estimated(dof);
-    nalgebra::DMatrix::from_fn(indices.len(), indices.len(), |a, b| {
-        m[(indices[a], indices[b])]
-    })
-}
-
-/// `v` with the unknowns `dof` does not estimate set to zero.
-fn mask(mut v: Vector6<f64>, dof: Dof) -> Vector6<f64> {
-    if dof == Dof::Planar {
-        v[2] = 0.0;
-        v[3] = 0.0;
-        v[4] = 0.0;
-    }
-    v
-}
-
-/// `m` with the rows and columns `dof` does not estimate set to zero.
-fn mask_matrix(mut m: Matrix6<f64>, dof: Dof) -> Matrix6<f64> {
-    if dof == Dof::Planar {
-        for i in [2, 3, 4] {
-            m.row_mut(i).fill(0.0);
-            m.column_mut(i).fill(0.0);
-        }
-    }
-    m
 }
 
 /// `v` in the x-y plane for [`Dof::Planar`], as is for [`Dof::Full6`].

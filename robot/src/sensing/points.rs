@@ -166,4 +166,43 @@ mod tests {
             points[0].position_m
         );
     }
+
+    #[test]
+    fn a_moving_scan_places_each_beam_where_the_sensor_was_when_the_mirror_passed_it() {
+        // Driving forward at 0.2 m/s: a beam after the front step was taken from further
+        // ahead, so in the laser frame at the front step's time it lies ahead by v * dt.
+        let geometry = ScanGeometry::URG_04LX;
+        let left = geometry.front_step + 256; // +90 deg
+        let mut ranges_mm = vec![5; geometry.beam_count()];
+        ranges_mm[usize::from(geometry.front_step - geometry.first_step)] = 1000;
+        ranges_mm[usize::from(left - geometry.first_step)] = 1000;
+        let scan = LaserScan {
+            stamp: Timestamp::ZERO,
+            geometry,
+            ranges_mm,
+            device_stamp_ms: None,
+        };
+        let base_from_laser = Isometry3::translation(0.14, 0.0, 0.3);
+        let still = recorded(scan, base_from_laser, Isometry3::identity(), 0.0);
+        let moving = RecordedScan {
+            motion: crate::sensing::ScanMotion {
+                base_velocity_mps: [0.2, 0.0, 0.0],
+                ..Default::default()
+            },
+            ..still.clone()
+        };
+        let dt_s = geometry.time_of_step(left).as_secs_f64()
+            - geometry.time_of_step(geometry.front_step).as_secs_f64();
+        let points = |scan: &RecordedScan| scan.laser_points().collect::<Vec<_>>();
+        let (still_points, moving_points) = (points(&still), points(&moving));
+        assert_eq!(still_points.len(), 2);
+        let front_shift_m = (moving_points[0].1 - still_points[0].1).norm();
+        let left_shift = moving_points[1].1 - still_points[1].1;
+        assert!(front_shift_m < 1e-12, "front beam moved {front_shift_m} m");
+        assert!(
+            (left_shift - Vector3::new(0.2 * dt_s, 0.0, 0.0)).norm() < 1e-12,
+            "left beam moved {left_shift:?}, expected {} m ahead",
+            0.2 * dt_s
+        );
+    }
 }
