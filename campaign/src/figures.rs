@@ -7,12 +7,14 @@ use std::collections::BTreeMap;
 
 use serde_json::Value;
 
-/// Each method's keys of a mapping report.
-const MAPPING_KEYS: [&str; 5] = [
+/// Each method's keys of a mapping report (a dot goes into a nested table).
+const MAPPING_KEYS: [&str; 7] = [
     "ate_rms_mm",
     "final_drift_mm",
     "map_rms_mm",
     "map_p95_mm",
+    "map_score.plane_rms_mm",
+    "map_score.mean_entropy_nats",
     "rejected_scans",
 ];
 /// Each reference point's keys of a sensing report.
@@ -30,7 +32,8 @@ pub fn figures(report: &Value) -> BTreeMap<String, f64> {
     if let Some(methods) = report["mapping"].as_object() {
         for (method, figures) in methods {
             for key in MAPPING_KEYS {
-                if let Some(v) = figures[key].as_f64() {
+                let pointer = format!("/{}", key.replace('.', "/"));
+                if let Some(v) = figures.pointer(&pointer).and_then(Value::as_f64) {
                     out.insert(format!("mapping.{method}.{key}"), v);
                 }
             }
@@ -66,7 +69,10 @@ mod tests {
     fn a_reports_figures_are_named_and_its_wall_time_left_out() {
         let report = serde_json::json!({
             "scans": 18, "sim_time_s": 36.1, "wall_time_s": 1.2,
-            "mapping": {"odometry": {"ate_rms_mm": 131.0, "rejected_scans": 0, "scans": []}},
+            "mapping": {"odometry": {
+                "ate_rms_mm": 131.0, "rejected_scans": 0, "scans": [],
+                "map_score": {"plane_rms_mm": 8.5, "mean_entropy_nats": null},
+            }},
             "summary": {"max_error_ratio_pct": 1.1, "paper_max_error_ratio_pct": 7.6},
             "reference_points": [{"name": "a", "error_mm": 7.4, "error_ratio_pct": 1.1}],
         });
@@ -76,6 +82,7 @@ mod tests {
             names,
             [
                 "mapping.odometry.ate_rms_mm",
+                "mapping.odometry.map_score.plane_rms_mm",
                 "mapping.odometry.rejected_scans",
                 "reference.a.error_mm",
                 "reference.a.error_ratio_pct",

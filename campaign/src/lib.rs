@@ -16,6 +16,7 @@ mod merge;
 mod outcome;
 mod plots;
 mod runner;
+mod score_ranks;
 mod seeds;
 mod shard;
 mod spec;
@@ -25,6 +26,7 @@ pub use manifest::{Manifest, RunEntry, Setting};
 pub use merge::{CampaignSummary, CellSummary, FigureSummary, merge};
 pub use outcome::{RunResult, RunStatus};
 pub use runner::{CampaignOptions, CampaignTally, run_campaign};
+pub use score_ranks::{ALL_METHODS, ScoreRank, score_ranks};
 pub use shard::Shard;
 pub use spec::{CampaignSpec, SampleSpec};
 

@@ -12,6 +12,7 @@ use serde::Serialize;
 use super::manifest::{Manifest, Setting};
 use super::outcome::{RunResult, RunStatus};
 use super::runner::runs_dir;
+use super::score_ranks::{ScoreRank, score_ranks};
 use crawler_twin::NoiseMode;
 use crawler_twin::evaluation::percentile;
 use crawler_twin::{Error, Result};
@@ -103,6 +104,9 @@ pub struct CampaignSummary {
     pub missing: Vec<String>,
     /// The cells, in the manifest's order.
     pub cells: Vec<CellSummary>,
+    /// How each truth-free map score ranks the maps against their true errors, per
+    /// scenario over all its done runs: per method, and over all methods' maps.
+    pub score_ranks: Vec<ScoreRank>,
 }
 
 /// Summarises the campaign in `dir` and writes `summary.json` and `summary.csv` there.
@@ -112,6 +116,7 @@ pub fn merge(dir: &Path) -> Result<CampaignSummary> {
     let mut cells: Vec<CellSummary> = Vec::new();
     let mut values: Vec<BTreeMap<String, Vec<f64>>> = Vec::new();
     let mut missing = Vec::new();
+    let mut done_runs = Vec::new();
     for run in &manifest.runs {
         let index = match cells.iter().position(|c| c.cell == run.cell) {
             Some(index) => index,
@@ -144,9 +149,10 @@ pub fn merge(dir: &Path) -> Result<CampaignSummary> {
             Some(result) => match result.status {
                 RunStatus::Done => {
                     cell.done += 1;
-                    for (name, value) in result.figures {
-                        values[index].entry(name).or_default().push(value);
+                    for (name, value) in &result.figures {
+                        values[index].entry(name.clone()).or_default().push(*value);
                     }
+                    done_runs.push((run.scenario.display().to_string(), result.figures));
                 }
                 RunStatus::Failed { error } => {
                     cell.failed += 1;
@@ -170,6 +176,7 @@ pub fn merge(dir: &Path) -> Result<CampaignSummary> {
         failed: cells.iter().map(|c| c.failed).sum(),
         missing,
         cells,
+        score_ranks: score_ranks(&done_runs),
     };
     let json = serde_json::to_string_pretty(&summary)
         .map_err(|err| Error::format(dir.join("summary.json").display(), err))?;
@@ -228,6 +235,27 @@ impl CampaignSummary {
                     );
                 }
             }
+        }
+        let ranked: Vec<&ScoreRank> = self
+            .score_ranks
+            .iter()
+            .filter(|r| r.score.ends_with("plane_rms_mm") && r.truth == "map_rms_mm")
+            .collect();
+        if !ranked.is_empty() {
+            let _ = writeln!(
+                out,
+                "map score (plane RMS) against the true map error, Spearman rank correlation:"
+            );
+        }
+        for r in ranked {
+            let rho = r
+                .spearman
+                .map_or_else(|| "-".to_owned(), |v| format!("{v:+.2}"));
+            let _ = writeln!(
+                out,
+                "  {} {}: {rho} over {} maps",
+                r.scenario, r.method, r.maps
+            );
         }
         out
     }

@@ -108,6 +108,7 @@ pub fn evaluate_mapping(
             final_drift_mm: errors_m.last().copied().unwrap_or(0.0) * 1e3,
             map_rms_mm: rms(&distances_m) * 1e3,
             map_p95_mm: percentile(&distances_m, 0.95) * 1e3,
+            map_score: map.score(&spec.mapper.map_score),
             rejected_scans: map.rejected_scans(),
             registered_scans: map.registered_scans(),
             no_bracket_scans: map

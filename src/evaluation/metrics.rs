@@ -30,6 +30,44 @@ pub fn percentile(values: &[f64], fraction: f64) -> f64 {
     sorted.get(index).or(sorted.last()).copied().unwrap_or(0.0)
 }
 
+/// Spearman's rank correlation of the pairs `(a[i], b[i])`: Pearson's correlation of
+/// their ranks, ties sharing their mean rank. `None` for fewer than 3 pairs, lengths that
+/// differ, a non-finite value, or a side whose values are all equal.
+pub fn spearman(a: &[f64], b: &[f64]) -> Option<f64> {
+    if a.len() != b.len() || a.len() < 3 || a.iter().chain(b).any(|v| !v.is_finite()) {
+        return None;
+    }
+    let (ra, rb) = (ranks(a), ranks(b));
+    let n = a.len() as f64;
+    let mean = (n - 1.0) / 2.0;
+    let (mut covariance, mut va, mut vb) = (0.0, 0.0, 0.0);
+    for (x, y) in ra.iter().zip(&rb) {
+        covariance += (x - mean) * (y - mean);
+        va += (x - mean).powi(2);
+        vb += (y - mean).powi(2);
+    }
+    (va > 0.0 && vb > 0.0).then(|| covariance / (va * vb).sqrt())
+}
+
+/// The rank of each of `values` from 0, ties at their mean rank.
+fn ranks(values: &[f64]) -> Vec<f64> {
+    let mut order: Vec<usize> = (0..values.len()).collect();
+    order.sort_by(|&i, &j| values[i].total_cmp(&values[j]));
+    let mut ranks = vec![0.0; values.len()];
+    let mut start = 0;
+    while start < order.len() {
+        let mut end = start;
+        while end + 1 < order.len() && values[order[end + 1]] == values[order[start]] {
+            end += 1;
+        }
+        for &index in &order[start..=end] {
+            ranks[index] = (start + end) as f64 / 2.0;
+        }
+        start = end + 1;
+    }
+    ranks
+}
+
 /// Each placed base_link position's distance from the true one, m, scan by scan.
 pub fn position_errors_m(
     placed_map_from_base: &[Isometry3<f64>],

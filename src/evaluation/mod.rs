@@ -18,7 +18,7 @@ pub use coverage::{
 };
 pub use laser_gap::{LASER_GAP_LIMIT_M, laser_gap_warnings};
 pub use mapping::{MappingEvaluation, MethodMap, evaluate_mapping};
-pub use metrics::{ate_rms_mm, percentile, rms};
+pub use metrics::{ate_rms_mm, percentile, rms, spearman};
 pub use references::evaluate_references;
 pub use run_evaluation::Evaluation;
 pub use sensing::{SensingEvaluation, evaluate_sensing};

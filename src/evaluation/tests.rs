@@ -19,6 +19,26 @@ fn rms_and_percentile_follow_their_definitions() {
 }
 
 #[test]
+fn the_rank_correlation_follows_its_definition() {
+    let a = [1.0, 2.0, 3.0, 4.0, 5.0];
+    // Any increasing function of a ranks alike, any decreasing one opposite.
+    let up = a.map(|x: f64| x.exp());
+    let down = a.map(|x| -x * x);
+    assert_eq!(spearman(&a, &up), Some(1.0));
+    assert_eq!(spearman(&a, &down), Some(-1.0));
+    // Ranks 0 1 2 3 4 against 1 0 2 4 3 (a textbook case): 1 - 6 * 4 / (5 * 24) = 0.8.
+    let swapped = [2.0, 1.0, 3.0, 5.0, 4.0];
+    let rho = spearman(&a, &swapped).expect("defined");
+    assert!((rho - 0.8).abs() < 1e-12, "rho {rho}");
+    // Ties share their mean rank: [1, 1, 2] has ranks 0.5 0.5 2.
+    let rho = spearman(&[1.0, 1.0, 2.0], &[1.0, 2.0, 3.0]).expect("defined");
+    assert!((rho - 0.866_025_403_784_438_6).abs() < 1e-12, "rho {rho}");
+    assert_eq!(spearman(&[1.0, 1.0, 1.0], &[1.0, 2.0, 3.0]), None);
+    assert_eq!(spearman(&[1.0, 2.0], &[1.0, 2.0]), None);
+    assert_eq!(spearman(&[1.0, f64::NAN, 3.0], &[1.0, 2.0, 3.0]), None);
+}
+
+#[test]
 fn the_trajectory_error_is_the_rms_of_the_position_errors() {
     let truth = [
         Isometry3::translation(0.0, 0.0, 0.0),

@@ -6,7 +6,7 @@ use crawler_robot::evaluation::{Distances, ReferenceRow};
 use crawler_robot::mapper::{
     MappingMethod, ModelUsed, Registration, Rejection, ScanOutcome, SceneShare,
 };
-use crawler_robot::mapping::{IcpError, InterpolationError, PointSet};
+use crawler_robot::mapping::{IcpError, InterpolationError, MapScore, PointSet};
 use crawler_robot::sensing::{ScanMotion, ScanTarget, TiltEstimate};
 use crawler_sim::scenario::PaperRow;
 use nalgebra::{Isometry3, Vector3};
@@ -334,6 +334,12 @@ fn mapping_report() -> MappingReport {
         final_drift_mm: 12.0,
         map_rms_mm: 16.9,
         map_p95_mm: 31.0,
+        map_score: MapScore {
+            mean_entropy_nats: Some(-9.5),
+            plane_rms_mm: Some(6.1),
+            scored_points: 900,
+            points: 1000,
+        },
         rejected_scans: 2,
         registered_scans: 1,
         no_bracket_scans: 0,

@@ -23,6 +23,9 @@ pub struct MethodStudy {
     pub map_rms_mm: Option<Spread>,
     /// Their 95th percentile, mm.
     pub map_p95_mm: Option<Spread>,
+    /// The map's wall thickness scored without the truth
+    /// ([`MapScore::plane_rms_mm`](crawler_robot::mapping::MapScore)), mm.
+    pub walls_mm: Option<Spread>,
     /// Rejected registrations per run.
     pub rejected_scans: Option<Spread>,
     /// Seeds in which this method had the lowest ATE.
@@ -50,7 +53,7 @@ pub fn mapping_study(experiment: &Experiment, seeds: u64) -> Result<MappingStudy
     if seeds == 0 {
         return Err(Error::setting("--seeds", "at least one seed"));
     }
-    let mut values: Vec<[Vec<f64>; 5]> = vec![Default::default(); MappingMethod::ALL.len()];
+    let mut values: Vec<[Vec<f64>; 6]> = vec![Default::default(); MappingMethod::ALL.len()];
     let mut best = vec![0; MappingMethod::ALL.len()];
     let first_seed = experiment.seed();
     for seed in seed_range(first_seed, seeds)? {
@@ -68,10 +71,13 @@ pub fn mapping_study(experiment: &Experiment, seeds: u64) -> Result<MappingStudy
                 m.final_drift_mm,
                 m.map_rms_mm,
                 m.map_p95_mm,
+                m.map_score.plane_rms_mm.unwrap_or(f64::NAN),
                 m.rejected_scans as f64,
             ];
             for (list, value) in values[index].iter_mut().zip(quantities) {
-                list.push(value);
+                if value.is_finite() {
+                    list.push(value);
+                }
             }
         }
         if let Some(first) = report.ate_order.first()
@@ -91,12 +97,13 @@ pub fn mapping_study(experiment: &Experiment, seeds: u64) -> Result<MappingStudy
             .zip(&values)
             .zip(&best)
             .map(
-                |((method, [ate, drift, rms, p95, rejected]), best_in)| MethodStudy {
+                |((method, [ate, drift, rms, p95, walls, rejected]), best_in)| MethodStudy {
                     method: *method,
                     ate_rms_mm: Spread::of(ate),
                     final_drift_mm: Spread::of(drift),
                     map_rms_mm: Spread::of(rms),
                     map_p95_mm: Spread::of(p95),
+                    walls_mm: Spread::of(walls),
                     rejected_scans: Spread::of(rejected),
                     best_in: *best_in,
                 },
@@ -110,7 +117,7 @@ impl MappingStudy {
     pub fn table(&self) -> String {
         let mut out = format!(
             "{} over {} seeds{}, profile {}: mean (5..95 %)\n\
-             method            ATE rms mm            final drift mm        map rms mm            map p95 mm            rejected          best\n",
+             method            ATE rms mm            final drift mm        map rms mm            map p95 mm            walls mm              rejected          best\n",
             self.scenario,
             self.seeds,
             seeds_from(self.first_seed),
@@ -125,12 +132,13 @@ impl MappingStudy {
         for m in &self.methods {
             let _ = writeln!(
                 out,
-                "{:<17} {} {} {} {} {} {}",
+                "{:<17} {} {} {} {} {} {} {}",
                 m.method.key(),
                 cell(m.ate_rms_mm, 1),
                 cell(m.final_drift_mm, 1),
                 cell(m.map_rms_mm, 1),
                 cell(m.map_p95_mm, 1),
+                cell(m.walls_mm, 1),
                 cell(m.rejected_scans, 1),
                 m.best_in
             );

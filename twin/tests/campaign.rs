@@ -1,7 +1,7 @@
 //! Campaigns as a user runs them: `campaigns/smoke.toml` locally with two jobs and as two
 //! shards merged gives the same summary, byte for byte; resuming skips what is done; a run
 //! that fails is reported with its own exit status while the others run; a partial
-//! campaign's merge lists what is missing.
+//! campaign's merge lists what is missing; the map-score campaign ranks every map.
 
 mod common;
 
@@ -145,4 +145,57 @@ fn a_failed_run_has_its_own_exit_status_and_a_bad_campaign_file_is_named() {
         "{}",
         outcome.stderr
     );
+}
+
+#[test]
+fn the_map_score_campaign_ranks_every_map_and_tells_the_odometry_from_the_registrations() {
+    let dir = temp_files(&[]);
+    let out = dir.path().join("map_score");
+    run_ok(
+        "campaigns/map_score.toml",
+        &out,
+        &["--jobs", "2"],
+        "64 runs, 64 done",
+    );
+    let (_, summary) = merged(&out);
+    let ranks = summary["score_ranks"].as_array().expect("score_ranks");
+    let rank = |method: &str, score: &str, truth: &str| {
+        ranks
+            .iter()
+            .find(|r| r["method"] == method && r["score"] == score && r["truth"] == truth)
+            .unwrap_or_else(|| panic!("no rank of {method} {score} {truth}"))
+    };
+    let walls = "map_score.plane_rms_mm";
+    for method in [
+        "odometry",
+        "icp_nearest",
+        "icp_interpolated",
+        "icp_local_map",
+    ] {
+        let r = rank(method, walls, "map_rms_mm");
+        println!("{method}: rho {} over {} maps", r["spearman"], r["maps"]);
+        assert_eq!(r["maps"], 64, "{r}");
+    }
+    let all = rank("all", walls, "map_rms_mm");
+    let rho = all["spearman"].as_f64().expect("defined over 256 maps");
+    println!("all: rho {rho:.2} over {} maps", all["maps"]);
+    assert_eq!(all["maps"], 256);
+    assert!(rho > 0.35, "rank correlation over all maps {rho:.2}");
+    // In every cell the odometry's walls are the thickest.
+    for cell in summary["cells"].as_array().expect("cells") {
+        let mean = |method: &str| {
+            cell["figures"][format!("mapping.{method}.map_score.plane_rms_mm")]["mean"]
+                .as_f64()
+                .unwrap_or(f64::NAN)
+        };
+        let odometry = mean("odometry");
+        for method in ["icp_nearest", "icp_interpolated", "icp_local_map"] {
+            println!(
+                "{}: odometry {odometry:.2} mm, {method} {:.2} mm",
+                cell["cell"],
+                mean(method)
+            );
+            assert!(odometry > mean(method), "{}: {method}", cell["cell"]);
+        }
+    }
 }

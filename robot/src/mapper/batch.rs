@@ -2,6 +2,7 @@
 
 use super::{MappedScan, Mapper, MapperConfig, MappingMethod, ScanOutcome};
 use crate::cloud::PointCloud;
+use crate::mapping::{MapScore, MapScoreConfig};
 use crate::sensing::RecordedScan;
 
 /// A mapped run: every scan's placement and the map.
@@ -38,6 +39,12 @@ impl MapResult {
     /// Scans for which no model could be built (odometry pose kept).
     pub fn model_failed_scans(&self) -> usize {
         self.count(|o| matches!(o, ScanOutcome::ModelFailed { .. }))
+    }
+
+    /// The map's sharpness, scored without the truth (see [`MapScore`]).
+    pub fn score(&self, config: &MapScoreConfig) -> MapScore {
+        let points: Vec<_> = self.cloud.iter().map(|p| p.position_m).collect();
+        MapScore::of(&points, config)
     }
 
     fn count(&self, keep: impl Fn(&ScanOutcome) -> bool) -> usize {

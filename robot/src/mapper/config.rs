@@ -5,7 +5,7 @@ use serde::{Deserialize, Serialize};
 
 use super::OdometryNoise;
 use crate::ConfigError;
-use crate::mapping::{IcpConfig, IcpError, InterpolatedModel};
+use crate::mapping::{IcpConfig, IcpError, InterpolatedModel, MapScoreConfig};
 
 /// How scans are registered and when a registration is rejected. Every field has a
 /// default.
@@ -54,6 +54,9 @@ pub struct MapperConfig {
     /// Mahalanobis distance) is rejected as a wrong match. Default 16.27, the 99.9 %
     /// quantile of chi-squared with 3 degrees of freedom (planar); 22.46 is that of 6.
     pub max_prior_chi2: f64,
+    /// How each map's sharpness is scored without the truth (the mean map entropy and the
+    /// walls' thickness). Default [`MapScoreConfig::default`].
+    pub map_score: MapScoreConfig,
 }
 
 impl Default for MapperConfig {
@@ -70,6 +73,7 @@ impl Default for MapperConfig {
             model_window_m: 2.0,
             local_map_scans: 4,
             max_prior_chi2: 16.27,
+            map_score: MapScoreConfig::default(),
         }
     }
 }
@@ -91,6 +95,9 @@ impl MapperConfig {
         if self.local_map_scans == 0 {
             return Err(ConfigError::new("local_map_scans", 0.0, "at least 1"));
         }
+        self.map_score
+            .validate()
+            .map_err(|err| err.in_table("map_score"))?;
         self.odometry_noise
             .validate()
             .map_err(|err| err.in_table("odometry_noise"))?;

@@ -79,6 +79,22 @@ impl NearestPoints {
             .filter(|&index| index < self.points_m.len())
             .collect()
     }
+
+    /// Indices of the points within `radius_m` of `query_m` (the query point itself
+    /// included when it is in the set), in no particular order.
+    pub(super) fn within(&self, query_m: &Point3<f64>, radius_m: f64) -> Vec<usize> {
+        #[allow(clippy::cast_possible_truncation)]
+        let radius_sq = (radius_m * radius_m) as f32;
+        self.tree
+            .query(&to_f32(query_m))
+            .within::<SquaredEuclidean<f32>>(radius_sq)
+            .unsorted()
+            .execute()
+            .into_iter()
+            .filter_map(|found| usize::try_from(found.item).ok())
+            .filter(|&index| index < self.points_m.len())
+            .collect()
+    }
 }
 
 /// `point_m` in the tree's precision.

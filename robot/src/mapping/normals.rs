@@ -40,7 +40,7 @@ pub(super) fn estimate_normals(
 
 /// Covariance of `count` points about their centroid, or `None` for fewer than 2 or a
 /// non-finite result.
-fn covariance<'a>(
+pub(super) fn covariance<'a>(
     points_m: impl Iterator<Item = &'a Point3<f64>> + Clone,
     count: usize,
 ) -> Option<Matrix3<f64>> {

@@ -4,6 +4,7 @@
 use std::collections::BTreeMap;
 
 use crawler_robot::mapper::{MappingMethod, ScanOutcome};
+use crawler_robot::mapping::MapScore;
 use serde::{Deserialize, Serialize};
 
 use super::RunHeader;
@@ -49,6 +50,10 @@ pub struct MethodMetrics {
     pub map_rms_mm: f64,
     /// 95th percentile of that distance, mm.
     pub map_p95_mm: f64,
+    /// The map's sharpness scored without the truth, as on the real robot: the mean map
+    /// entropy and the walls' thickness (smaller is better).
+    #[serde(default)]
+    pub map_score: MapScore,
     /// Registrations rejected (odometry pose kept).
     pub rejected_scans: usize,
     /// Registrations accepted.

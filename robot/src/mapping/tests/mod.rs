@@ -6,6 +6,7 @@ mod full_scan_pair;
 mod icp_failures;
 mod icp_recovery;
 mod interpolation;
+mod map_score;
 mod model_scan;
 mod nearest;
 mod scenes;

@@ -1,0 +1,147 @@
+//! How sharp a map is, without the truth: a well-registered map puts every scan's view of
+//! a wall on the same plane, a misregistered one thickens or doubles it. Two scores over
+//! each point's neighbourhood (the points within a radius): the mean map entropy of
+//! Droeschel and Behnke (the differential entropy of the neighbourhood's Gaussian,
+//! ½ ln |2πe Σ|, averaged) and the mean plane variance (its smallest eigenvalue), given as
+//! an RMS thickness. Both are smaller for a better map of the same scene.
+//!
+//! Only neighbourhoods that spread in two directions count: a single scan line on a wall
+//! has no thickness to measure (its smallest eigenvalue is the line's own noise across
+//! the sweep plane, whatever the registration did).
+
+use nalgebra::{Point3, SymmetricEigen};
+use serde::{Deserialize, Serialize};
+
+use super::nearest::NearestPoints;
+use super::normals::covariance;
+use crate::ConfigError;
+
+/// Settings of [`MapScore::of`]. Every field has a default, stated on the field.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct MapScoreConfig {
+    /// Radius of a point's neighbourhood, m. Default 0.1: wide enough that a wall patch
+    /// holds the lines of several scans (the corridor's scans are some 16 mm apart in
+    /// height), narrow against the obstacles (0.25 m and more), and ten times the
+    /// URG-04LX's range noise, so a patch's thickness is the registration's and not its
+    /// curvature's.
+    pub radius_m: f64,
+    /// Fewest points (itself included) a neighbourhood needs to be scored. Default 10.
+    pub min_neighbours: usize,
+    /// Smallest second-largest standard deviation of a scored neighbourhood, as a fraction
+    /// of the radius. Default 0.2: a flat disc has 0.5, a single scan line only its noise
+    /// (a few mm, 0.04 of 0.1 m).
+    pub min_spread_fraction: f64,
+}
+
+impl Default for MapScoreConfig {
+    fn default() -> Self {
+        Self {
+            radius_m: 0.1,
+            min_neighbours: 10,
+            min_spread_fraction: 0.2,
+        }
+    }
+}
+
+impl MapScoreConfig {
+    /// Checks the settings: a radius > 0, at least 4 neighbours (a plane and its
+    /// thickness), a spread fraction in (0, 1); the error names the field.
+    pub fn validate(&self) -> Result<(), ConfigError> {
+        ConfigError::check_positive("radius_m", self.radius_m)?;
+        if self.min_neighbours < 4 {
+            return Err(ConfigError::new(
+                "min_neighbours",
+                self.min_neighbours,
+                "at least 4",
+            ));
+        }
+        if !(self.min_spread_fraction > 0.0 && self.min_spread_fraction < 1.0) {
+            return Err(ConfigError::new(
+                "min_spread_fraction",
+                self.min_spread_fraction,
+                "a fraction in (0, 1)",
+            ));
+        }
+        Ok(())
+    }
+}
+
+/// A map's sharpness: smaller is better for maps of the same scene. `None` figures when no
+/// neighbourhood could be scored (the default: nothing scored).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
+pub struct MapScore {
+    /// Mean over the scored points of ½ ln |2πe Σ| (Σ the neighbourhood's covariance, m²),
+    /// nats.
+    pub mean_entropy_nats: Option<f64>,
+    /// Square root of the mean smallest eigenvalue of Σ (the mean plane variance), mm: how
+    /// thick the map's surfaces are.
+    pub plane_rms_mm: Option<f64>,
+    /// Points whose neighbourhood was scored.
+    pub scored_points: usize,
+    /// Points in the map (finite ones).
+    pub points: usize,
+}
+
+impl MapScore {
+    /// The score of the map `points_m` (non-finite points are left out).
+    pub fn of(points_m: &[Point3<f64>], config: &MapScoreConfig) -> Self {
+        let finite: Vec<Point3<f64>> = points_m
+            .iter()
+            .filter(|p| p.coords.iter().all(|c| c.is_finite()))
+            .copied()
+            .collect();
+        let empty = Self {
+            mean_entropy_nats: None,
+            plane_rms_mm: None,
+            scored_points: 0,
+            points: finite.len(),
+        };
+        let Some(tree) = (!finite.is_empty())
+            .then(|| NearestPoints::new(&finite))
+            .flatten()
+        else {
+            return empty;
+        };
+        let min_spread_m2 = (config.min_spread_fraction * config.radius_m).powi(2);
+        let gaussian = 2.0 * std::f64::consts::PI * std::f64::consts::E;
+        let (mut scored, mut entropy_sum, mut variance_sum) = (0_usize, 0.0, 0.0);
+        for point_m in &finite {
+            let indices = tree.within(point_m, config.radius_m);
+            if indices.len() < config.min_neighbours {
+                continue;
+            }
+            let neighbourhood = indices.iter().filter_map(|&i| finite.get(i));
+            let Some(sigma) = covariance(neighbourhood, indices.len()) else {
+                continue;
+            };
+            let Some(eigen) = SymmetricEigen::try_new(sigma, f64::EPSILON, 1000) else {
+                continue;
+            };
+            let mut values = [
+                eigen.eigenvalues[0],
+                eigen.eigenvalues[1],
+                eigen.eigenvalues[2],
+            ];
+            values.sort_by(f64::total_cmp);
+            let [smallest, middle, largest] = values.map(|v| v.max(0.0));
+            if middle < min_spread_m2 || smallest <= 0.0 {
+                continue;
+            }
+            let determinant = smallest * middle * largest;
+            entropy_sum += 0.5 * (gaussian.powi(3) * determinant).ln();
+            variance_sum += smallest;
+            scored += 1;
+        }
+        if scored == 0 {
+            return empty;
+        }
+        let n = scored as f64;
+        Self {
+            mean_entropy_nats: Some(entropy_sum / n),
+            plane_rms_mm: Some((variance_sum / n).sqrt() * 1e3),
+            scored_points: scored,
+            points: finite.len(),
+        }
+    }
+}
