@@ -8,13 +8,14 @@ use std::collections::BTreeMap;
 use serde_json::Value;
 
 /// Each method's keys of a mapping report (a dot goes into a nested table).
-const MAPPING_KEYS: [&str; 7] = [
+const MAPPING_KEYS: [&str; 8] = [
     "ate_rms_mm",
     "final_drift_mm",
     "map_rms_mm",
     "map_p95_mm",
     "map_score.plane_rms_mm",
     "map_score.mean_entropy_nats",
+    "map_score.scan_offset_rms_mm",
     "rejected_scans",
 ];
 /// Each reference point's keys of a sensing report.

@@ -85,6 +85,8 @@ pub struct CellSummary {
     pub figures: BTreeMap<String, FigureSummary>,
     /// The failed runs' errors, by run id.
     pub failures: BTreeMap<String, String>,
+    /// How each truth-free map score ranks this cell's maps against their true errors.
+    pub score_ranks: Vec<ScoreRank>,
 }
 
 /// The whole campaign.
@@ -117,6 +119,7 @@ pub fn merge(dir: &Path) -> Result<CampaignSummary> {
     let mut values: Vec<BTreeMap<String, Vec<f64>>> = Vec::new();
     let mut missing = Vec::new();
     let mut done_runs = Vec::new();
+    let mut cell_runs: Vec<Vec<(String, BTreeMap<String, f64>)>> = Vec::new();
     for run in &manifest.runs {
         let index = match cells.iter().position(|c| c.cell == run.cell) {
             Some(index) => index,
@@ -131,8 +134,10 @@ pub fn merge(dir: &Path) -> Result<CampaignSummary> {
                     failed: 0,
                     figures: BTreeMap::new(),
                     failures: BTreeMap::new(),
+                    score_ranks: Vec::new(),
                 });
                 values.push(BTreeMap::new());
+                cell_runs.push(Vec::new());
                 cells.len() - 1
             }
         };
@@ -152,7 +157,9 @@ pub fn merge(dir: &Path) -> Result<CampaignSummary> {
                     for (name, value) in &result.figures {
                         values[index].entry(name.clone()).or_default().push(*value);
                     }
-                    done_runs.push((run.scenario.display().to_string(), result.figures));
+                    let done = (run.scenario.display().to_string(), result.figures);
+                    cell_runs[index].push(done.clone());
+                    done_runs.push(done);
                 }
                 RunStatus::Failed { error } => {
                     cell.failed += 1;
@@ -160,6 +167,9 @@ pub fn merge(dir: &Path) -> Result<CampaignSummary> {
                 }
             },
         }
+    }
+    for (cell, runs) in cells.iter_mut().zip(&cell_runs) {
+        cell.score_ranks = score_ranks(runs);
     }
     for (cell, mut figures) in cells.iter_mut().zip(values) {
         cell.figures = figures
@@ -239,12 +249,12 @@ impl CampaignSummary {
         let ranked: Vec<&ScoreRank> = self
             .score_ranks
             .iter()
-            .filter(|r| r.score.ends_with("plane_rms_mm") && r.truth == "map_rms_mm")
+            .filter(|r| r.score.ends_with("scan_offset_rms_mm") && r.truth == "map_rms_mm")
             .collect();
         if !ranked.is_empty() {
             let _ = writeln!(
                 out,
-                "map score (plane RMS) against the true map error, Spearman rank correlation:"
+                "map score (scan offsets) against the true map error, Spearman rank correlation:"
             );
         }
         for r in ranked {

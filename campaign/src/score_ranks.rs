@@ -10,7 +10,11 @@ use serde::Serialize;
 use crawler_twin::evaluation::spearman;
 
 /// The scores without truth, as figure suffixes.
-const SCORES: [&str; 2] = ["map_score.plane_rms_mm", "map_score.mean_entropy_nats"];
+const SCORES: [&str; 3] = [
+    "map_score.plane_rms_mm",
+    "map_score.mean_entropy_nats",
+    "map_score.scan_offset_rms_mm",
+];
 /// The true errors they are ranked against.
 const TRUTHS: [&str; 2] = ["map_rms_mm", "ate_rms_mm"];
 /// The method name of the ranks over all methods' maps together.

@@ -337,6 +337,7 @@ fn mapping_report() -> MappingReport {
         map_score: MapScore {
             mean_entropy_nats: Some(-9.5),
             plane_rms_mm: Some(6.1),
+            scan_offset_rms_mm: Some(2.4),
             scored_points: 900,
             points: 1000,
         },

@@ -23,9 +23,9 @@ pub struct MethodStudy {
     pub map_rms_mm: Option<Spread>,
     /// Their 95th percentile, mm.
     pub map_p95_mm: Option<Spread>,
-    /// The map's wall thickness scored without the truth
-    /// ([`MapScore::plane_rms_mm`](crawler_robot::mapping::MapScore)), mm.
-    pub walls_mm: Option<Spread>,
+    /// How far apart the scans put the same surface, scored without the truth
+    /// ([`MapScore::scan_offset_rms_mm`](crawler_robot::mapping::MapScore)), mm.
+    pub scan_offsets_mm: Option<Spread>,
     /// Rejected registrations per run.
     pub rejected_scans: Option<Spread>,
     /// Seeds in which this method had the lowest ATE.
@@ -71,7 +71,7 @@ pub fn mapping_study(experiment: &Experiment, seeds: u64) -> Result<MappingStudy
                 m.final_drift_mm,
                 m.map_rms_mm,
                 m.map_p95_mm,
-                m.map_score.plane_rms_mm.unwrap_or(f64::NAN),
+                m.map_score.scan_offset_rms_mm.unwrap_or(f64::NAN),
                 m.rejected_scans as f64,
             ];
             for (list, value) in values[index].iter_mut().zip(quantities) {
@@ -97,13 +97,13 @@ pub fn mapping_study(experiment: &Experiment, seeds: u64) -> Result<MappingStudy
             .zip(&values)
             .zip(&best)
             .map(
-                |((method, [ate, drift, rms, p95, walls, rejected]), best_in)| MethodStudy {
+                |((method, [ate, drift, rms, p95, offsets, rejected]), best_in)| MethodStudy {
                     method: *method,
                     ate_rms_mm: Spread::of(ate),
                     final_drift_mm: Spread::of(drift),
                     map_rms_mm: Spread::of(rms),
                     map_p95_mm: Spread::of(p95),
-                    walls_mm: Spread::of(walls),
+                    scan_offsets_mm: Spread::of(offsets),
                     rejected_scans: Spread::of(rejected),
                     best_in: *best_in,
                 },
@@ -117,7 +117,7 @@ impl MappingStudy {
     pub fn table(&self) -> String {
         let mut out = format!(
             "{} over {} seeds{}, profile {}: mean (5..95 %)\n\
-             method            ATE rms mm            final drift mm        map rms mm            map p95 mm            walls mm              rejected          best\n",
+             method            ATE rms mm            final drift mm        map rms mm            map p95 mm            scan offsets mm       rejected          best\n",
             self.scenario,
             self.seeds,
             seeds_from(self.first_seed),
@@ -138,7 +138,7 @@ impl MappingStudy {
                 cell(m.final_drift_mm, 1),
                 cell(m.map_rms_mm, 1),
                 cell(m.map_p95_mm, 1),
-                cell(m.walls_mm, 1),
+                cell(m.scan_offsets_mm, 1),
                 cell(m.rejected_scans, 1),
                 m.best_in
             );

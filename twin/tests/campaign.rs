@@ -165,26 +165,26 @@ fn the_map_score_campaign_ranks_every_map_and_tells_the_odometry_from_the_regist
             .find(|r| r["method"] == method && r["score"] == score && r["truth"] == truth)
             .unwrap_or_else(|| panic!("no rank of {method} {score} {truth}"))
     };
-    let walls = "map_score.plane_rms_mm";
+    let offsets = "map_score.scan_offset_rms_mm";
     for method in [
         "odometry",
         "icp_nearest",
         "icp_interpolated",
         "icp_local_map",
     ] {
-        let r = rank(method, walls, "map_rms_mm");
+        let r = rank(method, offsets, "map_rms_mm");
         println!("{method}: rho {} over {} maps", r["spearman"], r["maps"]);
         assert_eq!(r["maps"], 64, "{r}");
     }
-    let all = rank("all", walls, "map_rms_mm");
+    let all = rank("all", offsets, "map_rms_mm");
     let rho = all["spearman"].as_f64().expect("defined over 256 maps");
     println!("all: rho {rho:.2} over {} maps", all["maps"]);
     assert_eq!(all["maps"], 256);
-    assert!(rho > 0.35, "rank correlation over all maps {rho:.2}");
-    // In every cell the odometry's walls are the thickest.
+    assert!(rho > 0.45, "rank correlation over all maps {rho:.2}");
+    // In every cell the odometry's scans lie furthest apart.
     for cell in summary["cells"].as_array().expect("cells") {
         let mean = |method: &str| {
-            cell["figures"][format!("mapping.{method}.map_score.plane_rms_mm")]["mean"]
+            cell["figures"][format!("mapping.{method}.map_score.scan_offset_rms_mm")]["mean"]
                 .as_f64()
                 .unwrap_or(f64::NAN)
         };

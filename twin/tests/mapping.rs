@@ -308,3 +308,49 @@ fn driving_straight_on_true_tracks_while_the_arm_swings_keeps_the_heading() {
     let yaw_deg = rotation.euler_angles().2.to_degrees();
     assert_within("yaw after 2.5 m on true tracks, deg", yaw_deg, -0.05, 0.05);
 }
+
+/// The runs above 25 mm on the real profile drift sideways at a heading their robot's
+/// sensor mount gives every scan alike (its yaw tolerance is 0.5 deg), which keeps the map
+/// self-consistent. Calibrated first on a known scene, as a user would (`twin run
+/// scenarios/valley.toml`, `twin calibrate`), the same robot maps the corridor well: seed 6,
+/// the worst of seeds 0..7 at phase 0, measured 40.3 / 36.0 / 36.4 mm uncalibrated and
+/// 10.9 / 8.7 / 4.3 mm calibrated (nearest / interpolated / local map).
+#[test]
+fn a_robot_calibrated_on_a_known_scene_maps_the_corridor_within_25_mm() {
+    let dir = temp_files(&[]);
+    let valley = dir.path().join("valley");
+    let valley_arg = valley.display().to_string();
+    let sensing = twin([
+        "run",
+        "scenarios/valley.toml",
+        "--profile",
+        "real",
+        "--seed",
+        "6",
+        "--out",
+        &valley_arg,
+    ]);
+    assert!(sensing.success, "{}", sensing.stderr);
+    let fitted = twin(["calibrate", &valley_arg]);
+    assert!(fitted.success, "{}", fitted.stderr);
+    println!("{}", fitted.stdout);
+    let calibration = valley.join("calibration.toml").display().to_string();
+    let raw = run(&dir.path().join("raw"), &["--seed", "6"]);
+    let calibrated = run(
+        &dir.path().join("calibrated"),
+        &["--seed", "6", "--calibration", &calibration],
+    );
+    for method in [
+        MappingMethod::IcpNearest,
+        MappingMethod::IcpInterpolated,
+        MappingMethod::IcpLocalMap,
+    ] {
+        let (before, after) = (
+            metrics(&raw, method).ate_rms_mm,
+            metrics(&calibrated, method).ate_rms_mm,
+        );
+        println!("{method}: ATE {before:.1} mm uncalibrated, {after:.1} mm calibrated");
+        assert_within(&format!("{method} calibrated ATE, mm"), after, 0.0, 25.0);
+        assert!(after < before, "{method}: {before:.1} -> {after:.1} mm");
+    }
+}

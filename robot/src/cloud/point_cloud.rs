@@ -32,6 +32,11 @@ impl PointCloud {
         self.points.push(point);
     }
 
+    /// The points, in acquisition order, as a slice.
+    pub fn points(&self) -> &[CloudPoint] {
+        &self.points
+    }
+
     /// The points, in acquisition order.
     pub fn iter(&self) -> std::slice::Iter<'_, CloudPoint> {
         self.points.iter()

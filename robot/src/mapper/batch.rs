@@ -43,8 +43,7 @@ impl MapResult {
 
     /// The map's sharpness, scored without the truth (see [`MapScore`]).
     pub fn score(&self, config: &MapScoreConfig) -> MapScore {
-        let points: Vec<_> = self.cloud.iter().map(|p| p.position_m).collect();
-        MapScore::of(&points, config)
+        MapScore::of(self.cloud.points(), config)
     }
 
     fn count(&self, keep: impl Fn(&ScanOutcome) -> bool) -> usize {

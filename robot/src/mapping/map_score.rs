@@ -9,12 +9,13 @@
 //! has no thickness to measure (its smallest eigenvalue is the line's own noise across
 //! the sweep plane, whatever the registration did).
 
-use nalgebra::{Point3, SymmetricEigen};
+use nalgebra::{Point3, SymmetricEigen, Vector3};
 use serde::{Deserialize, Serialize};
 
 use super::nearest::NearestPoints;
 use super::normals::covariance;
 use crate::ConfigError;
+use crate::cloud::CloudPoint;
 
 /// Settings of [`MapScore::of`]. Every field has a default, stated on the field.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -75,30 +76,37 @@ pub struct MapScore {
     /// nats.
     pub mean_entropy_nats: Option<f64>,
     /// Square root of the mean smallest eigenvalue of Σ (the mean plane variance), mm: how
-    /// thick the map's surfaces are.
+    /// thick the map's surfaces are, the range noise included.
     pub plane_rms_mm: Option<f64>,
+    /// How far apart the scans put the same surface, mm: in each scored neighbourhood, each
+    /// scan's mean offset from the neighbourhood's plane (over its points there, so the
+    /// range noise averages out), their spread about their mean; the root of its mean over
+    /// the neighbourhoods that hold at least two scans.
+    #[serde(default)]
+    pub scan_offset_rms_mm: Option<f64>,
     /// Points whose neighbourhood was scored.
     pub scored_points: usize,
     /// Points in the map (finite ones).
     pub points: usize,
 }
 
+/// Fewest points of one scan in a neighbourhood for its mean offset to count.
+const MIN_SCAN_POINTS: usize = 3;
+
 impl MapScore {
-    /// The score of the map `points_m` (non-finite points are left out).
-    pub fn of(points_m: &[Point3<f64>], config: &MapScoreConfig) -> Self {
-        let finite: Vec<Point3<f64>> = points_m
+    /// The score of the map `points` (non-finite points are left out).
+    pub fn of(points: &[CloudPoint], config: &MapScoreConfig) -> Self {
+        let finite: Vec<&CloudPoint> = points
             .iter()
-            .filter(|p| p.coords.iter().all(|c| c.is_finite()))
-            .copied()
+            .filter(|p| p.position_m.coords.iter().all(|c| c.is_finite()))
             .collect();
+        let positions_m: Vec<Point3<f64>> = finite.iter().map(|p| p.position_m).collect();
         let empty = Self {
-            mean_entropy_nats: None,
-            plane_rms_mm: None,
-            scored_points: 0,
             points: finite.len(),
+            ..Self::default()
         };
-        let Some(tree) = (!finite.is_empty())
-            .then(|| NearestPoints::new(&finite))
+        let Some(tree) = (!positions_m.is_empty())
+            .then(|| NearestPoints::new(&positions_m))
             .flatten()
         else {
             return empty;
@@ -106,25 +114,22 @@ impl MapScore {
         let min_spread_m2 = (config.min_spread_fraction * config.radius_m).powi(2);
         let gaussian = 2.0 * std::f64::consts::PI * std::f64::consts::E;
         let (mut scored, mut entropy_sum, mut variance_sum) = (0_usize, 0.0, 0.0);
-        for point_m in &finite {
+        let (mut offset_patches, mut offset_sum) = (0_usize, 0.0);
+        for point_m in &positions_m {
             let indices = tree.within(point_m, config.radius_m);
             if indices.len() < config.min_neighbours {
                 continue;
             }
-            let neighbourhood = indices.iter().filter_map(|&i| finite.get(i));
-            let Some(sigma) = covariance(neighbourhood, indices.len()) else {
+            let neighbourhood = indices.iter().filter_map(|&i| positions_m.get(i));
+            let Some(sigma) = covariance(neighbourhood.clone(), indices.len()) else {
                 continue;
             };
             let Some(eigen) = SymmetricEigen::try_new(sigma, f64::EPSILON, 1000) else {
                 continue;
             };
-            let mut values = [
-                eigen.eigenvalues[0],
-                eigen.eigenvalues[1],
-                eigen.eigenvalues[2],
-            ];
-            values.sort_by(f64::total_cmp);
-            let [smallest, middle, largest] = values.map(|v| v.max(0.0));
+            let mut order = [0_usize, 1, 2];
+            order.sort_by(|&a, &b| eigen.eigenvalues[a].total_cmp(&eigen.eigenvalues[b]));
+            let [smallest, middle, largest] = order.map(|i| eigen.eigenvalues[i].max(0.0));
             if middle < min_spread_m2 || smallest <= 0.0 {
                 continue;
             }
@@ -132,6 +137,18 @@ impl MapScore {
             entropy_sum += 0.5 * (gaussian.powi(3) * determinant).ln();
             variance_sum += smallest;
             scored += 1;
+            let normal = eigen.eigenvectors.column(order[0]).into_owned();
+            let centroid = neighbourhood.fold(Vector3::zeros(), |sum, p| sum + p.coords)
+                / indices.len() as f64;
+            if let Some(spread_m2) = scan_offset_spread_m2(
+                indices
+                    .iter()
+                    .filter_map(|&i| Some((finite.get(i)?.scan_index, positions_m.get(i)?)))
+                    .map(|(scan, p)| (scan, normal.dot(&(p.coords - centroid)))),
+            ) {
+                offset_sum += spread_m2;
+                offset_patches += 1;
+            }
         }
         if scored == 0 {
             return empty;
@@ -140,8 +157,42 @@ impl MapScore {
         Self {
             mean_entropy_nats: Some(entropy_sum / n),
             plane_rms_mm: Some((variance_sum / n).sqrt() * 1e3),
+            scan_offset_rms_mm: (offset_patches > 0)
+                .then(|| (offset_sum / offset_patches as f64).sqrt() * 1e3),
             scored_points: scored,
             points: finite.len(),
         }
     }
+}
+
+/// The spread (variance, m², weighted by points) of the scans' mean offsets, from `(scan,
+/// offset)` pairs, over the scans with [`MIN_SCAN_POINTS`]; `None` with fewer than two.
+fn scan_offset_spread_m2(offsets: impl Iterator<Item = (u32, f64)>) -> Option<f64> {
+    let mut per_scan: Vec<(u32, f64, usize)> = Vec::new();
+    for (scan, offset_m) in offsets {
+        match per_scan.iter_mut().find(|(s, _, _)| *s == scan) {
+            Some((_, sum, count)) => {
+                *sum += offset_m;
+                *count += 1;
+            }
+            None => per_scan.push((scan, offset_m, 1)),
+        }
+    }
+    let means: Vec<(f64, f64)> = per_scan
+        .into_iter()
+        .filter(|&(_, _, count)| count >= MIN_SCAN_POINTS)
+        .map(|(_, sum, count)| (sum / count as f64, count as f64))
+        .collect();
+    if means.len() < 2 {
+        return None;
+    }
+    let weight: f64 = means.iter().map(|(_, w)| w).sum();
+    let mean = means.iter().map(|(m, w)| m * w).sum::<f64>() / weight;
+    Some(
+        means
+            .iter()
+            .map(|(m, w)| w * (m - mean).powi(2))
+            .sum::<f64>()
+            / weight,
+    )
 }

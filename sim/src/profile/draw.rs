@@ -74,8 +74,9 @@ fn within(rng: &mut ChaCha8Rng, limit: f64) -> f64 {
 }
 
 impl ErrorProfile {
-    /// This profile's errors for the robot of `seed`.
+    /// This profile's errors for the robot of `seed` (of `robot_seed` when it is given).
     pub fn draw(&self, seed: u64) -> RobotErrors {
+        let seed = self.robot_seed.unwrap_or(seed);
         let stream = |source: ErrorSource| {
             let index = ErrorSource::ALL
                 .iter()

@@ -134,6 +134,10 @@ impl ErrorSource {
 pub struct ErrorProfile {
     /// `ideal` (default) or `real`.
     pub name: ProfileName,
+    /// The robot whose errors are drawn, when it is not the run's: with it, runs of other
+    /// seeds are the same robot (its calibration, offsets and tolerances) with other noise,
+    /// as a lab's many runs of its one robot are. Default: the run's seed, a robot per seed.
+    pub robot_seed: Option<u64>,
     /// Switch of [`ErrorSource::CommandedAngles`].
     pub commanded_angles: Option<bool>,
     /// Switch of [`ErrorSource::ServoDeadband`].

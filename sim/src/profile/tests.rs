@@ -43,6 +43,11 @@ fn ideal_draws_nothing_and_real_draws_within_the_tolerances() {
     );
     assert_eq!(profile.draw(3), errors, "a seed draws the same robot");
     assert_ne!(profile.draw(4), errors, "another seed another robot");
+    let held = ErrorProfile {
+        robot_seed: Some(3),
+        ..profile.clone()
+    };
+    assert_eq!(held.draw(4), errors, "a held robot whatever the run's seed");
 }
 
 #[test]

@@ -167,24 +167,24 @@ impl MappingReport {
         let h = &self.header;
         let mut out = format!(
             "{}: {} scans, {:.1} s simulated (seed {}, noise {})\n\
-             method            ATE rms mm  final drift mm  map rms mm  map p95 mm  walls mm  registered  rejected\n",
+             method            ATE rms mm  final drift mm  map rms mm  map p95 mm  offsets mm  registered  rejected\n",
             h.scenario, h.scans, h.sim_time_s, h.seed, h.noise
         );
         for method in MappingMethod::ALL {
             if let Some(m) = self.mapping.get(&method) {
-                let walls = m
+                let offsets = m
                     .map_score
-                    .plane_rms_mm
+                    .scan_offset_rms_mm
                     .map_or_else(|| "-".to_owned(), |v| format!("{v:.1}"));
                 let _ = writeln!(
                     out,
-                    "{:<17} {:10.1}  {:14.1}  {:10.1}  {:10.1}  {:>8}  {:10}  {:8}",
+                    "{:<17} {:10.1}  {:14.1}  {:10.1}  {:10.1}  {:>10}  {:10}  {:8}",
                     method.key(),
                     m.ate_rms_mm,
                     m.final_drift_mm,
                     m.map_rms_mm,
                     m.map_p95_mm,
-                    walls,
+                    offsets,
                     m.registered_scans,
                     m.rejected_scans
                 );
@@ -192,7 +192,7 @@ impl MappingReport {
         }
         let _ = writeln!(
             out,
-            "walls mm: how thick the map's surfaces are, scored without the truth as on the robot"
+            "offsets mm: how far apart the scans put the same surface, scored without the truth as on the robot"
         );
         if let Some(m) = self.mapping.get(&MappingMethod::IcpInterpolated) {
             let _ = writeln!(
