@@ -5,6 +5,7 @@
 
 use std::collections::BTreeMap;
 
+use crawler_robot::evaluation::Face;
 use crawler_robot::mapper::{MapResult, MappingMethod, ModelUsed, map_scans};
 use crawler_robot::time::Timestamp;
 use crawler_sim::SceneDistance;
@@ -13,7 +14,7 @@ use nalgebra::{Isometry3, Point3};
 
 use super::metrics::{face_error, percentile, position_errors_m, rms};
 use crate::error::{Error, Result};
-use crate::formats::report::{MappingReport, MethodMetrics, ScanDiagnostics};
+use crate::formats::report::{MappingReport, MethodMetrics, ScanDiagnostics, TruthFigures};
 use crate::formats::{RunHeader, ScanLine, StoredPose};
 use crate::truth::MapTruth;
 
@@ -35,9 +36,9 @@ pub struct MappingEvaluation {
     pub maps: Vec<MethodMap>,
     /// Each scan's stamp.
     pub stamps: Vec<Timestamp>,
-    /// Each scan's true base_link pose, map frame.
-    pub true_map_from_base: Vec<Isometry3<f64>>,
-    /// The map frame in the world.
+    /// Each scan's true base_link pose, map frame; `None` for a run without the truth.
+    pub true_map_from_base: Option<Vec<Isometry3<f64>>>,
+    /// The map frame in the world (without the truth: the scenario's nominal start).
     pub world_from_map: Isometry3<f64>,
 }
 
@@ -51,9 +52,10 @@ impl MappingEvaluation {
     }
 }
 
-/// Maps `lines` by every method and measures each against their truth; the map frame lies at
+/// Maps `lines` by every method, scores each map without the truth, and, where every line
+/// carries its truth, measures each map and trajectory against it; the map frame lies at
 /// `world_from_map`. `header` describes the run; its scan and point counts (the paper's
-/// method's map) are filled in here. An error if a line has no truth.
+/// method's map) are filled in here. An error if some lines have the truth and others not.
 pub fn evaluate_mapping(
     scenario: &Scenario,
     spec: &MappingSpec,
@@ -65,49 +67,26 @@ pub fn evaluate_mapping(
         .iter()
         .map(ScanLine::to_recorded)
         .collect::<Result<Vec<_>>>()?;
-    let truth = MapTruth {
-        world_from_map: *world_from_map,
-    };
-    let map_from_world = world_from_map.inverse();
-    let true_map_from_base: Vec<Isometry3<f64>> = lines
-        .iter()
-        .map(|line| {
-            line.truth
-                .map(|t| map_from_world * t.world_from_base.to_isometry())
-                .ok_or_else(|| {
-                    Error::MissingTruth(format!(
-                        "scan {} has no ground truth to evaluate against",
-                        line.index
-                    ))
-                })
-        })
-        .collect::<Result<_>>()?;
+    let true_map_from_base = true_poses(lines, world_from_map)?;
     let stamps: Vec<Timestamp> = scans.iter().map(|s| s.scan.stamp).collect();
-    let distance = SceneDistance::from_scene(&scenario.scene);
-    let faces = spec
-        .evaluation
-        .obstacle_faces
-        .iter()
-        .map(|face| truth.face(scenario, face))
-        .collect::<Result<Vec<_>>>()?;
+    let judge = match &true_map_from_base {
+        Some(poses) => Some(TruthJudge::new(scenario, spec, world_from_map, poses)?),
+        None => None,
+    };
 
     let mut mapping = BTreeMap::new();
     let mut maps = Vec::new();
     for method in MappingMethod::ALL {
         let map = map_scans(&scans, method, &spec.mapper);
-        let placed: Vec<Isometry3<f64>> = map.scans.iter().map(|s| s.map_from_base).collect();
-        let errors_m = position_errors_m(&placed, &true_map_from_base);
-        let distances_m: Vec<f64> = map
-            .cloud
-            .iter()
-            .map(|p| distance.distance_to_surface_m(&(world_from_map * p.position_m)))
-            .collect();
-        let points: Vec<Point3<f64>> = map.cloud.iter().map(|p| p.position_m).collect();
+        let (truth, errors_m) = match &judge {
+            Some(judge) => {
+                let (figures, errors_m) = judge.measure(&map);
+                (Some(figures), errors_m.into_iter().map(Some).collect())
+            }
+            None => (None, vec![None; map.scans.len()]),
+        };
         let metrics = MethodMetrics {
-            ate_rms_mm: rms(&errors_m) * 1e3,
-            final_drift_mm: errors_m.last().copied().unwrap_or(0.0) * 1e3,
-            map_rms_mm: rms(&distances_m) * 1e3,
-            map_p95_mm: percentile(&distances_m, 0.95) * 1e3,
+            truth,
             map_score: map.score(&spec.mapper.map_score),
             rejected_scans: map.rejected_scans(),
             registered_scans: map.registered_scans(),
@@ -121,7 +100,6 @@ pub fn evaluate_mapping(
                 })
                 .count(),
             model_failed_scans: map.model_failed_scans(),
-            obstacle_faces: faces.iter().map(|face| face_error(face, &points)).collect(),
             scans: map
                 .scans
                 .iter()
@@ -129,7 +107,7 @@ pub fn evaluate_mapping(
                 .map(|(scan, error_m)| ScanDiagnostics {
                     index: scan.index,
                     height_m: scan.map_from_laser.translation.z,
-                    position_error_mm: error_m * 1e3,
+                    position_error_mm: error_m.map(|e| e * 1e3),
                     outcome: scan.outcome.clone(),
                 })
                 .collect(),
@@ -140,19 +118,109 @@ pub fn evaluate_mapping(
         mapping.insert(method, metrics);
         maps.push(MethodMap { method, map });
     }
-    let mut ate_order: Vec<MappingMethod> = mapping.keys().copied().collect();
-    ate_order.sort_by(|a, b| mapping[a].ate_rms_mm.total_cmp(&mapping[b].ate_rms_mm));
+    let mut ate_order: Vec<(MappingMethod, f64)> = mapping
+        .iter()
+        .filter_map(|(method, m)| Some((*method, m.truth.as_ref()?.ate_rms_mm)))
+        .collect();
+    ate_order.sort_by(|a, b| a.1.total_cmp(&b.1));
     header.scans = lines.len();
     Ok(MappingEvaluation {
         report: MappingReport {
             header,
             map_origin_in_world: StoredPose::from_isometry(world_from_map),
             mapping,
-            ate_order,
+            ate_order: ate_order.into_iter().map(|(method, _)| method).collect(),
         },
         maps,
         stamps,
         true_map_from_base,
         world_from_map: *world_from_map,
     })
+}
+
+/// Each line's true base_link pose in the map frame, `None` when no line has its truth;
+/// an error naming the first line without it when the others have theirs.
+fn true_poses(
+    lines: &[ScanLine],
+    world_from_map: &Isometry3<f64>,
+) -> Result<Option<Vec<Isometry3<f64>>>> {
+    if lines.iter().all(|line| line.truth.is_none()) {
+        return Ok(None);
+    }
+    let map_from_world = world_from_map.inverse();
+    lines
+        .iter()
+        .map(|line| {
+            line.truth
+                .map(|t| map_from_world * t.world_from_base.to_isometry())
+                .ok_or_else(|| {
+                    Error::MissingTruth(format!(
+                        "scan {} has no ground truth while the run's other scans have theirs",
+                        line.index
+                    ))
+                })
+        })
+        .collect::<Result<Vec<_>>>()
+        .map(Some)
+}
+
+/// What measures a map against the truth: the true poses, the scene's surfaces and the
+/// obstacle faces of the evaluation.
+struct TruthJudge<'a> {
+    true_map_from_base: &'a [Isometry3<f64>],
+    world_from_map: Isometry3<f64>,
+    distance: SceneDistance,
+    faces: Vec<Face>,
+}
+
+impl<'a> TruthJudge<'a> {
+    fn new(
+        scenario: &Scenario,
+        spec: &MappingSpec,
+        world_from_map: &Isometry3<f64>,
+        true_map_from_base: &'a [Isometry3<f64>],
+    ) -> Result<Self> {
+        let truth = MapTruth {
+            world_from_map: *world_from_map,
+        };
+        let faces = spec
+            .evaluation
+            .obstacle_faces
+            .iter()
+            .map(|face| truth.face(scenario, face))
+            .collect::<Result<Vec<_>>>()?;
+        Ok(Self {
+            true_map_from_base,
+            world_from_map: *world_from_map,
+            distance: SceneDistance::from_scene(&scenario.scene),
+            faces,
+        })
+    }
+
+    /// The figures of `map` and each scan's position error, m.
+    fn measure(&self, map: &MapResult) -> (TruthFigures, Vec<f64>) {
+        let placed: Vec<Isometry3<f64>> = map.scans.iter().map(|s| s.map_from_base).collect();
+        let errors_m = position_errors_m(&placed, self.true_map_from_base);
+        let distances_m: Vec<f64> = map
+            .cloud
+            .iter()
+            .map(|p| {
+                self.distance
+                    .distance_to_surface_m(&(self.world_from_map * p.position_m))
+            })
+            .collect();
+        let points: Vec<Point3<f64>> = map.cloud.iter().map(|p| p.position_m).collect();
+        let figures = TruthFigures {
+            ate_rms_mm: rms(&errors_m) * 1e3,
+            final_drift_mm: errors_m.last().copied().unwrap_or(0.0) * 1e3,
+            map_rms_mm: rms(&distances_m) * 1e3,
+            map_p95_mm: percentile(&distances_m, 0.95) * 1e3,
+            obstacle_faces: self
+                .faces
+                .iter()
+                .map(|face| face_error(face, &points))
+                .collect(),
+        };
+        (figures, errors_m)
+    }
 }

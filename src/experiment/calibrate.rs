@@ -62,6 +62,39 @@ fn recomputed(
         .collect()
 }
 
+/// Fits the kinematic calibration of the robot that took `lines`, a sensing run of the
+/// known scene of `scenario` (placed at its nominal start), so its points lie on the
+/// scene's faces. The one fit `twin calibrate` and a calibrated study make.
+pub fn fit_run_calibration(
+    scenario: &Scenario,
+    description: &RobotDescription,
+    lines: &[ScanLine],
+) -> Result<CalibrationFit> {
+    if scenario.mapping.is_some() {
+        return Err(Error::format(
+            scenario.source.display(),
+            "a calibration needs a sensing run of a known scene, not a mapping run",
+        ));
+    }
+    let scans = lines
+        .iter()
+        .map(|line| {
+            Ok(CalibrationScan {
+                scan: line.to_recorded()?.scan,
+                joints: ArmJoints::from_array(line.joints_rad),
+                tilt: line.tilt,
+            })
+        })
+        .collect::<Result<Vec<_>>>()?;
+    let faces = MapTruth::from_start(&nominal_start(scenario)).scene_faces(scenario)?;
+    Ok(fit_calibration(
+        description,
+        &scans,
+        &faces,
+        &CalibrationConfig::default(),
+    )?)
+}
+
 /// Fits the calibration of the robot that ran the sensing run in `dir`, writes it to
 /// `dir/calibration.toml`, and evaluates the run again with it.
 pub fn calibrate(dir: &Path) -> Result<CalibrationOutcome> {
@@ -80,18 +113,7 @@ pub fn calibrate(dir: &Path) -> Result<CalibrationOutcome> {
         BufReader::new(File::open(&scans_path).map_err(Error::io("opening", &scans_path))?),
         &scans_path.display().to_string(),
     )?;
-    let scans = lines
-        .iter()
-        .map(|line| {
-            Ok(CalibrationScan {
-                scan: line.to_recorded()?.scan,
-                joints: ArmJoints::from_array(line.joints_rad),
-                tilt: line.tilt,
-            })
-        })
-        .collect::<Result<Vec<_>>>()?;
-    let faces = MapTruth::from_start(&nominal_start(&scenario)).scene_faces(&scenario)?;
-    let fit = fit_calibration(&description, &scans, &faces, &CalibrationConfig::default())?;
+    let fit = fit_run_calibration(&scenario, &description, &lines)?;
     let file = dir.join("calibration.toml");
     fit.calibration.write(
         &file,

@@ -10,7 +10,7 @@ mod overrides;
 mod run;
 mod sink;
 
-pub use calibrate::{CalibrationOutcome, calibrate};
+pub use calibrate::{CalibrationOutcome, calibrate, fit_run_calibration};
 pub use definition::Experiment;
 pub use outcome::{Backend, RunOutcome};
 pub use overrides::{parse_setting, set_field};

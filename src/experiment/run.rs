@@ -9,10 +9,10 @@ use crawler_sim::SimBackend;
 
 use super::sink::Sinks;
 use super::{Backend, Experiment, RunEnd, RunOutcome, RunSink};
-use crate::error::{Error, Result};
+use crate::error::Result;
 use crate::evaluation::{Evaluation, laser_gap_warnings};
 use crate::formats::{NoiseLabel, RunHeader};
-use crate::session::{RunKind, RunRecord, connect, run_kind, run_session};
+use crate::session::{RunRecord, connect, run_session};
 
 impl Experiment {
     /// Runs the experiment on the twin, writing nothing: the report and the scan lines.
@@ -61,20 +61,6 @@ impl Experiment {
     ) -> Result<(RunRecord, Evaluation)> {
         let loaded = self.loaded();
         let scenario = &loaded.scenario;
-        if let (
-            RunKind::Mapping,
-            Backend::Hardware {
-                truth_log: None, ..
-            },
-        ) = (run_kind(loaded)?, backend)
-        {
-            return Err(Error::MissingTruth(format!(
-                "{}: the mapping report measures trajectories and maps against the ground \
-                 truth; on the virtual hardware give --truth with the file of `twin serve \
-                 --truth-log`",
-                self.scenario_file()
-            )));
-        }
         let (record, noise, robot_errors) = match backend {
             Backend::Twin => {
                 let mut robot = SimBackend::from_scenario(

@@ -14,7 +14,7 @@ use nalgebra::{Isometry3, Vector3};
 use super::report::{
     CloudPointResult, Excluded, FaceError, FaceReading, MappingReport, MethodMetrics, Reading,
     ReferenceKind, ReferenceResult, ScanDiagnostics, SensingReport, StairsResult, StepResult,
-    Summary, SurfaceError,
+    Summary, SurfaceError, TruthFigures,
 };
 use super::*;
 
@@ -330,10 +330,19 @@ fn mapping_report() -> MappingReport {
         },
     ];
     let metrics = MethodMetrics {
-        ate_rms_mm: 10.6,
-        final_drift_mm: 12.0,
-        map_rms_mm: 16.9,
-        map_p95_mm: 31.0,
+        truth: Some(TruthFigures {
+            ate_rms_mm: 10.6,
+            final_drift_mm: 12.0,
+            map_rms_mm: 16.9,
+            map_p95_mm: 31.0,
+            obstacle_faces: vec![FaceError {
+                face: "box1:-y".into(),
+                offset_mm: Some(3.2),
+                angle_deg: None,
+                points: 88,
+                missing: Some("placed, not oriented".into()),
+            }],
+        }),
         map_score: MapScore {
             mean_entropy_nats: Some(-9.5),
             plane_rms_mm: Some(6.1),
@@ -345,20 +354,13 @@ fn mapping_report() -> MappingReport {
         registered_scans: 1,
         no_bracket_scans: 0,
         model_failed_scans: 1,
-        obstacle_faces: vec![FaceError {
-            face: "box1:-y".into(),
-            offset_mm: Some(3.2),
-            angle_deg: None,
-            points: 88,
-            missing: Some("placed, not oriented".into()),
-        }],
         scans: outcomes
             .iter()
             .enumerate()
             .map(|(index, outcome)| ScanDiagnostics {
                 index: index as u32,
                 height_m: 0.3,
-                position_error_mm: 4.0,
+                position_error_mm: Some(4.0),
                 outcome: outcome.clone(),
             })
             .collect(),
@@ -376,6 +378,39 @@ fn mapping_report() -> MappingReport {
             MappingMethod::Odometry,
         ],
     }
+}
+
+/// The mapping report of a run without the truth (a real robot's): map scores only.
+fn mapping_report_without_truth() -> MappingReport {
+    let mut report = mapping_report();
+    for metrics in report.mapping.values_mut() {
+        metrics.truth = None;
+        for scan in &mut metrics.scans {
+            scan.position_error_mm = None;
+        }
+    }
+    report.ate_order.clear();
+    report
+}
+
+#[test]
+fn a_mapping_report_without_the_truth_reads_back_without_its_figures() {
+    let report = RunReport::Mapping(Box::new(mapping_report_without_truth()));
+    let text = report.to_json().expect("json");
+    let read = RunReport::from_json(&text, "report.json").expect("read");
+    assert_eq!(read, report, "{text}");
+    let value: serde_json::Value = serde_json::from_str(&text).expect("json");
+    let method = &value["mapping"]["icp_nearest"];
+    for key in ["ate_rms_mm", "map_rms_mm", "obstacle_faces"] {
+        assert!(
+            method.get(key).is_none(),
+            "{key} without the truth: {method}"
+        );
+    }
+    assert!(method["scans"][0].get("position_error_mm").is_none());
+    assert_eq!(method["map_score"]["scan_offset_rms_mm"], 2.4);
+    let table = mapping_report_without_truth().table();
+    assert!(table.contains("no ground truth"), "{table}");
 }
 
 #[test]

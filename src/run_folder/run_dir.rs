@@ -58,13 +58,12 @@ impl RunDir {
     }
 
     /// Writes `report.json`, `cloud.ply` (the paper's method's map) and
-    /// `trajectory_{ground_truth,<method>}.tum` of a mapping run.
+    /// `trajectory_{ground_truth,<method>}.tum` of a mapping run (the ground truth's where
+    /// it is known).
     pub fn write_mapping(&self, evaluation: &MappingEvaluation) -> Result<()> {
-        self.write_trajectory(
-            "ground_truth",
-            &evaluation.stamps,
-            &evaluation.true_map_from_base,
-        )?;
+        if let Some(truth) = &evaluation.true_map_from_base {
+            self.write_trajectory("ground_truth", &evaluation.stamps, truth)?;
+        }
         for method in &evaluation.maps {
             let poses: Vec<Isometry3<f64>> =
                 method.map.scans.iter().map(|s| s.map_from_base).collect();

@@ -6,7 +6,7 @@ use std::fmt::Write;
 use crawler_robot::mapper::MappingMethod;
 
 use super::Spread;
-use super::{seed_range, seeds_from};
+use super::{calibrated, calibrated_title, seed_range, seeds_from};
 use crate::error::{Error, Result};
 use crate::experiment::Experiment;
 
@@ -43,13 +43,20 @@ pub struct MappingStudy {
     pub first_seed: u64,
     /// Seeds run: `first_seed..first_seed + seeds`.
     pub seeds: u64,
+    /// The sensing scenario each seed's robot was calibrated on first, if any.
+    pub calibrated_on: Option<String>,
     /// Each method, in the reports' order.
     pub methods: Vec<MethodStudy>,
 }
 
 /// Runs the mapping `experiment` on the twin with `seeds` seeds from its own (`0..seeds` for seed 0) and summarises each
 /// method.
-pub fn mapping_study(experiment: &Experiment, seeds: u64) -> Result<MappingStudy> {
+/// With `calibrate_on`, each seed's robot is calibrated on that sensing experiment first.
+pub fn mapping_study(
+    experiment: &Experiment,
+    seeds: u64,
+    calibrate_on: Option<&Experiment>,
+) -> Result<MappingStudy> {
     if seeds == 0 {
         return Err(Error::setting("--seeds", "at least one seed"));
     }
@@ -57,7 +64,7 @@ pub fn mapping_study(experiment: &Experiment, seeds: u64) -> Result<MappingStudy
     let mut best = vec![0; MappingMethod::ALL.len()];
     let first_seed = experiment.seed();
     for seed in seed_range(first_seed, seeds)? {
-        let outcome = experiment.clone().with_seed(seed).run_twin()?;
+        let outcome = calibrated::seeded(experiment, seed, calibrate_on)?.run_twin()?;
         let report = outcome
             .report
             .as_mapping()
@@ -66,11 +73,12 @@ pub fn mapping_study(experiment: &Experiment, seeds: u64) -> Result<MappingStudy
             let Some(m) = report.mapping.get(method) else {
                 continue;
             };
+            let truth = m.truth()?;
             let quantities = [
-                m.ate_rms_mm,
-                m.final_drift_mm,
-                m.map_rms_mm,
-                m.map_p95_mm,
+                truth.ate_rms_mm,
+                truth.final_drift_mm,
+                truth.map_rms_mm,
+                truth.map_p95_mm,
                 m.map_score.scan_offset_rms_mm.unwrap_or(f64::NAN),
                 m.rejected_scans as f64,
             ];
@@ -92,6 +100,7 @@ pub fn mapping_study(experiment: &Experiment, seeds: u64) -> Result<MappingStudy
         profile: scenario.profile.name.to_string(),
         first_seed,
         seeds,
+        calibrated_on: calibrate_on.map(|c| c.scenario_file().to_owned()),
         methods: MappingMethod::ALL
             .iter()
             .zip(&values)
@@ -116,12 +125,13 @@ impl MappingStudy {
     /// The study as a table: each method's quantities, mean (5..95 %).
     pub fn table(&self) -> String {
         let mut out = format!(
-            "{} over {} seeds{}, profile {}: mean (5..95 %)\n\
+            "{} over {} seeds{}, profile {}{}: mean (5..95 %)\n\
              method            ATE rms mm            final drift mm        map rms mm            map p95 mm            scan offsets mm       rejected          best\n",
             self.scenario,
             self.seeds,
             seeds_from(self.first_seed),
-            self.profile
+            self.profile,
+            calibrated_title(self.calibrated_on.as_deref())
         );
         let cell = |value: Option<Spread>, decimals| {
             value.map_or_else(

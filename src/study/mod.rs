@@ -4,6 +4,7 @@
 //! errors. What the twin predicts of the real robot, as a distribution rather than one
 //! draw.
 
+mod calibrated;
 mod mapping;
 mod sensing;
 
@@ -81,6 +82,13 @@ fn seed_range(first: u64, count: u64) -> Result<std::ops::Range<u64>> {
     Ok(first..end)
 }
 
+/// ", each robot calibrated on FILE first" for a calibrated study's title.
+fn calibrated_title(calibrated_on: Option<&str>) -> String {
+    calibrated_on.map_or_else(String::new, |file| {
+        format!(", each robot calibrated on {file} first")
+    })
+}
+
 /// " from seed N" for a study that does not start at seed 0, for its table's title.
 fn seeds_from(first: u64) -> String {
     if first == 0 {
@@ -90,15 +98,32 @@ fn seeds_from(first: u64) -> String {
     }
 }
 
-/// Runs `experiment` on the twin with `seeds` seeds from its own (`0..seeds` for seed 0) and summarises it, as its scenario
-/// is a sensing or a mapping experiment.
-pub fn study(experiment: &Experiment, seeds: u64) -> Result<Study> {
+/// Runs `experiment` on the twin with `seeds` seeds from its own (`0..seeds` for seed 0)
+/// and summarises it, as its scenario is a sensing or a mapping experiment. With
+/// `calibrate_on` (a sensing experiment of a known scene), each seed's robot is calibrated
+/// on it first.
+pub fn study(
+    experiment: &Experiment,
+    seeds: u64,
+    calibrate_on: Option<&Experiment>,
+) -> Result<Study> {
     if seeds == 0 {
         return Err(Error::setting("--seeds", "at least one seed"));
     }
+    if let Some(sensing) = calibrate_on
+        && sensing.scenario().mapping.is_some()
+    {
+        return Err(Error::setting(
+            "--calibrate-on",
+            format!(
+                "{} is a mapping run; a calibration needs a sensing run of a known scene",
+                sensing.scenario_file()
+            ),
+        ));
+    }
     if experiment.scenario().mapping.is_some() {
-        mapping_study(experiment, seeds).map(Study::Mapping)
+        mapping_study(experiment, seeds, calibrate_on).map(Study::Mapping)
     } else {
-        seed_study(experiment, seeds).map(|s| Study::Sensing(Box::new(s)))
+        seed_study(experiment, seeds, calibrate_on).map(|s| Study::Sensing(Box::new(s)))
     }
 }

@@ -6,7 +6,7 @@
 use std::fmt::Write;
 
 use super::Spread;
-use super::{seed_range, seeds_from};
+use super::{calibrated, calibrated_title, seed_range, seeds_from};
 use crate::error::{Error, Result};
 use crate::experiment::Experiment;
 use crate::formats::report::{Reading, ReferenceResult};
@@ -63,6 +63,8 @@ pub struct SeedStudy {
     pub first_seed: u64,
     /// Seeds run: `first_seed..first_seed + seeds`.
     pub seeds: u64,
+    /// The sensing scenario each seed's robot was calibrated on first, if any.
+    pub calibrated_on: Option<String>,
     /// Each point, in the scenario's order.
     pub points: Vec<PointStudy>,
     /// Each run's largest error ratio by the plane fit, %.
@@ -153,7 +155,12 @@ impl PointValues {
 }
 
 /// Runs `experiment` on the twin with `seeds` seeds from its own (`0..seeds` for seed 0) and summarises its reference points.
-pub fn seed_study(experiment: &Experiment, seeds: u64) -> Result<SeedStudy> {
+/// With `calibrate_on`, each seed's robot is calibrated on that sensing experiment first.
+pub fn seed_study(
+    experiment: &Experiment,
+    seeds: u64,
+    calibrate_on: Option<&Experiment>,
+) -> Result<SeedStudy> {
     if seeds == 0 {
         return Err(Error::setting("--seeds", "at least one seed"));
     }
@@ -166,7 +173,7 @@ pub fn seed_study(experiment: &Experiment, seeds: u64) -> Result<SeedStudy> {
     let mut paper = (None, None);
     let first_seed = experiment.seed();
     for seed in seed_range(first_seed, seeds)? {
-        let outcome = experiment.clone().with_seed(seed).run_twin()?;
+        let outcome = calibrated::seeded(experiment, seed, calibrate_on)?.run_twin()?;
         let report = outcome
             .report
             .as_sensing()
@@ -237,6 +244,7 @@ pub fn seed_study(experiment: &Experiment, seeds: u64) -> Result<SeedStudy> {
         profile: scenario.profile.name.to_string(),
         first_seed,
         seeds,
+        calibrated_on: calibrate_on.map(|c| c.scenario_file().to_owned()),
         points,
         max_ratio_pct: Spread::of(&maxes),
         mean_ratio_pct: Spread::of(&means),
@@ -273,12 +281,13 @@ impl SeedStudy {
     /// reading's signed error beside the paper's and how often the paper's matched it.
     pub fn table(&self) -> String {
         let mut out = format!(
-            "{} over {} seeds{}, profile {}: error ratio %, mean (5..95 %)\n\
+            "{} over {} seeds{}, profile {}{}: error ratio %, mean (5..95 %)\n\
              point  incidence deg  planes                 cloud                  grazing face           paper\n",
             self.scenario,
             self.seeds,
             seeds_from(self.first_seed),
-            self.profile
+            self.profile,
+            calibrated_title(self.calibrated_on.as_deref())
         );
         for p in &self.points {
             if p.measured_in == 0 {

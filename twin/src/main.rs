@@ -83,7 +83,8 @@ enum Command {
         #[arg(long, value_name = "DEVICES.toml", required_if_eq("backend", "hw"))]
         hw: Option<PathBuf>,
         /// For `--backend hw` against `twin serve --truth-log FILE`: measure the run against
-        /// that ground truth (without it, the scenario's nominal start pose stands in).
+        /// that ground truth (without it, a sensing run takes the scenario's nominal start
+        /// pose for the true one, and a mapping run is judged by its map score alone).
         #[arg(long, value_name = "FILE", requires = "hw")]
         truth: Option<PathBuf>,
     },
@@ -149,6 +150,11 @@ enum Command {
         /// Also write the study as JSON to FILE.
         #[arg(long, value_name = "FILE")]
         json: Option<PathBuf>,
+        /// Calibrate each seed's robot first on this sensing scenario of a known scene
+        /// (e.g. scenarios/valley.toml): run it with the study's error profile, noise and
+        /// seed, fit the calibration as `twin calibrate` does, and run the study with it.
+        #[arg(long, value_name = "SCENARIO")]
+        calibrate_on: Option<PathBuf>,
     },
     /// Set the arm beside conventional 3D rigs (a nodding unit, a rolling unit, fixed
     /// tilted sensors) in one scene, each moved exactly: per rig, the coverage of each face
@@ -409,7 +415,8 @@ fn main() -> ExitCode {
             experiment,
             seeds,
             json,
-        } => study(&experiment, seeds, json),
+            calibrate_on,
+        } => study(&experiment, seeds, json, calibrate_on.as_deref()),
         Command::Compare {
             experiment,
             rigs,
@@ -610,9 +617,15 @@ fn calibrate(dir: &std::path::Path) -> anyhow::Result<()> {
 }
 
 /// `twin study`: the seed study's table, and its JSON if asked.
-fn study(experiment: &ExperimentArgs, seeds: u64, json: Option<PathBuf>) -> anyhow::Result<()> {
+fn study(
+    experiment: &ExperimentArgs,
+    seeds: u64,
+    json: Option<PathBuf>,
+    calibrate_on: Option<&std::path::Path>,
+) -> anyhow::Result<()> {
     let experiment = experiment.load()?;
-    let study = crawler_twin::study::study(&experiment, seeds)?;
+    let calibrate_on = calibrate_on.map(Experiment::load).transpose()?;
+    let study = crawler_twin::study::study(&experiment, seeds, calibrate_on.as_ref())?;
     out!("{}", study.table());
     if let Some(path) = json {
         let text = serde_json::to_string_pretty(&study)?;

@@ -327,6 +327,21 @@ fn a_mapping_study_summarises_each_method_over_the_seeds() {
     ]);
     assert!(!outcome.success && !outcome.stderr.contains("panicked"));
     assert!(outcome.stderr.contains("wrold"), "{}", outcome.stderr);
+    // A robot is calibrated on a sensing run of a known scene, not on a mapping run.
+    let outcome = twin([
+        "study",
+        "scenarios/corridor.toml",
+        "--seeds",
+        "1",
+        "--calibrate-on",
+        "scenarios/corridor.toml",
+    ]);
+    assert!(!outcome.success && !outcome.stderr.contains("panicked"));
+    assert!(
+        outcome.stderr.contains("--calibrate-on"),
+        "{}",
+        outcome.stderr
+    );
 }
 
 #[test]

@@ -291,7 +291,8 @@ fn the_corridor_mapping_run_through_the_drivers_is_measured_against_the_servers_
         mapping(report)
             .mapping
             .get(&method)
-            .map_or(f64::NAN, |m| m.ate_rms_mm)
+            .and_then(|m| m.truth.as_ref())
+            .map_or(f64::NAN, |t| t.ate_rms_mm)
     };
     for (speed, link, odometry_tolerance) in [
         (SPEED, "direct", 0.05),
@@ -373,7 +374,8 @@ fn the_corridor_mapping_run_through_the_drivers_is_measured_against_the_servers_
             let map_rms = mapping(&hw)
                 .mapping
                 .get(&method)
-                .map_or(f64::NAN, |m| m.map_rms_mm);
+                .and_then(|m| m.truth.as_ref())
+                .map_or(f64::NAN, |t| t.map_rms_mm);
             assert!(map_rms < 50.0, "{what}: {method} map RMS {map_rms:.1} mm");
         }
     }
@@ -465,14 +467,53 @@ fn run_on_unreachable_devices(scenario: &str) -> Outcome {
     ])
 }
 
+/// A real robot has no truth: its mapping run still maps by every method and judges each
+/// map by its score alone (the twin behind the drivers, no truth log).
 #[test]
-fn the_mapping_run_on_hardware_without_truth_says_what_it_needs() {
-    let outcome = run_on_unreachable_devices("scenarios/corridor.toml");
-    assert!(
-        !outcome.success && outcome.stderr.contains("--truth"),
-        "{}",
-        outcome.stderr
+fn a_mapping_run_through_the_drivers_without_truth_reports_each_maps_score() {
+    let dir = temp_files(&[]);
+    let server = serve_at("scenarios/corridor.toml", SPEED, &["--profile", "ideal"]);
+    let outcome = try_run_hw_with(
+        "scenarios/corridor.toml",
+        &server,
+        dir.path(),
+        &["--profile".as_ref(), "ideal".as_ref()],
     );
+    drop(server);
+    assert!(outcome.success, "{}\n{}", outcome.stdout, outcome.stderr);
+    println!("{}", outcome.stdout);
+    assert!(
+        outcome.stdout.contains("no ground truth"),
+        "{}",
+        outcome.stdout
+    );
+    let out = dir.path().join("hw");
+    assert!(!out.join("trajectory_ground_truth.tum").exists());
+    assert!(out.join("trajectory_icp_interpolated.tum").exists());
+    let hw = report(&out);
+    assert_eq!(hw.header().noise, NoiseLabel::Device);
+    let report = mapping(&hw);
+    assert!(report.ate_order.is_empty(), "no ATE to order by");
+    let offsets = |method: MappingMethod| {
+        let m = &report.mapping[&method];
+        assert!(m.truth.is_none(), "{method}: figures without a truth");
+        m.map_score
+            .scan_offset_rms_mm
+            .unwrap_or_else(|| panic!("{method}: no map score"))
+    };
+    let odometry = offsets(MappingMethod::Odometry);
+    for method in [
+        MappingMethod::IcpNearest,
+        MappingMethod::IcpInterpolated,
+        MappingMethod::IcpLocalMap,
+    ] {
+        let registered = offsets(method);
+        println!("{method}: scan offsets {registered:.2} mm, odometry {odometry:.2} mm");
+        assert!(
+            registered < 0.8 * odometry,
+            "{method}: {registered:.2} mm against the odometry's {odometry:.2} mm"
+        );
+    }
 }
 
 #[test]

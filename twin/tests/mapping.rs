@@ -9,7 +9,7 @@ use common::{assert_within, report_without_wall_time, temp_files, twin};
 use crawler_robot::mapper::{MappingMethod, ModelUsed, ScanOutcome};
 use crawler_twin::ProfileName;
 use crawler_twin::formats::ScanLine;
-use crawler_twin::formats::report::{MappingReport, MethodMetrics};
+use crawler_twin::formats::report::{MappingReport, MethodMetrics, TruthFigures};
 
 /// Runs the corridor through `twin run --out OUT ARGS...` and reads its report.json back as
 /// the typed mapping report.
@@ -40,10 +40,17 @@ fn metrics(report: &MappingReport, method: MappingMethod) -> &MethodMetrics {
         .unwrap_or_else(|| panic!("no {method} in {}", report.table()))
 }
 
+/// The figures of `method` against the truth.
+fn truth(report: &MappingReport, method: MappingMethod) -> &TruthFigures {
+    metrics(report, method)
+        .truth()
+        .unwrap_or_else(|err| panic!("{method}: {err}"))
+}
+
 /// Every obstacle face of the paper's method's map within `offset_mm` of where it stands,
 /// and, where enough lines cross it to orient it, within `angle_deg` of its orientation.
 fn assert_obstacle_faces(report: &MappingReport, offset_mm: f64, angle_deg: f64) {
-    let faces = &metrics(report, MappingMethod::IcpInterpolated).obstacle_faces;
+    let faces = &truth(report, MappingMethod::IcpInterpolated).obstacle_faces;
     assert_eq!(faces.len(), 8, "two faces of each of the four obstacles");
     for face in faces {
         let name = &face.face;
@@ -67,7 +74,7 @@ fn the_corridor_run_measures_every_method_and_both_icp_methods_remove_the_drift(
     let report = run(dir.path(), &["--profile", "ideal"]);
     assert_eq!(report.header.scans, 18, "7 m at a scan every 40 cm");
     for method in MappingMethod::ALL {
-        let m = metrics(&report, method);
+        let m = truth(&report, method);
         assert!(
             [m.ate_rms_mm, m.final_drift_mm, m.map_rms_mm, m.map_p95_mm]
                 .iter()
@@ -95,7 +102,7 @@ fn the_corridor_run_measures_every_method_and_both_icp_methods_remove_the_drift(
     // The odometry drifts (its tracks' rolling radii are 0.3 % off): about 0.28 m over 7 m.
     assert_within(
         "odometry final drift, mm",
-        metrics(&report, MappingMethod::Odometry).final_drift_mm,
+        truth(&report, MappingMethod::Odometry).final_drift_mm,
         150.0,
         450.0,
     );
@@ -106,19 +113,19 @@ fn the_corridor_run_measures_every_method_and_both_icp_methods_remove_the_drift(
     ] {
         assert_within(
             &format!("{method} ATE, mm"),
-            metrics(&report, method).ate_rms_mm,
+            truth(&report, method).ate_rms_mm,
             0.0,
             55.0,
         );
         assert_within(
             &format!("{method} map RMS, mm"),
-            metrics(&report, method).map_rms_mm,
+            truth(&report, method).map_rms_mm,
             0.0,
             35.0,
         );
         assert_within(
             &format!("{method} map p95, mm"),
-            metrics(&report, method).map_p95_mm,
+            truth(&report, method).map_p95_mm,
             0.0,
             75.0,
         );
@@ -126,9 +133,9 @@ fn the_corridor_run_measures_every_method_and_both_icp_methods_remove_the_drift(
     // The order as measured: both ICP methods remove most of the drift; between them the
     // twin finds no consistent difference (the lead changes with the seed and the mirror's
     // phase, by at most 20 mm), so only that they stay close is asserted.
-    let odometry = metrics(&report, MappingMethod::Odometry).ate_rms_mm;
-    let nearest = metrics(&report, MappingMethod::IcpNearest).ate_rms_mm;
-    let interpolated = metrics(&report, MappingMethod::IcpInterpolated).ate_rms_mm;
+    let odometry = truth(&report, MappingMethod::Odometry).ate_rms_mm;
+    let nearest = truth(&report, MappingMethod::IcpNearest).ate_rms_mm;
+    let interpolated = truth(&report, MappingMethod::IcpInterpolated).ate_rms_mm;
     assert!(
         nearest < 0.65 * odometry && interpolated < 0.65 * odometry,
         "{}",
@@ -219,21 +226,21 @@ fn on_the_real_profile_both_icp_methods_still_remove_most_of_the_drift() {
         ProfileName::Real,
         "the corridor's default profile"
     );
-    let odometry = metrics(&report, MappingMethod::Odometry).ate_rms_mm;
+    let odometry = truth(&report, MappingMethod::Odometry).ate_rms_mm;
     assert_within("odometry ATE, mm", odometry, 100.0, 150.0);
     for method in [MappingMethod::IcpNearest, MappingMethod::IcpInterpolated] {
-        let ate = metrics(&report, method).ate_rms_mm;
+        let ate = truth(&report, method).ate_rms_mm;
         assert_within(&format!("{method} ATE, mm"), ate, 0.0, 70.0);
         assert!(ate < 0.8 * odometry, "{method}: {}", report.table());
         assert_within(
             &format!("{method} map RMS, mm"),
-            metrics(&report, method).map_rms_mm,
+            truth(&report, method).map_rms_mm,
             0.0,
             50.0,
         );
         assert_within(
             &format!("{method} map p95, mm"),
-            metrics(&report, method).map_p95_mm,
+            truth(&report, method).map_p95_mm,
             0.0,
             100.0,
         );
@@ -346,11 +353,45 @@ fn a_robot_calibrated_on_a_known_scene_maps_the_corridor_within_25_mm() {
         MappingMethod::IcpLocalMap,
     ] {
         let (before, after) = (
-            metrics(&raw, method).ate_rms_mm,
-            metrics(&calibrated, method).ate_rms_mm,
+            truth(&raw, method).ate_rms_mm,
+            truth(&calibrated, method).ate_rms_mm,
         );
         println!("{method}: ATE {before:.1} mm uncalibrated, {after:.1} mm calibrated");
         assert_within(&format!("{method} calibrated ATE, mm"), after, 0.0, 25.0);
         assert!(after < before, "{method}: {before:.1} -> {after:.1} mm");
+    }
+    // `twin study --calibrate-on` makes the same three steps for each seed's robot.
+    let json = dir.path().join("study.json");
+    let json_arg = json.display().to_string();
+    let study = twin([
+        "study",
+        "scenarios/corridor.toml",
+        "--seed",
+        "6",
+        "--seeds",
+        "1",
+        "--calibrate-on",
+        "scenarios/valley.toml",
+        "--json",
+        &json_arg,
+    ]);
+    assert!(study.success, "{}", study.stderr);
+    println!("{}", study.stdout);
+    assert!(
+        study.stdout.contains("calibrated on scenarios/valley.toml"),
+        "{}",
+        study.stdout
+    );
+    let study: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&json).expect("study.json")).expect("JSON");
+    for entry in study["methods"].as_array().expect("methods") {
+        let method: MappingMethod =
+            serde_json::from_value(entry["method"].clone()).expect("a method");
+        let studied = entry["ate_rms_mm"]["mean"].as_f64().expect("ATE");
+        let by_hand = truth(&calibrated, method).ate_rms_mm;
+        assert!(
+            (studied - by_hand).abs() < 1e-9,
+            "{method}: study {studied} mm, by hand {by_hand} mm"
+        );
     }
 }

@@ -160,10 +160,9 @@ impl Recording {
                     .with_colors([colour])
                     .with_radii([rr::Radius::new_ui_points(1.5)]),
             );
-            self.scalar(
-                format!("plots/mapping/{key}/position_error_mm"),
-                diagnostics.position_error_mm,
-            );
+            if let Some(error_mm) = diagnostics.position_error_mm {
+                self.scalar(format!("plots/mapping/{key}/position_error_mm"), error_mm);
+            }
             if let ScanOutcome::Registered(registration) = &diagnostics.outcome {
                 self.scalar(format!("plots/icp/{key}/rms_mm"), registration.rms_m * 1e3);
                 self.scalar(

@@ -33,15 +33,17 @@ pub struct ScanDiagnostics {
     pub index: u32,
     /// Sensor height in the map frame as placed, m.
     pub height_m: f64,
-    /// |placed - true| base_link position, mm.
-    pub position_error_mm: f64,
+    /// |placed - true| base_link position, mm; absent without the truth.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub position_error_mm: Option<f64>,
     /// How it was placed: the model and ICP diagnostics, or why the prior was kept.
     pub outcome: ScanOutcome,
 }
 
-/// One method's figures.
+/// What one method's map and trajectory measure against the truth (only where it is
+/// known: the twin's, or a `twin serve` truth log).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct MethodMetrics {
+pub struct TruthFigures {
     /// RMS over the scans of |estimated - true| base_link position, mm.
     pub ate_rms_mm: f64,
     /// |estimated - true| base_link position at the last scan, mm.
@@ -50,8 +52,20 @@ pub struct MethodMetrics {
     pub map_rms_mm: f64,
     /// 95th percentile of that distance, mm.
     pub map_p95_mm: f64,
-    /// The map's sharpness scored without the truth, as on the real robot: the mean map
-    /// entropy and the walls' thickness (smaller is better).
+    /// Each obstacle face of the scenario's evaluation.
+    pub obstacle_faces: Vec<FaceError>,
+}
+
+/// One method's figures.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct MethodMetrics {
+    /// The figures against the truth; `None` for a run without it (a real robot's), whose
+    /// map is judged by its `map_score` alone.
+    #[serde(flatten)]
+    pub truth: Option<TruthFigures>,
+    /// The map's sharpness scored without the truth, as on the real robot: how far apart
+    /// the scans put the same surface, the walls' thickness and the mean map entropy
+    /// (smaller is better).
     #[serde(default)]
     pub map_score: MapScore,
     /// Registrations rejected (odometry pose kept).
@@ -63,10 +77,19 @@ pub struct MethodMetrics {
     /// Scans for which no model could be built (odometry pose kept).
     #[serde(default)]
     pub model_failed_scans: usize,
-    /// Each obstacle face of the scenario's evaluation.
-    pub obstacle_faces: Vec<FaceError>,
     /// Every scan: its height and how it was placed.
     pub scans: Vec<ScanDiagnostics>,
+}
+
+impl MethodMetrics {
+    /// The figures against the truth, or an error saying the run had none.
+    pub fn truth(&self) -> crate::Result<&TruthFigures> {
+        self.truth.as_ref().ok_or_else(|| {
+            crate::Error::MissingTruth(
+                "the run had no ground truth: only its map score measures its map".into(),
+            )
+        })
+    }
 }
 
 /// The report of a mapping run.
@@ -79,6 +102,6 @@ pub struct MappingReport {
     pub map_origin_in_world: StoredPose,
     /// Each method's figures, keyed `odometry`, `icp_nearest`, `icp_interpolated`.
     pub mapping: BTreeMap<MappingMethod, MethodMetrics>,
-    /// The methods ordered by ATE, best first, as measured.
+    /// The methods ordered by ATE, best first, as measured; empty without the truth.
     pub ate_order: Vec<MappingMethod>,
 }

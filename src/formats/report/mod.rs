@@ -10,7 +10,7 @@ mod stairs;
 mod table;
 
 pub use header::RunHeader;
-pub use mapping::{FaceError, MappingReport, MethodMetrics, ScanDiagnostics};
+pub use mapping::{FaceError, MappingReport, MethodMetrics, ScanDiagnostics, TruthFigures};
 pub use references::{
     CloudPointResult, Excluded, FaceReading, Reading, ReferenceKind, ReferenceResult,
 };

@@ -176,14 +176,18 @@ impl MappingReport {
                     .map_score
                     .scan_offset_rms_mm
                     .map_or_else(|| "-".to_owned(), |v| format!("{v:.1}"));
+                let figure = |value: Option<f64>, width: usize| {
+                    value.map_or_else(|| format!("{:>width$}", "-"), |v| format!("{v:width$.1}"))
+                };
+                let truth = m.truth.as_ref();
                 let _ = writeln!(
                     out,
-                    "{:<17} {:10.1}  {:14.1}  {:10.1}  {:10.1}  {:>10}  {:10}  {:8}",
+                    "{:<17} {}  {}  {}  {}  {:>10}  {:10}  {:8}",
                     method.key(),
-                    m.ate_rms_mm,
-                    m.final_drift_mm,
-                    m.map_rms_mm,
-                    m.map_p95_mm,
+                    figure(truth.map(|t| t.ate_rms_mm), 10),
+                    figure(truth.map(|t| t.final_drift_mm), 14),
+                    figure(truth.map(|t| t.map_rms_mm), 10),
+                    figure(truth.map(|t| t.map_p95_mm), 10),
                     offsets,
                     m.registered_scans,
                     m.rejected_scans
@@ -194,12 +198,16 @@ impl MappingReport {
             out,
             "offsets mm: how far apart the scans put the same surface, scored without the truth as on the robot"
         );
-        if let Some(m) = self.mapping.get(&MappingMethod::IcpInterpolated) {
+        let faces = self
+            .mapping
+            .get(&MappingMethod::IcpInterpolated)
+            .and_then(|m| m.truth.as_ref());
+        if let Some(truth) = faces {
             let _ = writeln!(
                 out,
                 "obstacle faces (icp_interpolated): offset mm / angle deg"
             );
-            for face in &m.obstacle_faces {
+            for face in &truth.obstacle_faces {
                 let _ = match (face.offset_mm, face.angle_deg) {
                     (Some(offset), None) => writeln!(
                         out,
@@ -219,6 +227,13 @@ impl MappingReport {
                     ),
                 };
             }
+        }
+        if self.ate_order.is_empty() {
+            let _ = writeln!(
+                out,
+                "no ground truth: the trajectories and maps are not measured against it"
+            );
+            return out;
         }
         let order: Vec<&str> = self.ate_order.iter().map(|m| m.key()).collect();
         let _ = writeln!(out, "by ATE, best first: {}", order.join(", "));
