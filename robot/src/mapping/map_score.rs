@@ -33,6 +33,12 @@ pub struct MapScoreConfig {
     /// of the radius. Default 0.2: a flat disc has 0.5, a single scan line only its noise
     /// (a few mm, 0.04 of 0.1 m).
     pub min_spread_fraction: f64,
+    /// Every how many points (in the map's order, so spread over every scan) a
+    /// neighbourhood is centred; its neighbours are drawn from all points. Default 4: a
+    /// neighbourhood of 0.1 m holds some hundred points, so centring one on each of them
+    /// measures the same patches many times over (4 costs a quarter of 1 and ranks the
+    /// corridor's maps as 1 does, see docs/mapping.md). At least 1.
+    pub centre_stride: usize,
 }
 
 impl Default for MapScoreConfig {
@@ -41,6 +47,7 @@ impl Default for MapScoreConfig {
             radius_m: 0.1,
             min_neighbours: 10,
             min_spread_fraction: 0.2,
+            centre_stride: 4,
         }
     }
 }
@@ -56,6 +63,9 @@ impl MapScoreConfig {
                 self.min_neighbours,
                 "at least 4",
             ));
+        }
+        if self.centre_stride == 0 {
+            return Err(ConfigError::new("centre_stride", 0, "at least 1"));
         }
         if !(self.min_spread_fraction > 0.0 && self.min_spread_fraction < 1.0) {
             return Err(ConfigError::new(
@@ -84,7 +94,7 @@ pub struct MapScore {
     /// the neighbourhoods that hold at least two scans.
     #[serde(default)]
     pub scan_offset_rms_mm: Option<f64>,
-    /// Points whose neighbourhood was scored.
+    /// Neighbourhood centres scored.
     pub scored_points: usize,
     /// Points in the map (finite ones).
     pub points: usize,
@@ -115,7 +125,7 @@ impl MapScore {
         let gaussian = 2.0 * std::f64::consts::PI * std::f64::consts::E;
         let (mut scored, mut entropy_sum, mut variance_sum) = (0_usize, 0.0, 0.0);
         let (mut offset_patches, mut offset_sum) = (0_usize, 0.0);
-        for point_m in &positions_m {
+        for point_m in positions_m.iter().step_by(config.centre_stride.max(1)) {
             let indices = tree.within(point_m, config.radius_m);
             if indices.len() < config.min_neighbours {
                 continue;

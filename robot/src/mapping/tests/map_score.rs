@@ -50,8 +50,8 @@ fn the_plane_rms_is_the_walls_thickness() {
     let offset_mm = score.scan_offset_rms_mm.expect("several scans per patch");
     assert!(offset_mm < 1.0, "scan offsets {offset_mm:.2} mm");
     assert!(
-        score.scored_points * 10 > score.points * 9,
-        "{} of {} points scored",
+        score.scored_points * 4 * 10 > score.points * 9,
+        "{} of {} points' neighbourhoods scored (every fourth centred)",
         score.scored_points,
         score.points
     );
