@@ -26,6 +26,12 @@ pub struct OdometryNoise {
     /// Least heading uncertainty between two scans, deg (turning on the spot travels no
     /// distance). Default 0.2.
     pub yaw_floor_deg: f64,
+    /// Least position uncertainty between two scans, along and across, m: a robot that
+    /// stood still between them is known to the resolution of its track encoders, not
+    /// exactly. Default 0.0005, one count at the base MCU's 2000 counts per metre
+    /// (docs/mcu-protocol.md). Without it two scans at one place gave a singular prior,
+    /// and the registration went without one.
+    pub position_floor_m: f64,
     /// [`Dof::Full6`] only: roll and pitch of the tilt estimate, deg. Default 1.
     pub tilt_deg: f64,
     /// [`Dof::Full6`] only: height, m. Default 0.02.
@@ -39,6 +45,7 @@ impl Default for OdometryNoise {
             across_per_m: 0.005,
             yaw_deg_per_m: 2.0,
             yaw_floor_deg: 0.2,
+            position_floor_m: 0.0005,
             tilt_deg: 1.0,
             height_m: 0.02,
         }
@@ -53,6 +60,7 @@ impl OdometryNoise {
             ("across_per_m", self.across_per_m),
             ("yaw_deg_per_m", self.yaw_deg_per_m),
             ("yaw_floor_deg", self.yaw_floor_deg),
+            ("position_floor_m", self.position_floor_m),
             ("tilt_deg", self.tilt_deg),
             ("height_m", self.height_m),
         ] {
@@ -78,7 +86,10 @@ impl OdometryNoise {
             .try_normalize(1e-12)
             .unwrap_or_else(Vector3::x);
         let across = Vector3::new(-along.y, along.x, 0.0);
-        let (sa, sc) = (self.along_per_m * travel_m, self.across_per_m * travel_m);
+        let (sa, sc) = (
+            (self.along_per_m * travel_m).max(self.position_floor_m),
+            (self.across_per_m * travel_m).max(self.position_floor_m),
+        );
         let translation: Matrix3<f64> =
             along * along.transpose() * sa * sa + across * across.transpose() * sc * sc;
         let yaw_rad = (self.yaw_deg_per_m * travel_m)

@@ -267,6 +267,33 @@ fn in_a_bare_corridor_the_prior_holds_the_length_and_the_walls_fix_the_rest() {
 }
 
 #[test]
+fn a_scan_taken_where_the_last_one_was_still_has_a_prior() {
+    // The robot stood still between two scans (at two heights): the odometry moved it by
+    // nothing, and its prior is the encoders' resolution, not a singular matrix that
+    // would leave the registration without prior and without the prior's gate.
+    let scans = [
+        recorded(0, (0.0, 0.0, 0.0), 0.2, (0.0, 0.0, 0.0)),
+        recorded(1, (0.0, 0.0, 0.0), 0.3, (0.0, 0.0, 0.0)),
+    ];
+    for method in [MappingMethod::IcpNearest, MappingMethod::IcpLocalMap] {
+        let map = map_scans(&scans, method, &MapperConfig::default());
+        let ScanOutcome::Registered(registration) = &map.scans[1].outcome else {
+            panic!("{method}: {:?}", map.scans[1].outcome);
+        };
+        let chi2 = registration
+            .prior_chi2
+            .unwrap_or_else(|| panic!("{method}: registered without a prior"));
+        println!(
+            "{method}: prior chi2 {chi2:.3}, {:?}",
+            registration.scene_share
+        );
+        assert!(chi2 < 16.27, "{method}: chi2 {chi2}");
+        let error_m = position_error_m(&map.scans[1], (0.0, 0.0));
+        assert!(error_m < 0.001, "{method}: {error_m} m");
+    }
+}
+
+#[test]
 fn the_incremental_mapper_places_each_scan_as_the_batch_does() {
     let scans = [
         recorded(0, (0.0, 0.0, 0.0), 0.2, (0.0, 0.0, 0.0)),
