@@ -12,7 +12,7 @@ use serde::Serialize;
 use super::manifest::{Manifest, Setting};
 use super::outcome::{RunResult, RunStatus};
 use super::runner::runs_dir;
-use super::score_ranks::{ScoreRank, score_ranks};
+use super::score_ranks::{HEADLINE_SCORE, HEADLINE_TRUTH, ScoreRank, score_ranks};
 use crawler_twin::NoiseMode;
 use crawler_twin::evaluation::percentile;
 use crawler_twin::{Error, Result};
@@ -118,7 +118,6 @@ pub fn merge(dir: &Path) -> Result<CampaignSummary> {
     let mut cells: Vec<CellSummary> = Vec::new();
     let mut values: Vec<BTreeMap<String, Vec<f64>>> = Vec::new();
     let mut missing = Vec::new();
-    let mut done_runs = Vec::new();
     let mut cell_runs: Vec<Vec<(String, BTreeMap<String, f64>)>> = Vec::new();
     for run in &manifest.runs {
         let index = match cells.iter().position(|c| c.cell == run.cell) {
@@ -157,9 +156,7 @@ pub fn merge(dir: &Path) -> Result<CampaignSummary> {
                     for (name, value) in &result.figures {
                         values[index].entry(name.clone()).or_default().push(*value);
                     }
-                    let done = (run.scenario.display().to_string(), result.figures);
-                    cell_runs[index].push(done.clone());
-                    done_runs.push(done);
+                    cell_runs[index].push((run.scenario.display().to_string(), result.figures));
                 }
                 RunStatus::Failed { error } => {
                     cell.failed += 1;
@@ -186,7 +183,7 @@ pub fn merge(dir: &Path) -> Result<CampaignSummary> {
         failed: cells.iter().map(|c| c.failed).sum(),
         missing,
         cells,
-        score_ranks: score_ranks(&done_runs),
+        score_ranks: score_ranks(&cell_runs.concat()),
     };
     let json = serde_json::to_string_pretty(&summary)
         .map_err(|err| Error::format(dir.join("summary.json").display(), err))?;
@@ -249,7 +246,7 @@ impl CampaignSummary {
         let ranked: Vec<&ScoreRank> = self
             .score_ranks
             .iter()
-            .filter(|r| r.score.ends_with("scan_offset_rms_mm") && r.truth == "map_rms_mm")
+            .filter(|r| r.score == HEADLINE_SCORE && r.truth == HEADLINE_TRUTH)
             .collect();
         if !ranked.is_empty() {
             let _ = writeln!(

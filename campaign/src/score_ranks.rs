@@ -3,7 +3,7 @@
 //! scenario's runs and all methods' maps together, Spearman's rank correlation of each
 //! score (`mapping.<method>.map_score.*`) with each true error.
 
-use std::collections::BTreeMap;
+use std::collections::{BTreeMap, BTreeSet};
 
 use serde::Serialize;
 
@@ -17,6 +17,10 @@ const SCORES: [&str; 3] = [
 ];
 /// The true errors they are ranked against.
 const TRUTHS: [&str; 2] = ["map_rms_mm", "ate_rms_mm"];
+/// The score and true error a merge's text prints the ranks of.
+pub const HEADLINE_SCORE: &str = SCORES[2];
+/// ... against this true error.
+pub const HEADLINE_TRUTH: &str = TRUTHS[0];
 /// The method name of the ranks over all methods' maps together.
 pub const ALL_METHODS: &str = "all";
 
@@ -46,7 +50,7 @@ pub fn score_ranks(runs: &[(String, BTreeMap<String, f64>)]) -> Vec<ScoreRank> {
     }
     let mut ranks = Vec::new();
     for (scenario, figures) in by_scenario {
-        let methods: std::collections::BTreeSet<&str> = figures
+        let methods: BTreeSet<&str> = figures
             .iter()
             .flat_map(|f| f.keys())
             .filter_map(|name| method_of_score(name))

@@ -88,6 +88,14 @@ impl ConfigError {
         }
     }
 
+    /// `Ok` if every `(field, value)` is finite and > 0; the error names the first that is
+    /// not.
+    pub fn check_all_positive(fields: &[(&str, f64)]) -> Result<(), Self> {
+        fields
+            .iter()
+            .try_for_each(|&(field, value)| Self::check_positive(field, value))
+    }
+
     /// `Ok` if `value` is finite and >= 0.
     pub fn check_non_negative(field: &str, value: f64) -> Result<(), Self> {
         if value.is_finite() && value >= 0.0 {

@@ -69,10 +69,10 @@ pub fn evaluate_mapping(
         .collect::<Result<Vec<_>>>()?;
     let true_map_from_base = true_poses(lines, world_from_map)?;
     let stamps: Vec<Timestamp> = scans.iter().map(|s| s.scan.stamp).collect();
-    let judge = match &true_map_from_base {
-        Some(poses) => Some(TruthJudge::new(scenario, spec, world_from_map, poses)?),
-        None => None,
-    };
+    let judge = true_map_from_base
+        .as_deref()
+        .map(|poses| TruthJudge::new(scenario, spec, world_from_map, poses))
+        .transpose()?;
 
     let mut mapping = BTreeMap::new();
     let mut maps = Vec::new();

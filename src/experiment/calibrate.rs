@@ -101,12 +101,6 @@ pub fn calibrate(dir: &Path) -> Result<CalibrationOutcome> {
     let report_path = dir.join("report.json");
     let header = RunHeader::read(&report_path)?;
     let scenario = Scenario::read_file(&header.scenario_file)?;
-    if scenario.mapping.is_some() {
-        return Err(Error::format(
-            report_path.display(),
-            "a calibration needs a sensing run of a known scene, not a mapping run",
-        ));
-    }
     let description = RobotDescription::read_file(scenario.urdf_path())?;
     let scans_path = dir.join("scans.jsonl");
     let lines = read_scan_log(

@@ -74,18 +74,17 @@ pub fn mapping_study(
                 continue;
             };
             let truth = m.truth()?;
+            // The map score is absent where no neighbourhood could be scored.
             let quantities = [
-                truth.ate_rms_mm,
-                truth.final_drift_mm,
-                truth.map_rms_mm,
-                truth.map_p95_mm,
-                m.map_score.scan_offset_rms_mm.unwrap_or(f64::NAN),
-                m.rejected_scans as f64,
+                Some(truth.ate_rms_mm),
+                Some(truth.final_drift_mm),
+                Some(truth.map_rms_mm),
+                Some(truth.map_p95_mm),
+                m.map_score.scan_offset_rms_mm,
+                Some(m.rejected_scans as f64),
             ];
             for (list, value) in values[index].iter_mut().zip(quantities) {
-                if value.is_finite() {
-                    list.push(value);
-                }
+                list.extend(value);
             }
         }
         if let Some(first) = report.ate_order.first()

@@ -54,8 +54,9 @@ pub struct MapperConfig {
     /// Mahalanobis distance) is rejected as a wrong match. Default 16.27, the 99.9 %
     /// quantile of chi-squared with 3 degrees of freedom (planar); 22.46 is that of 6.
     pub max_prior_chi2: f64,
-    /// How each map's sharpness is scored without the truth (the mean map entropy and the
-    /// walls' thickness). Default [`MapScoreConfig::default`].
+    /// How each map's sharpness is scored without the truth (how far apart the scans put
+    /// the same surface, the walls' thickness, the mean map entropy). Default
+    /// [`MapScoreConfig::default`].
     pub map_score: MapScoreConfig,
 }
 
@@ -82,16 +83,14 @@ impl MapperConfig {
     /// Checks the bounds and the ICP settings; the error names the field within the
     /// mapper's table (`max_rms_m`, `icp.max_iterations`).
     pub fn validate(&self) -> Result<(), ConfigError> {
-        for (name, value) in [
+        ConfigError::check_all_positive(&[
             ("max_rms_m", self.max_rms_m),
             ("max_jump_m", self.max_jump_m),
             ("max_jump_deg", self.max_jump_deg),
             ("min_inlier_ratio", self.min_inlier_ratio),
             ("max_prior_chi2", self.max_prior_chi2),
             ("model_window_m", self.model_window_m),
-        ] {
-            ConfigError::check_positive(name, value)?;
-        }
+        ])?;
         if self.local_map_scans == 0 {
             return Err(ConfigError::new("local_map_scans", 0.0, "at least 1"));
         }

@@ -55,7 +55,7 @@ impl Default for OdometryNoise {
 impl OdometryNoise {
     /// An error naming the first field that is not finite and > 0.
     pub fn validate(&self) -> Result<(), ConfigError> {
-        for (name, value) in [
+        ConfigError::check_all_positive(&[
             ("along_per_m", self.along_per_m),
             ("across_per_m", self.across_per_m),
             ("yaw_deg_per_m", self.yaw_deg_per_m),
@@ -63,10 +63,7 @@ impl OdometryNoise {
             ("position_floor_m", self.position_floor_m),
             ("tilt_deg", self.tilt_deg),
             ("height_m", self.height_m),
-        ] {
-            ConfigError::check_positive(name, value)?;
-        }
-        Ok(())
+        ])
     }
 
     /// The covariance the odometry adds between `from` and `to` (base_link in the map,

@@ -1,19 +1,21 @@
 //! How sharp a map is, without the truth: a well-registered map puts every scan's view of
-//! a wall on the same plane, a misregistered one thickens or doubles it. Two scores over
-//! each point's neighbourhood (the points within a radius): the mean map entropy of
-//! Droeschel and Behnke (the differential entropy of the neighbourhood's Gaussian,
-//! ½ ln |2πe Σ|, averaged) and the mean plane variance (its smallest eigenvalue), given as
-//! an RMS thickness. Both are smaller for a better map of the same scene.
+//! a wall on the same plane, a misregistered one thickens or doubles it. Three scores over
+//! the neighbourhoods of the map's points (the points within a radius): how far apart the
+//! scans put the same surface (each scan's mean offset from the neighbourhood's plane, the
+//! spread of those offsets), the mean plane variance (its smallest eigenvalue, given as an
+//! RMS thickness), and the mean map entropy of Droeschel and Behnke (the differential
+//! entropy of the neighbourhood's Gaussian, ½ ln |2πe Σ|, averaged). All are smaller for a
+//! better map of the same scene.
 //!
 //! Only neighbourhoods that spread in two directions count: a single scan line on a wall
 //! has no thickness to measure (its smallest eigenvalue is the line's own noise across
 //! the sweep plane, whatever the registration did).
 
-use nalgebra::{Point3, SymmetricEigen, Vector3};
+use nalgebra::Point3;
 use serde::{Deserialize, Serialize};
 
 use super::nearest::NearestPoints;
-use super::normals::covariance;
+use super::scatter::{PrincipalAxes, centroid_and_covariance};
 use crate::ConfigError;
 use crate::cloud::CloudPoint;
 
@@ -131,15 +133,13 @@ impl MapScore {
                 continue;
             }
             let neighbourhood = indices.iter().filter_map(|&i| positions_m.get(i));
-            let Some(sigma) = covariance(neighbourhood.clone(), indices.len()) else {
+            let Some((centroid, sigma)) = centroid_and_covariance(neighbourhood) else {
                 continue;
             };
-            let Some(eigen) = SymmetricEigen::try_new(sigma, f64::EPSILON, 1000) else {
+            let Some(PrincipalAxes { variances, axes }) = PrincipalAxes::of(sigma) else {
                 continue;
             };
-            let mut order = [0_usize, 1, 2];
-            order.sort_by(|&a, &b| eigen.eigenvalues[a].total_cmp(&eigen.eigenvalues[b]));
-            let [smallest, middle, largest] = order.map(|i| eigen.eigenvalues[i].max(0.0));
+            let [smallest, middle, largest] = variances;
             if middle < min_spread_m2 || smallest <= 0.0 {
                 continue;
             }
@@ -147,9 +147,7 @@ impl MapScore {
             entropy_sum += 0.5 * (gaussian.powi(3) * determinant).ln();
             variance_sum += smallest;
             scored += 1;
-            let normal = eigen.eigenvectors.column(order[0]).into_owned();
-            let centroid = neighbourhood.fold(Vector3::zeros(), |sum, p| sum + p.coords)
-                / indices.len() as f64;
+            let normal = axes[0];
             if let Some(spread_m2) = scan_offset_spread_m2(
                 indices
                     .iter()

@@ -32,6 +32,7 @@ mod outlier_rejection;
 pub(crate) mod pose_block;
 mod range_noise;
 mod robust_kernel;
+mod scatter;
 mod spread;
 mod step;
 

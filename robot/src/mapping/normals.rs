@@ -7,10 +7,11 @@
 //! they form in 3-d; neighbours on a line (a single level scan) define no plane and get no
 //! normal.
 
-use nalgebra::{Matrix3, Point3, SymmetricEigen, Unit, Vector3};
+use nalgebra::{Matrix3, Point3, Unit, Vector3};
 
 use super::Dof;
 use super::nearest::NearestPoints;
+use super::scatter::{PrincipalAxes, covariance};
 
 /// Smallest accepted ratio of the neighbours' second-largest to largest variance for a 3-d
 /// normal: below it they lie on a line and no plane is defined.
@@ -28,38 +29,13 @@ pub(super) fn estimate_normals(
         .iter()
         .map(|point_m| {
             let indices = tree.nearest_n(point_m, neighbours);
-            let neighbourhood = indices.iter().filter_map(|&i| points_m.get(i));
-            let covariance = covariance(neighbourhood, indices.len())?;
+            let covariance = covariance(indices.iter().filter_map(|&i| points_m.get(i)))?;
             match dof {
                 Dof::Planar => line_normal(&covariance),
                 Dof::Full6 => plane_normal(covariance),
             }
         })
         .collect()
-}
-
-/// Covariance of `count` points about their centroid, or `None` for fewer than 2 or a
-/// non-finite result.
-pub(super) fn covariance<'a>(
-    points_m: impl Iterator<Item = &'a Point3<f64>> + Clone,
-    count: usize,
-) -> Option<Matrix3<f64>> {
-    if count < 2 {
-        return None;
-    }
-    let n = count as f64;
-    let centroid = points_m
-        .clone()
-        .fold(Vector3::zeros(), |sum, p| sum + p.coords)
-        / n;
-    let covariance = points_m.fold(Matrix3::zeros(), |sum, p| {
-        let d = p.coords - centroid;
-        sum + d * d.transpose()
-    }) / n;
-    covariance
-        .iter()
-        .all(|c| c.is_finite())
-        .then_some(covariance)
 }
 
 /// Normal (in the x-y plane) of the line through points with this covariance: the
@@ -85,12 +61,10 @@ fn line_normal(covariance: &Matrix3<f64>) -> Option<Unit<Vector3<f64>>> {
 /// Normal of the plane through points with this covariance: the eigenvector of its
 /// smallest eigenvalue; `None` if the points lie on a line or coincide.
 fn plane_normal(covariance: Matrix3<f64>) -> Option<Unit<Vector3<f64>>> {
-    let eigen = SymmetricEigen::try_new(covariance, f64::EPSILON, 1000)?;
-    let mut order = [0_usize, 1, 2];
-    order.sort_by(|&a, &b| eigen.eigenvalues[a].total_cmp(&eigen.eigenvalues[b]));
-    let (middle, largest) = (eigen.eigenvalues[order[1]], eigen.eigenvalues[order[2]]);
+    let PrincipalAxes { variances, axes } = PrincipalAxes::of(covariance)?;
+    let [_, middle, largest] = variances;
     if !(largest > 0.0 && middle / largest >= MIN_PLANE_SPREAD_RATIO) {
         return None;
     }
-    Unit::try_new(eigen.eigenvectors.column(order[0]).into_owned(), 0.5)
+    Unit::try_new(axes[0], 0.5)
 }

@@ -63,7 +63,7 @@ impl DrivePlan {
     /// Checks the numbers; the error names the field within the plan's own table
     /// (`speed_mps`), which the caller puts its table in front of.
     pub fn validate(&self) -> Result<(), ConfigError> {
-        let positive = [
+        ConfigError::check_all_positive(&[
             ("speed_mps", self.speed_mps),
             ("distance_m", self.distance_m),
             ("scan_every_m", self.scan_every_m),
@@ -71,10 +71,7 @@ impl DrivePlan {
             ("control_interval_s", self.control_interval_s),
             ("tilt_time_constant_s", self.tilt_time_constant_s),
             ("effective_tread_factor", self.effective_tread_factor),
-        ];
-        for (name, value) in positive {
-            ConfigError::check_positive(name, value)?;
-        }
+        ])?;
         if !(self.low_above_top_mm.is_finite()
             && self.high_above_top_mm.is_finite()
             && self.low_above_top_mm < self.high_above_top_mm)

@@ -172,23 +172,19 @@ impl MappingReport {
         );
         for method in MappingMethod::ALL {
             if let Some(m) = self.mapping.get(&method) {
-                let offsets = m
-                    .map_score
-                    .scan_offset_rms_mm
-                    .map_or_else(|| "-".to_owned(), |v| format!("{v:.1}"));
                 let figure = |value: Option<f64>, width: usize| {
                     value.map_or_else(|| format!("{:>width$}", "-"), |v| format!("{v:width$.1}"))
                 };
                 let truth = m.truth.as_ref();
                 let _ = writeln!(
                     out,
-                    "{:<17} {}  {}  {}  {}  {:>10}  {:10}  {:8}",
+                    "{:<17} {}  {}  {}  {}  {}  {:10}  {:8}",
                     method.key(),
                     figure(truth.map(|t| t.ate_rms_mm), 10),
                     figure(truth.map(|t| t.final_drift_mm), 14),
                     figure(truth.map(|t| t.map_rms_mm), 10),
                     figure(truth.map(|t| t.map_p95_mm), 10),
-                    offsets,
+                    figure(m.map_score.scan_offset_rms_mm, 10),
                     m.registered_scans,
                     m.rejected_scans
                 );
@@ -228,7 +224,7 @@ impl MappingReport {
                 };
             }
         }
-        if self.ate_order.is_empty() {
+        if self.mapping.values().all(|m| m.truth.is_none()) {
             let _ = writeln!(
                 out,
                 "no ground truth: the trajectories and maps are not measured against it"
