@@ -295,6 +295,7 @@ fn mapping_report() -> MappingReport {
                 across: 0.9,
                 yaw: 0.8,
             }),
+            travel_angle_deg: None,
         }),
         ScanOutcome::Rejected {
             rejection: Rejection::InconsistentWithPrior {
@@ -327,6 +328,29 @@ fn mapping_report() -> MappingReport {
                 upper_m: 0.2,
             }
             .into(),
+        },
+        ScanOutcome::Registered(Registration {
+            model: ModelUsed::PoseGraph {
+                first: 0,
+                last: 1,
+                ties: 1,
+                dropped: 1,
+            },
+            iterations: 15,
+            rms_m: 0.005,
+            inlier_ratio: 0.85,
+            correction_m: 0.01,
+            correction_deg: 0.2,
+            prior_chi2: Some(2.5),
+            scene_share: None,
+            travel_angle_deg: Some(-0.25),
+        }),
+        ScanOutcome::Rejected {
+            rejection: Rejection::ContradictedByLaterScans {
+                chi2: 30.0,
+                max_chi2: 16.27,
+                dropped: 2,
+            },
         },
     ];
     let metrics = MethodMetrics {
@@ -450,6 +474,7 @@ fn reports_read_back_equal_and_keep_their_keys() {
         "icp_nearest",
         "icp_interpolated",
         "icp_local_map",
+        "icp_pose_graph",
     ] {
         assert!(methods.get(key).is_some(), "mapping has no '{key}'");
     }
@@ -475,6 +500,17 @@ fn reports_read_back_equal_and_keep_their_keys() {
     );
     assert_eq!(scans[4]["outcome"]["rejection"]["max_jump_m"], 0.25);
     assert_eq!(scans[5]["outcome"]["kind"], "model_failed");
+    assert_eq!(scans[6]["outcome"]["model"]["kind"], "pose_graph");
+    assert_eq!(scans[6]["outcome"]["model"]["dropped"], 1);
+    assert_eq!(scans[6]["outcome"]["travel_angle_deg"], -0.25);
+    assert_eq!(
+        scans[7]["outcome"]["rejection"]["kind"],
+        "contradicted_by_later_scans"
+    );
+    assert_eq!(
+        scans[7]["outcome"]["reason"],
+        "later scans contradicted its 2 registration(s): chi2 30.0 in the pose graph exceeds 16.3"
+    );
     let sensing: serde_json::Value = serde_json::from_str(
         &RunReport::Sensing(Box::new(sensing_report()))
             .to_json()

@@ -171,15 +171,16 @@ fn the_map_score_campaign_ranks_every_map_and_tells_the_odometry_from_the_regist
         "icp_nearest",
         "icp_interpolated",
         "icp_local_map",
+        "icp_pose_graph",
     ] {
         let r = rank(method, offsets, "map_rms_mm");
         println!("{method}: rho {} over {} maps", r["spearman"], r["maps"]);
         assert_eq!(r["maps"], 64, "{r}");
     }
     let all = rank("all", offsets, "map_rms_mm");
-    let rho = all["spearman"].as_f64().expect("defined over 256 maps");
+    let rho = all["spearman"].as_f64().expect("defined over 320 maps");
     println!("all: rho {rho:.2} over {} maps", all["maps"]);
-    assert_eq!(all["maps"], 256);
+    assert_eq!(all["maps"], 320);
     assert!(rho > 0.45, "rank correlation over all maps {rho:.2}");
     // In every cell the odometry's scans lie furthest apart.
     for cell in summary["cells"].as_array().expect("cells") {
@@ -189,7 +190,12 @@ fn the_map_score_campaign_ranks_every_map_and_tells_the_odometry_from_the_regist
                 .unwrap_or(f64::NAN)
         };
         let odometry = mean("odometry");
-        for method in ["icp_nearest", "icp_interpolated", "icp_local_map"] {
+        for method in [
+            "icp_nearest",
+            "icp_interpolated",
+            "icp_local_map",
+            "icp_pose_graph",
+        ] {
             println!(
                 "{}: odometry {odometry:.2} mm, {method} {:.2} mm",
                 cell["cell"],

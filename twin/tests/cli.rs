@@ -306,7 +306,8 @@ fn a_mapping_study_summarises_each_method_over_the_seeds() {
             "odometry",
             "icp_nearest",
             "icp_interpolated",
-            "icp_local_map"
+            "icp_local_map",
+            "icp_pose_graph"
         ]
     );
     let ate = |i: usize| methods[i]["ate_rms_mm"]["mean"].as_f64().expect("ATE");

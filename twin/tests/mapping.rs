@@ -110,6 +110,7 @@ fn the_corridor_run_measures_every_method_and_both_icp_methods_remove_the_drift(
         MappingMethod::IcpNearest,
         MappingMethod::IcpInterpolated,
         MappingMethod::IcpLocalMap,
+        MappingMethod::IcpPoseGraph,
     ] {
         assert_within(
             &format!("{method} ATE, mm"),
@@ -164,6 +165,7 @@ fn the_corridor_run_measures_every_method_and_both_icp_methods_remove_the_drift(
                 ModelUsed::Interpolated { .. } => "interpolated",
                 ModelUsed::NoBracket { .. } => "no_bracket",
                 ModelUsed::LocalMap { .. } => "local_map",
+                ModelUsed::PoseGraph { .. } => "pose_graph",
             },
             ScanOutcome::FirstScan => "first_scan",
             ScanOutcome::Odometry => "odometry",
@@ -351,6 +353,7 @@ fn a_robot_calibrated_on_a_known_scene_maps_the_corridor_within_25_mm() {
         MappingMethod::IcpNearest,
         MappingMethod::IcpInterpolated,
         MappingMethod::IcpLocalMap,
+        MappingMethod::IcpPoseGraph,
     ] {
         let (before, after) = (
             truth(&raw, method).ate_rms_mm,
@@ -360,6 +363,14 @@ fn a_robot_calibrated_on_a_known_scene_maps_the_corridor_within_25_mm() {
         assert_within(&format!("{method} calibrated ATE, mm"), after, 0.0, 25.0);
         assert!(after < before, "{method}: {before:.1} -> {after:.1} mm");
     }
+    // The pose graph, every scan tied to the four before it, places this robot best
+    // (measured 3.6..4.7 mm over the mirror's phases, the local map 4.3..6.8 mm).
+    assert_within(
+        "icp_pose_graph calibrated ATE, mm",
+        truth(&calibrated, MappingMethod::IcpPoseGraph).ate_rms_mm,
+        0.0,
+        12.0,
+    );
     // `twin study --calibrate-on` makes the same three steps for each seed's robot.
     let json = dir.path().join("study.json");
     let json_arg = json.display().to_string();

@@ -62,5 +62,6 @@ pub fn method(method: crawler_robot::mapper::MappingMethod) -> Rgba32 {
         MappingMethod::IcpNearest => Rgba32::from_rgb(60, 140, 250),
         MappingMethod::IcpInterpolated => Rgba32::from_rgb(250, 90, 200),
         MappingMethod::IcpLocalMap => Rgba32::from_rgb(60, 200, 120),
+        MappingMethod::IcpPoseGraph => Rgba32::from_rgb(240, 200, 40),
     }
 }

@@ -62,8 +62,21 @@ pub fn map_scans(
     let mut result = MapResult::new(method);
     for scan in scans {
         let added = mapper.add_scan(scan);
-        result.cloud.extend(added.points);
+        for revised in added.revised {
+            if let Some(earlier) = result
+                .scans
+                .iter_mut()
+                .rev()
+                .find(|s| s.index == revised.index)
+            {
+                *earlier = revised;
+            }
+        }
         result.scans.push(added.scan);
+    }
+    // The points last, at the final placements (icp_pose_graph revises earlier ones).
+    for (scan, mapped) in scans.iter().zip(&result.scans) {
+        result.cloud.extend(mapped.points_of(scan));
     }
     result
 }

@@ -3,7 +3,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::OdometryNoise;
+use super::{OdometryNoise, PoseGraphConfig};
 use crate::ConfigError;
 use crate::mapping::{IcpConfig, IcpError, InterpolatedModel, MapScoreConfig};
 
@@ -58,6 +58,9 @@ pub struct MapperConfig {
     /// the same surface, the walls' thickness, the mean map entropy). Default
     /// [`MapScoreConfig::default`].
     pub map_score: MapScoreConfig,
+    /// `icp_pose_graph`: its window and when a registration is dropped. Default
+    /// [`PoseGraphConfig::default`].
+    pub pose_graph: PoseGraphConfig,
 }
 
 impl Default for MapperConfig {
@@ -75,6 +78,7 @@ impl Default for MapperConfig {
             local_map_scans: 4,
             max_prior_chi2: 16.27,
             map_score: MapScoreConfig::default(),
+            pose_graph: PoseGraphConfig::default(),
         }
     }
 }
@@ -94,6 +98,9 @@ impl MapperConfig {
         if self.local_map_scans == 0 {
             return Err(ConfigError::new("local_map_scans", 0.0, "at least 1"));
         }
+        self.pose_graph
+            .validate()
+            .map_err(|err| err.in_table("pose_graph"))?;
         self.map_score
             .validate()
             .map_err(|err| err.in_table("map_score"))?;

@@ -16,15 +16,20 @@ pub enum MappingMethod {
     /// ICP against the last few earlier scans together (a local map), on the same core:
     /// the method beyond the paper, robust to one poor scan in the model.
     IcpLocalMap,
+    /// ICP against each of the last few earlier scans, every registration a tie in a
+    /// sliding window of poses solved with the odometry between the scans: a registration
+    /// the later scans contradict is dropped and the window's poses revised.
+    IcpPoseGraph,
 }
 
 impl MappingMethod {
     /// All of them, in the order reports list them.
-    pub const ALL: [Self; 4] = [
+    pub const ALL: [Self; 5] = [
         Self::Odometry,
         Self::IcpNearest,
         Self::IcpInterpolated,
         Self::IcpLocalMap,
+        Self::IcpPoseGraph,
     ];
 
     /// The report key.
@@ -34,6 +39,7 @@ impl MappingMethod {
             Self::IcpNearest => "icp_nearest",
             Self::IcpInterpolated => "icp_interpolated",
             Self::IcpLocalMap => "icp_local_map",
+            Self::IcpPoseGraph => "icp_pose_graph",
         }
     }
 }

@@ -2,7 +2,8 @@
 //! corrected by registering it against a model built from earlier scans; the map is all
 //! scans at their corrected poses. The methods share the code so that one run compares
 //! them: odometry only, ICP against the nearest-height earlier scan, ICP against the
-//! paper's interpolated model scan (eq. 2-8), and ICP against the last few scans together.
+//! paper's interpolated model scan (eq. 2-8), ICP against the last few scans together, and
+//! ICP against each of them in a sliding window of poses solved together.
 //! Every ICP method combines its registration with an odometry prior by information, so
 //! what the scene cannot fix stays with the odometry.
 //!
@@ -11,15 +12,19 @@
 
 mod batch;
 mod config;
+mod graph_config;
+mod graph_window;
 mod method;
 mod online;
 mod outcome;
+mod pose_graph;
 mod prior;
 mod registration;
 mod rejection;
 
 pub use batch::{MapResult, map_scans};
 pub use config::MapperConfig;
+pub use graph_config::PoseGraphConfig;
 pub use method::MappingMethod;
 pub use online::{AddedScan, MappedScan, Mapper};
 pub use outcome::{ModelError, ModelUsed, Registration, ScanOutcome, SceneShare};

@@ -3,10 +3,12 @@
 
 use nalgebra::{Isometry3, Matrix6, Point3};
 
+use super::graph_window::{GraphWindow, NewScan};
 use super::prior::planar_heading;
 use super::registration::{ScanPrior, register};
 use super::{MapperConfig, MappingMethod, ModelError, ModelUsed, ScanOutcome};
 use crate::cloud::CloudPoint;
+use crate::mapping::pose_block::inverse;
 use crate::mapping::{Bracket, ModelScan, PlacedScan, choose_bracket, nearest_height};
 use crate::sensing::RecordedScan;
 
@@ -23,6 +25,16 @@ pub struct MappedScan {
     pub outcome: ScanOutcome,
 }
 
+impl MappedScan {
+    /// `scan`'s valid beams as map points at this placement (`scan` is the recorded scan
+    /// this placement is of).
+    pub fn points_of(&self, scan: &RecordedScan) -> Vec<CloudPoint> {
+        scan.laser_points()
+            .map(|(step, p)| CloudPoint::new(self.map_from_laser * p, scan.index, step))
+            .collect()
+    }
+}
+
 /// What [`Mapper::add_scan`] gives back: the placement and the scan's points in the map.
 #[derive(Debug, Clone, PartialEq)]
 pub struct AddedScan {
@@ -30,6 +42,10 @@ pub struct AddedScan {
     pub scan: MappedScan,
     /// Its valid beams as map points, at the placed pose.
     pub points: Vec<CloudPoint>,
+    /// `icp_pose_graph` only: the earlier scans still in its window, as the new scan's ties
+    /// moved them (a dropped registration shows in their outcome); their points move with
+    /// them ([`MappedScan::points_of`]). Empty for the other methods.
+    pub revised: Vec<MappedScan>,
 }
 
 /// Places scans one by one by one [`MappingMethod`].
@@ -50,6 +66,8 @@ pub struct Mapper {
     /// The odometry pose of the previous scan and the covariance of its placement (about
     /// its sensor, map axes): where the next prior starts.
     previous: Option<(Isometry3<f64>, Matrix6<f64>)>,
+    /// `icp_pose_graph`'s sliding window.
+    window: GraphWindow,
 }
 
 impl Mapper {
@@ -62,6 +80,7 @@ impl Mapper {
             indices: Vec::new(),
             map_from_odometry: Isometry3::identity(),
             previous: None,
+            window: GraphWindow::new(&config),
         }
     }
 
@@ -101,12 +120,22 @@ impl Mapper {
             heading: planar_heading(&prior_base),
             covariance: Some(covariance),
         };
+        let finite = is_finite(&scan.map_from_base) && is_finite(&scan.base_from_laser);
+        if self.method == MappingMethod::IcpPoseGraph && finite {
+            return self.add_to_window(scan, prior_laser, &prior);
+        }
         let model = match self.method {
             MappingMethod::Odometry => Err(ScanOutcome::Odometry),
+            // A scan without a finite pose is tied to nothing.
+            MappingMethod::IcpPoseGraph => {
+                Err(failed(no_scan_in_window(self.config.model_window_m)))
+            }
             _ if self.placed.is_empty() => Err(ScanOutcome::FirstScan),
-            MappingMethod::IcpNearest => self.nearest_model(height_m, &prior_base),
-            MappingMethod::IcpInterpolated => self.interpolated_model(height_m, &prior_base),
-            MappingMethod::IcpLocalMap => self.local_map_model(&prior_base),
+            MappingMethod::IcpNearest => self.nearest_model(height_m, &prior_base).map_err(failed),
+            MappingMethod::IcpInterpolated => self
+                .interpolated_model(height_m, &prior_base)
+                .map_err(failed),
+            MappingMethod::IcpLocalMap => self.local_map_model(&prior_base).map_err(failed),
         };
         let (outcome, correction, posterior) = match model {
             Err(outcome) => (outcome, Isometry3::identity(), covariance),
@@ -137,29 +166,107 @@ impl Mapper {
         if matches!(outcome, ScanOutcome::Registered(_)) {
             self.map_from_odometry = map_from_base * scan.map_from_base.inverse();
         }
-        let points = points_in_laser
-            .iter()
-            .map(|(step, p)| CloudPoint::new(map_from_laser * p, scan.index, *step))
-            .collect();
-        // A scan whose pose is not finite cannot serve as a model: keeping it would fail
-        // every later scan's model too.
-        if is_finite(&map_from_base) && is_finite(&scan.base_from_laser) {
+        let mapped = MappedScan {
+            index: scan.index,
+            map_from_base,
+            map_from_laser,
+            outcome,
+        };
+        self.keep_as_model(scan, &mapped, height_m);
+        AddedScan {
+            points: mapped.points_of(scan),
+            scan: mapped,
+            revised: Vec::new(),
+        }
+    }
+
+    /// Keeps `scan` at `mapped` as a model for the next scans, at the sensor height of its
+    /// prior. A scan whose pose is not finite cannot serve as one: keeping it would fail
+    /// every later scan's model too.
+    fn keep_as_model(&mut self, scan: &RecordedScan, mapped: &MappedScan, height_m: f64) {
+        if is_finite(&mapped.map_from_base) && is_finite(&scan.base_from_laser) {
             self.placed.push(PlacedScan {
-                world_from_base: map_from_base,
+                world_from_base: mapped.map_from_base,
                 base_from_laser: scan.base_from_laser,
                 height_m,
-                points_in_laser_m: points_in_laser.into_iter().map(|(_, p)| p).collect(),
+                points_in_laser_m: scan.laser_points().map(|(_, p)| p).collect(),
             });
             self.indices.push(scan.index);
         }
+    }
+
+    /// `icp_pose_graph`: registers `scan` (its prior's sensor at `prior_laser`) against
+    /// each of the latest earlier scans in the window, ties them in, solves the window and
+    /// moves every scan in it to the solution.
+    fn add_to_window(
+        &mut self,
+        scan: &RecordedScan,
+        prior_laser: Isometry3<f64>,
+        prior: &ScanPrior,
+    ) -> AddedScan {
+        let prior_base = prior_laser * scan.base_from_laser.inverse();
+        let candidates: Vec<usize> = self
+            .candidates(&prior_base)
+            .into_iter()
+            .filter(|&i| self.window.contains(self.indices[i]))
+            .collect();
+        let take = self
+            .config
+            .pose_graph
+            .registrations_per_scan
+            .min(candidates.len());
+        let source: Vec<Point3<f64>> = scan.laser_points().map(|(_, p)| prior_laser * p).collect();
+        let mut registrations = Vec::new();
+        let mut rejection = None;
+        for &i in candidates[candidates.len() - take..].iter().rev() {
+            let model_scan = self.indices[i];
+            let model = self.placed[i].points_in_world_m();
+            let used = ModelUsed::Nearest { scan: model_scan };
+            match register(&source, &model, used, prior, &self.config) {
+                Ok(accepted) => registrations.push((model_scan, accepted)),
+                Err(err) => {
+                    rejection.get_or_insert(err);
+                }
+            }
+        }
+        let failure = match rejection {
+            _ if self.placed.is_empty() => ScanOutcome::FirstScan,
+            Some(rejection) => ScanOutcome::Rejected { rejection },
+            None => failed(no_scan_in_window(self.config.model_window_m)),
+        };
+        let new = NewScan {
+            index: scan.index,
+            odometry_base: scan.map_from_base,
+            base_from_laser: scan.base_from_laser,
+            prior_laser,
+            prior_information: prior
+                .covariance
+                .and_then(|c| inverse(&c, self.config.icp.dof)),
+            heading: prior.heading,
+        };
+        let mut window = self.window.add(new, registrations, failure, &self.config);
+        for revised in &window {
+            if let Some(i) = self.indices.iter().rposition(|&i| i == revised.index) {
+                self.placed[i].world_from_base = revised.map_from_base;
+            }
+        }
+        let newest = window.pop().unwrap_or(MappedScan {
+            index: scan.index,
+            map_from_base: prior_base,
+            map_from_laser: prior_laser,
+            outcome: ScanOutcome::FirstScan,
+        });
+        let covariance = self
+            .window
+            .newest_covariance(&self.config)
+            .unwrap_or_else(Matrix6::zeros);
+        self.previous = Some((scan.map_from_base, covariance));
+        self.map_from_odometry = newest.map_from_base * scan.map_from_base.inverse();
+        self.keep_as_model(scan, &newest, prior_laser.translation.z);
         AddedScan {
-            scan: MappedScan {
-                index: scan.index,
-                map_from_base,
-                map_from_laser,
-                outcome,
-            },
-            points,
+            points: newest.points_of(scan),
+            scan: newest,
+            revised: window,
         }
     }
 
@@ -188,7 +295,7 @@ impl Mapper {
         &self,
         height_m: f64,
         prior_base: &Isometry3<f64>,
-    ) -> Result<(ModelUsed, Vec<Point3<f64>>), ScanOutcome> {
+    ) -> Result<(ModelUsed, Vec<Point3<f64>>), ModelError> {
         let candidates = self.candidates(prior_base);
         match nearest_height(&self.heights(&candidates), height_m) {
             Ok(Some(nearest)) => {
@@ -200,8 +307,8 @@ impl Mapper {
                     self.placed[nearest].points_in_world_m(),
                 ))
             }
-            Ok(None) => Err(no_model_in_window(self.config.model_window_m)),
-            Err(err) => Err(model_failed(err.into())),
+            Ok(None) => Err(no_scan_in_window(self.config.model_window_m)),
+            Err(err) => Err(err.into()),
         }
     }
 
@@ -209,12 +316,12 @@ impl Mapper {
     fn local_map_model(
         &self,
         prior_base: &Isometry3<f64>,
-    ) -> Result<(ModelUsed, Vec<Point3<f64>>), ScanOutcome> {
+    ) -> Result<(ModelUsed, Vec<Point3<f64>>), ModelError> {
         let candidates = self.candidates(prior_base);
         let take = self.config.local_map_scans.min(candidates.len());
         let chosen = &candidates[candidates.len() - take..];
         let (Some(&first), Some(&last)) = (chosen.first(), chosen.last()) else {
-            return Err(no_model_in_window(self.config.model_window_m));
+            return Err(no_scan_in_window(self.config.model_window_m));
         };
         let points = chosen
             .iter()
@@ -236,7 +343,7 @@ impl Mapper {
         &self,
         height_m: f64,
         prior_base: &Isometry3<f64>,
-    ) -> Result<(ModelUsed, Vec<Point3<f64>>), ScanOutcome> {
+    ) -> Result<(ModelUsed, Vec<Point3<f64>>), ModelError> {
         let candidates = self.candidates(prior_base);
         match choose_bracket(&self.heights(&candidates), height_m) {
             Ok(Bracket::Interpolated { lower, upper, .. }) => {
@@ -247,7 +354,7 @@ impl Mapper {
                     height_m,
                     self.config.interpolation,
                 )
-                .map_err(|err| model_failed(err.into()))?;
+                .map_err(ModelError::from)?;
                 Ok((
                     ModelUsed::Interpolated {
                         lower: self.indices[lower],
@@ -266,8 +373,8 @@ impl Mapper {
                     self.placed[nearest].points_in_world_m(),
                 ))
             }
-            Ok(Bracket::Empty) => Err(no_model_in_window(self.config.model_window_m)),
-            Err(err) => Err(model_failed(err.into())),
+            Ok(Bracket::Empty) => Err(no_scan_in_window(self.config.model_window_m)),
+            Err(err) => Err(err.into()),
         }
     }
 }
@@ -278,10 +385,11 @@ fn is_finite(pose: &Isometry3<f64>) -> bool {
 }
 
 /// No earlier scan stood within the window.
-fn no_model_in_window(window_m: f64) -> ScanOutcome {
-    model_failed(ModelError::NoScanInWindow { window_m })
+fn no_scan_in_window(window_m: f64) -> ModelError {
+    ModelError::NoScanInWindow { window_m }
 }
 
-fn model_failed(error: ModelError) -> ScanOutcome {
+/// No model: the scan keeps its prior, and the outcome says why.
+fn failed(error: ModelError) -> ScanOutcome {
     ScanOutcome::ModelFailed { error }
 }

@@ -38,6 +38,18 @@ pub enum ModelUsed {
         /// How many.
         scans: u32,
     },
+    /// Each of several earlier scans on its own, every registration a tie in the window
+    /// of poses solved together.
+    PoseGraph {
+        /// The earliest scan registered against.
+        first: u32,
+        /// The latest.
+        last: u32,
+        /// Registrations kept as ties.
+        ties: u32,
+        /// Registrations accepted at first and dropped later, contradicted by the window.
+        dropped: u32,
+    },
 }
 
 /// Why no model could be built for a scan.
@@ -81,6 +93,11 @@ pub struct Registration {
     /// Which directions the scene fixed and which the prior held; absent without a prior.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub scene_share: Option<SceneShare>,
+    /// `icp_pose_graph` only: the angle its window estimated, when the scan was added,
+    /// from the direction the odometry says the robot travelled to the one the sensor saw
+    /// (the tracks' crab less the sensor's mount yaw), deg.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub travel_angle_deg: Option<f64>,
 }
 
 /// What became of one scan.

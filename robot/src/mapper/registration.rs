@@ -22,13 +22,25 @@ pub(super) struct ScanPrior {
     pub(super) covariance: Option<Matrix6<f64>>,
 }
 
-/// An accepted registration: the record, the correction to apply to the prior, and the
-/// covariance of the corrected pose (prior and scene combined).
+/// An accepted registration: the record, the correction to apply to the prior, the
+/// covariance of the corrected pose (prior and scene combined), and what the scene alone
+/// said.
 #[derive(Debug)]
 pub(super) struct Accepted {
     pub(super) registration: Registration,
     pub(super) correction: Isometry3<f64>,
     pub(super) covariance: Option<Matrix6<f64>>,
+    pub(super) scene: SceneMeasurement,
+}
+
+/// The registration's answer without the prior, in the directions the scene constrains:
+/// how it would have moved the prior's sensor (`[x, y, z, rotation]`, map axes) and its
+/// information (zero in the directions left out). A tie in the mapper's pose graph, where
+/// the odometry enters once, as its own tie.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(super) struct SceneMeasurement {
+    pub(super) moved: Vector6<f64>,
+    pub(super) information: Matrix6<f64>,
 }
 
 /// Registers `source` (the scan at its prior, map frame) onto `model` from `prior`: the
@@ -95,6 +107,14 @@ pub(super) fn register(
             max_jump_deg: config.max_jump_deg,
         });
     }
+    let scene = scene_measurement(
+        &correction,
+        sensor_m,
+        &result.information,
+        prior_information.as_ref(),
+        dof,
+        config.icp.min_constraint_ratio,
+    );
     let (prior_chi2, share, covariance) = match prior_information {
         Some(information) => {
             let chi2 = innovation_chi2(
@@ -128,10 +148,40 @@ pub(super) fn register(
             correction_deg,
             prior_chi2,
             scene_share: share,
+            travel_angle_deg: None,
         },
         correction,
         covariance,
+        scene,
     })
+}
+
+/// The scene's own answer behind `correction` (the combined answer, about `sensor_m`): to
+/// first order `x_s = H⁺ (H + Λ) x` (H the scene's information, Λ the prior's), over the
+/// directions whose scene information is at least `floor` times the strongest (in weaker
+/// ones the prior decided and `x_s` would only magnify the ICP's stopping tolerance).
+fn scene_measurement(
+    correction: &Isometry3<f64>,
+    sensor_m: Point3<f64>,
+    scene: &Matrix6<f64>,
+    prior: Option<&Matrix6<f64>>,
+    dof: Dof,
+    floor: f64,
+) -> SceneMeasurement {
+    let fused = correction_vector(correction, sensor_m);
+    let scene_inverse = pseudo_inverse(scene, dof, floor).unwrap_or_else(Matrix6::zeros);
+    let combined = prior.map_or(*scene, |prior| scene + prior);
+    SceneMeasurement {
+        moved: scene_inverse * (combined * fused),
+        information: scene * scene_inverse * scene,
+    }
+}
+
+/// `correction` as the motion of `sensor_m` and the rotation vector, `[x, y, z, rotation]`.
+fn correction_vector(correction: &Isometry3<f64>, sensor_m: Point3<f64>) -> Vector6<f64> {
+    let moved = correction * sensor_m - sensor_m;
+    let turned = correction.rotation.scaled_axis();
+    Vector6::new(moved.x, moved.y, moved.z, turned.x, turned.y, turned.z)
 }
 
 /// How far the scene's own answer lies from the prior, in their combined uncertainty: the
@@ -147,9 +197,7 @@ fn innovation_chi2(
     prior: &Matrix6<f64>,
     dof: Dof,
 ) -> f64 {
-    let moved = correction * sensor_m - sensor_m;
-    let turned = correction.rotation.scaled_axis();
-    let fused = Vector6::new(moved.x, moved.y, moved.z, turned.x, turned.y, turned.z);
+    let fused = correction_vector(correction, sensor_m);
     let scene_inverse = pseudo_inverse(scene, dof, 1e-9).unwrap_or_else(Matrix6::zeros);
     let scene_only = scene_inverse * ((scene + prior) * fused);
     let Some(prior_covariance) = inverse(prior, dof) else {

@@ -57,6 +57,17 @@ pub enum Rejection {
         /// The largest accepted rotation, deg.
         max_jump_deg: f64,
     },
+    /// Accepted at first, then contradicted: once later scans were tied in, the pose graph
+    /// could not place the scan where its registrations said, and every one of them was
+    /// dropped (the scan moved with the odometry and the other scans' ties instead).
+    ContradictedByLaterScans {
+        /// The last dropped registration's squared Mahalanobis residual in the window.
+        chi2: f64,
+        /// The largest accepted ([`PoseGraphConfig::max_tie_chi2`](super::PoseGraphConfig)).
+        max_chi2: f64,
+        /// The registrations dropped.
+        dropped: u32,
+    },
 }
 
 impl std::fmt::Display for Rejection {
@@ -103,6 +114,15 @@ impl std::fmt::Display for Rejection {
                  {max_jump_deg:.1} deg",
                 correction_m * 1e3,
                 max_jump_m * 1e3
+            ),
+            Self::ContradictedByLaterScans {
+                chi2,
+                max_chi2,
+                dropped,
+            } => write!(
+                f,
+                "later scans contradicted its {dropped} registration(s): chi2 {chi2:.1} in the \
+                 pose graph exceeds {max_chi2:.1}"
             ),
         }
     }

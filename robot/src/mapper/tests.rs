@@ -304,12 +304,26 @@ fn the_incremental_mapper_places_each_scan_as_the_batch_does() {
     for method in MappingMethod::ALL {
         let batch = map_scans(&scans, method, &config);
         let mut mapper = Mapper::new(method, config);
+        let mut online: Vec<MappedScan> = Vec::new();
         let mut points = 0;
-        for (scan, placed) in scans.iter().zip(&batch.scans) {
+        for scan in &scans {
             let added = mapper.add_scan(scan);
-            assert_eq!(&added.scan, placed, "{method}: scan {}", scan.index);
+            // icp_pose_graph moves earlier scans as later ones come; the others never do.
+            assert_eq!(
+                added.revised.is_empty(),
+                method != MappingMethod::IcpPoseGraph || online.is_empty(),
+                "{method}: scan {} revised {:?}",
+                scan.index,
+                added.revised
+            );
+            for revised in added.revised {
+                let earlier = online.iter_mut().find(|s| s.index == revised.index);
+                *earlier.unwrap_or_else(|| panic!("{method}: revised an unknown scan")) = revised;
+            }
+            online.push(added.scan);
             points += added.points.len();
         }
+        assert_eq!(online, batch.scans, "{method}");
         assert_eq!(points, batch.cloud.len(), "{method}: every point");
         assert_eq!(mapper.len(), scans.len());
     }
@@ -476,4 +490,48 @@ fn the_world_pose_reading_also_moves_the_model_by_a_share_of_the_travel() {
             "world - arm reading: {shift:?}"
         );
     }
+}
+
+#[test]
+fn the_pose_graph_ties_each_scan_to_the_earlier_ones_and_removes_the_odometry_error() {
+    let scans = [
+        recorded(0, (0.0, 0.0, 0.0), 0.2, (0.0, 0.0, 0.0)),
+        recorded(1, (0.4, 0.0, 0.0), 0.4, (0.03, -0.02, 1.0)),
+        recorded(2, (0.8, 0.0, 0.0), 0.3, (0.05, 0.03, -1.5)),
+        recorded(3, (1.2, 0.0, 0.0), 0.25, (0.02, 0.04, 0.5)),
+    ];
+    let config = loose_prior();
+    let odometry = map_scans(&scans, MappingMethod::Odometry, &config);
+    let graph = map_scans(&scans, MappingMethod::IcpPoseGraph, &config);
+    for (i, scan) in graph.scans.iter().enumerate().skip(1) {
+        let ScanOutcome::Registered(registration) = &scan.outcome else {
+            panic!("scan {i}: {:?}", scan.outcome);
+        };
+        // Tied to every earlier scan (up to four), none dropped.
+        let ties = u32::try_from(i).unwrap_or(u32::MAX);
+        assert_eq!(
+            registration.model,
+            ModelUsed::PoseGraph {
+                first: 0,
+                last: ties - 1,
+                ties,
+                dropped: 0
+            }
+        );
+        assert!(registration.travel_angle_deg.is_some());
+    }
+    for (i, truth_x) in [(1, 0.4), (2, 0.8), (3, 1.2)] {
+        let error_m = position_error_m(&graph.scans[i], (truth_x, 0.0));
+        let odometry_m = position_error_m(&odometry.scans[i], (truth_x, 0.0));
+        println!(
+            "scan {i}: odometry {:.1} mm, pose graph {:.2} mm",
+            odometry_m * 1e3,
+            error_m * 1e3
+        );
+        assert!(
+            error_m < 0.005 && error_m < odometry_m / 5.0,
+            "scan {i}: {error_m} m"
+        );
+    }
+    assert_eq!(graph.cloud.len(), odometry.cloud.len(), "every valid beam");
 }
