@@ -46,6 +46,14 @@ pub enum Bench {
         /// Registrations per batch.
         batch: u32,
     },
+    /// The mapper on one run's scans: each method's cost per scan (the scenario is run
+    /// once, its scans then mapped `runs` times by each method).
+    Mapper {
+        /// A scenario with a `[mapping]` table.
+        scenario: PathBuf,
+        /// Number of timed mappings per method.
+        runs: usize,
+    },
     /// Whole experiments (`twin run`, with the sinks `open_sinks` opens on the folder
     /// out/bench/<name>): wall time and real-time factor.
     Run {
@@ -78,8 +86,54 @@ pub fn run(bench: &Bench, open_sinks: &OpenSinks<'_>) -> Result<String> {
             runs,
             batch,
         } => icp(*point_to_point, *runs, *batch),
+        Bench::Mapper { scenario, runs } => mapper(scenario, *runs),
         Bench::Run { scenarios, runs } => experiments(scenarios, *runs, open_sinks),
     }
+}
+
+fn mapper(path: &Path, runs: usize) -> Result<String> {
+    use crawler_robot::mapper::{MappingMethod, map_scans};
+    at_least_one("--runs", runs)?;
+    let experiment = Experiment::load(path)?;
+    let spec = experiment.scenario().mapping.clone().ok_or_else(|| {
+        Error::setting(
+            "scenario",
+            format!("{} has no [mapping] table to map", path.display()),
+        )
+    })?;
+    let outcome = experiment.run(&Backend::Twin, Vec::new())?;
+    let scans = outcome
+        .lines
+        .iter()
+        .map(crate::formats::ScanLine::to_recorded)
+        .collect::<Result<Vec<_>>>()?;
+    if scans.is_empty() {
+        return Err(Error::setting("scenario", "its run recorded no scan"));
+    }
+    let per_scan = scans.len() as f64;
+    let mut lines = vec![format!(
+        "the mapper on the {} scans of one run of {}, one core, per scan:",
+        scans.len(),
+        path.display()
+    )];
+    for method in MappingMethod::ALL {
+        let mut per_scan_ms: Vec<f64> = (0..runs)
+            .map(|_| {
+                let start = Instant::now();
+                let _ = std::hint::black_box(map_scans(&scans, method, &spec.mapper));
+                start.elapsed().as_secs_f64() * 1e3 / per_scan
+            })
+            .collect();
+        let stats = Stats::of(&mut per_scan_ms);
+        lines.push(format!(
+            "  {:18} median {:.2} ms (min {:.2}, max {:.2}) over {runs} mappings",
+            method.key(),
+            stats.median,
+            stats.min,
+            stats.max
+        ));
+    }
+    Ok(lines.join("\n"))
 }
 
 fn physics(path: &Path, sim_s: f64, runs: usize) -> Result<String> {

@@ -286,6 +286,16 @@ enum BenchCommand {
         #[arg(long, default_value_t = 10)]
         batch: u32,
     },
+    /// The mapper on one run's scans: each method's cost per scan (the scenario is run
+    /// once, its scans then mapped `--runs` times by each method).
+    Mapper {
+        /// A scenario with a `[mapping]` table.
+        #[arg(default_value = "scenarios/corridor.toml")]
+        scenario: PathBuf,
+        /// Number of timed mappings per method.
+        #[arg(long, default_value_t = 11)]
+        runs: usize,
+    },
     /// Whole experiments (`twin run`, outputs written under out/bench/): wall time and
     /// real-time factor.
     Run {
@@ -336,6 +346,7 @@ impl BenchCommand {
                 runs,
                 batch,
             },
+            Self::Mapper { scenario, runs } => bench::Bench::Mapper { scenario, runs },
             Self::Run {
                 scenarios, runs, ..
             } => bench::Bench::Run { scenarios, runs },
