@@ -122,7 +122,7 @@ impl Mapper {
         };
         let finite = is_finite(&scan.map_from_base) && is_finite(&scan.base_from_laser);
         if self.method == MappingMethod::IcpPoseGraph && finite {
-            return self.add_to_window(scan, prior_laser, &prior);
+            return self.add_to_window(scan, prior_base, prior_laser, &prior);
         }
         let model = match self.method {
             MappingMethod::Odometry => Err(ScanOutcome::Odometry),
@@ -195,16 +195,16 @@ impl Mapper {
         }
     }
 
-    /// `icp_pose_graph`: registers `scan` (its prior's sensor at `prior_laser`) against
+    /// `icp_pose_graph`: registers `scan` (at its prior, `prior_base` and `prior_laser`) against
     /// each of the latest earlier scans in the window, ties them in, solves the window and
     /// moves every scan in it to the solution.
     fn add_to_window(
         &mut self,
         scan: &RecordedScan,
+        prior_base: Isometry3<f64>,
         prior_laser: Isometry3<f64>,
         prior: &ScanPrior,
     ) -> AddedScan {
-        let prior_base = prior_laser * scan.base_from_laser.inverse();
         let candidates: Vec<usize> = self
             .candidates(&prior_base)
             .into_iter()
