@@ -6,7 +6,8 @@
 //!
 //! Besides the poses the window estimates one more unknown: the angle between the
 //! direction the odometry says the robot travelled and the direction the sensor saw it
-//! travel (the sensor's mount yaw, the tracks' crab while turning). Without it the window
+//! travel (the sensor's mount yaw; a turn the odometry missed, which moves a sensor ahead of
+//! the turn's centre sideways). Without it the window
 //! explains a sensor that sees itself move a little sideways on every step by bending the
 //! heading, scan after scan.
 
