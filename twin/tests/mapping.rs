@@ -364,12 +364,21 @@ fn a_robot_calibrated_on_a_known_scene_maps_the_corridor_within_25_mm() {
         assert!(after < before, "{method}: {before:.1} -> {after:.1} mm");
     }
     // The pose graph, every scan tied to the four before it, places this robot best
-    // (measured 3.6..4.7 mm over the mirror's phases, the local map 4.3..6.8 mm).
+    // (measured 3.6..4.7 mm over the mirror's phases, the local map 4.3..6.8 mm); and even
+    // uncalibrated, for its window finds the mount's yaw as the angle between the travel
+    // the odometry gives and the one the sensor sees, and turns the map back by it
+    // (measured 5.5 mm, where every other method is at 36..40 mm).
     assert_within(
         "icp_pose_graph calibrated ATE, mm",
         truth(&calibrated, MappingMethod::IcpPoseGraph).ate_rms_mm,
         0.0,
         12.0,
+    );
+    assert_within(
+        "icp_pose_graph uncalibrated ATE, mm",
+        truth(&raw, MappingMethod::IcpPoseGraph).ate_rms_mm,
+        0.0,
+        15.0,
     );
     // `twin study --calibrate-on` makes the same three steps for each seed's robot.
     let json = dir.path().join("study.json");

@@ -4,7 +4,7 @@
 
 use nalgebra::{Isometry3, Matrix6, UnitQuaternion, Vector3};
 
-use super::pose_graph::{PoseGraph, Tie, TieKind};
+use super::pose_graph::{PoseGraph, Tie, TieKind, Travel};
 use super::registration::Accepted;
 use super::{
     MappedScan, MapperConfig, ModelUsed, Registration, Rejection, ScanOutcome, SceneShare,
@@ -81,6 +81,9 @@ impl GraphWindow {
             None => failure,
         };
         self.graph.push_node(new.index, new.prior_laser);
+        if self.scans.is_empty() && matches!(outcome, ScanOutcome::FirstScan) {
+            self.graph.anchor_first(new.prior_laser);
+        }
         if let Some(previous) = self.scans.last() {
             let covariance = config.odometry_noise.covariance_between(
                 &previous.odometry_base,
@@ -96,6 +99,11 @@ impl GraphWindow {
                     from_to: from.inverse() * to,
                     information,
                     kind: TieKind::Odometry,
+                    travel: Some(Travel {
+                        base_from_to: previous.odometry_base.inverse() * new.odometry_base,
+                        from_laser: previous.base_from_laser,
+                        to_laser: new.base_from_laser,
+                    }),
                 });
             }
         }
@@ -114,6 +122,7 @@ impl GraphWindow {
                 from_to: model_laser.inverse() * seen,
                 information: scene.information,
                 kind: TieKind::Registration,
+                travel: None,
             });
         }
         self.scans.push(WindowScan {

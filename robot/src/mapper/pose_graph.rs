@@ -20,6 +20,10 @@ use crate::mapping::pose_block::{block, mask, mask_matrix};
 /// degree of its answer, where two steps already agree to a micrometre.
 const ITERATIONS: usize = 4;
 
+/// The information that holds the anchor, m⁻² and rad⁻²: a micrometre (a microradian),
+/// next to the ties' millimetres, yet finite, so the normal equations stay one system.
+const ANCHOR_INFORMATION: f64 = 1e12;
+
 /// What measured a tie.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub(super) enum TieKind {
@@ -43,6 +47,37 @@ pub(super) struct Tie {
     pub(super) information: Matrix6<f64>,
     /// What measured it.
     pub(super) kind: TieKind,
+    /// An odometry tie's travel, to turn by the heading change the odometry missed.
+    pub(super) travel: Option<Travel>,
+}
+
+/// How the odometry moved the robot between two scans and where the sensor sat on it at
+/// each: the tie's `from_to` is `from_laser⁻¹ base_from_to to_laser`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(super) struct Travel {
+    /// The later base in the earlier one, as the odometry has it.
+    pub(super) base_from_to: Isometry3<f64>,
+    /// The laser on the robot at the earlier scan.
+    pub(super) from_laser: Isometry3<f64>,
+    /// ... and at the later one.
+    pub(super) to_laser: Isometry3<f64>,
+}
+
+impl Travel {
+    /// Where the later sensor stands in the earlier one's frame had the robot turned by
+    /// `missed_rad` more than the odometry says, evenly along the way: the chord of the
+    /// travel turns by half of it, and the later sensor with the whole.
+    fn sensor_translation(&self, missed_rad: f64) -> Vector3<f64> {
+        let half = UnitQuaternion::from_axis_angle(&Vector3::z_axis(), 0.5 * missed_rad);
+        let whole = UnitQuaternion::from_axis_angle(&Vector3::z_axis(), missed_rad);
+        let base = Isometry3::from_parts(
+            (half * self.base_from_to.translation.vector).into(),
+            whole * self.base_from_to.rotation,
+        );
+        (self.from_laser.inverse() * base * self.to_laser)
+            .translation
+            .vector
+    }
 }
 
 /// The window: nodes in scan order, the oldest held fixed (the gauge), their ties, and the
@@ -57,6 +92,10 @@ pub(super) struct PoseGraph {
     crab_rad: f64,
     /// The information of the zero-mean prior on `crab_rad`, rad⁻².
     crab_prior: f64,
+    /// While the run's first scan is the oldest node: where the odometry put its sensor.
+    /// The node stays there but for its heading, which is the start's turned back by the
+    /// travel angle (a sensor whose mount is turned sees the travel turned the other way).
+    anchor: Option<Isometry3<f64>>,
 }
 
 impl PoseGraph {
@@ -67,7 +106,21 @@ impl PoseGraph {
             ties: Vec::new(),
             crab_rad: 0.0,
             crab_prior: 1.0 / (crab_sigma_rad * crab_sigma_rad),
+            anchor: None,
         }
+    }
+
+    /// Holds the oldest node (the run's first scan, its sensor at `start` by the odometry)
+    /// at `start` but for its heading, which is the start's less the travel angle: the map
+    /// then faces where the robot did, whatever the sensor's mount yaw, until the first
+    /// scan leaves the window.
+    pub(super) fn anchor_first(&mut self, start: Isometry3<f64>) {
+        self.anchor = Some(start);
+    }
+
+    /// The first free node: 0 while the anchor's heading is free, 1 otherwise.
+    fn first_free(&self) -> usize {
+        usize::from(self.anchor.is_none())
     }
 
     /// The estimated angle from the odometry's travel to the sensor's, rad.
@@ -108,6 +161,7 @@ impl PoseGraph {
     pub(super) fn keep_latest(&mut self, nodes: usize) {
         while self.nodes.len() > nodes.max(1) {
             let (gone, _) = self.nodes.remove(0);
+            self.anchor = None;
             self.ties.retain(|t| t.from != gone && t.to != gone);
         }
     }
@@ -120,7 +174,10 @@ impl PoseGraph {
         let from = self.pose(tie.from)?;
         let to = self.pose(tie.to)?;
         let predicted = from * tie.from_to;
-        let mut lever = predicted.translation.vector - from.translation.vector;
+        let mut lever = match &tie.travel {
+            Some(travel) => from.rotation * travel.sensor_translation(self.missed_turn(tie)?),
+            None => predicted.translation.vector - from.translation.vector,
+        };
         if tie.kind == TieKind::Odometry {
             lever = UnitQuaternion::from_axis_angle(&Vector3::z_axis(), self.crab_rad) * lever;
         }
@@ -130,6 +187,29 @@ impl PoseGraph {
             Vector6::new(moved.x, moved.y, moved.z, turned.x, turned.y, turned.z),
             lever,
         ))
+    }
+
+    /// How much more the window turns the robot between a tie's two scans than the tie
+    /// says, rad (about the map's z axis).
+    fn missed_turn(&self, tie: &Tie) -> Option<f64> {
+        let from = self.pose(tie.from)?;
+        let to = self.pose(tie.to)?;
+        let window = (to.rotation * from.rotation.inverse()).scaled_axis().z;
+        let measured = (from.rotation * tie.from_to.rotation * from.rotation.inverse())
+            .scaled_axis()
+            .z;
+        Some(window - measured)
+    }
+
+    /// How an odometry tie's predicted sensor position moves per radian of missed turn
+    /// (map axes), by a central difference.
+    fn lever_per_missed_turn(&self, tie: &Tie, travel: &Travel) -> Option<Vector3<f64>> {
+        const STEP_RAD: f64 = 1e-6;
+        let from = self.pose(tie.from)?;
+        let missed = self.missed_turn(tie)?;
+        let crab = UnitQuaternion::from_axis_angle(&Vector3::z_axis(), self.crab_rad);
+        let at = |e: f64| crab * (from.rotation * travel.sensor_translation(e));
+        Some((at(missed + STEP_RAD) - at(missed - STEP_RAD)) / (2.0 * STEP_RAD))
     }
 
     /// The tie's squared Mahalanobis residual under its own information.
@@ -208,7 +288,12 @@ impl PoseGraph {
     /// `-J'Λr`. `None` with no free node or a non-finite entry.
     fn normal_equations(&self, dof: Dof) -> Option<(DMatrix<f64>, DVector<f64>)> {
         let unknowns = dof.unknowns();
-        let free = self.nodes.len().checked_sub(1).filter(|&n| n > 0)?;
+        let first_free = self.first_free();
+        let free = self
+            .nodes
+            .len()
+            .checked_sub(first_free)
+            .filter(|&n| n > 0)?;
         // The travel angle is the last unknown, held by its prior.
         let crab = free * unknowns.len();
         let size = crab + 1;
@@ -216,6 +301,31 @@ impl PoseGraph {
         let mut gradient = DVector::zeros(size);
         normal[(crab, crab)] = self.crab_prior;
         gradient[crab] = -self.crab_prior * self.crab_rad;
+        if let (Some(start), Some((_, first))) = (self.anchor, self.nodes.first()) {
+            let moved = first.translation.vector - start.translation.vector;
+            let turned = (first.rotation * start.rotation.inverse()).scaled_axis();
+            let r = Vector6::new(
+                moved.x,
+                moved.y,
+                moved.z,
+                turned.x,
+                turned.y,
+                turned.z + self.crab_rad,
+            );
+            let r = mask(r, dof);
+            let information = mask_matrix(Matrix6::identity() * ANCHOR_INFORMATION, dof);
+            for (k, value) in block_vector(&(information * r), dof).iter().enumerate() {
+                gradient[k] -= value;
+            }
+            let mut view = normal.view_mut((0, 0), (unknowns.len(), unknowns.len()));
+            view += &block(&information, dof);
+            // Its heading residual moves with the travel angle one for one.
+            let yaw = unknowns.iter().position(|&i| i == 5)?;
+            normal[(crab, crab)] += ANCHOR_INFORMATION;
+            gradient[crab] -= ANCHOR_INFORMATION * r[5];
+            normal[(yaw, crab)] += ANCHOR_INFORMATION;
+            normal[(crab, yaw)] += ANCHOR_INFORMATION;
+        }
         for tie in &self.ties {
             let (r, lever) = self.residual(tie)?;
             let information = mask_matrix(tie.information, dof);
@@ -226,9 +336,19 @@ impl PoseGraph {
             jacobian_from
                 .fixed_view_mut::<3, 3>(0, 3)
                 .copy_from(&skew(&lever));
+            let mut jacobian_to = Matrix6::identity();
+            if let Some(travel) = &tie.travel {
+                // Turning either scan changes the turn the odometry missed, and so the
+                // travel's chord and the later sensor's place on the robot.
+                let per_turn = self.lever_per_missed_turn(tie, travel)?;
+                for row in 0..3 {
+                    jacobian_to[(row, 5)] -= per_turn[row];
+                    jacobian_from[(row, 5)] += per_turn[row];
+                }
+            }
             let blocks = [
                 (self.position(tie.from)?, jacobian_from),
-                (self.position(tie.to)?, Matrix6::identity()),
+                (self.position(tie.to)?, jacobian_to),
             ];
             if tie.kind == TieKind::Odometry {
                 // Turning the travel moves the predicted position across it.
@@ -238,7 +358,9 @@ impl PoseGraph {
                 normal[(crab, crab)] += column.dot(&weighted);
                 gradient[crab] -= weighted.dot(&r);
                 for &(a, ja) in &blocks {
-                    let Some(a) = a.checked_sub(1) else { continue };
+                    let Some(a) = a.checked_sub(first_free) else {
+                        continue;
+                    };
                     let cross = block_vector(&(ja.transpose() * weighted), dof);
                     for (k, value) in cross.iter().enumerate() {
                         normal[(a * unknowns.len() + k, crab)] += value;
@@ -247,14 +369,18 @@ impl PoseGraph {
                 }
             }
             for &(a, ja) in &blocks {
-                let Some(a) = a.checked_sub(1) else { continue };
+                let Some(a) = a.checked_sub(first_free) else {
+                    continue;
+                };
                 let weighted = ja.transpose() * information;
                 let g = block_vector(&(weighted * r), dof);
                 for (k, value) in g.iter().enumerate() {
                     gradient[a * unknowns.len() + k] -= value;
                 }
                 for &(b, jb) in &blocks {
-                    let Some(b) = b.checked_sub(1) else { continue };
+                    let Some(b) = b.checked_sub(first_free) else {
+                        continue;
+                    };
                     let h = block(&(weighted * jb), dof);
                     let (ra, rb) = (a * unknowns.len(), b * unknowns.len());
                     let mut view = normal.view_mut((ra, rb), (unknowns.len(), unknowns.len()));
@@ -273,7 +399,8 @@ impl PoseGraph {
         if let Some(turn) = step.as_slice().last() {
             self.crab_rad += turn;
         }
-        for (n, node) in self.nodes.iter_mut().skip(1).enumerate() {
+        let first_free = self.first_free();
+        for (n, node) in self.nodes.iter_mut().skip(first_free).enumerate() {
             let mut delta = Vector6::zeros();
             for (k, &i) in unknowns.iter().enumerate() {
                 delta[i] = step[n * unknowns.len() + k];
@@ -350,6 +477,7 @@ mod tests {
                 from_to: odometry,
                 information: information(2.0, 0.8),
                 kind: TieKind::Odometry,
+                travel: None,
             });
             for from in to.saturating_sub(3)..to {
                 graph.add_tie(Tie {
@@ -358,6 +486,7 @@ mod tests {
                     from_to: truth[from as usize].inverse() * truth[to as usize],
                     information: information(2.0, 0.2),
                     kind: TieKind::Registration,
+                    travel: None,
                 });
             }
         }
@@ -415,5 +544,54 @@ mod tests {
         assert_eq!(pairs, vec![(1, 3)], "dropped {dropped:?}");
         assert!(dropped[0].1 > 16.27);
         assert_on(&graph, &truth, 1e-9);
+    }
+
+    /// A sensor mounted 0.5 deg off in yaw on a robot driving straight: the odometry's
+    /// nominal sensor says it travelled straight ahead, the registrations between the true
+    /// sensors say it travelled 0.5 deg to its right. Anchored on the first scan's
+    /// odometry pose, the window finds the mount's yaw as the travel angle and turns the
+    /// whole map, the first scan included, onto the truth.
+    #[test]
+    fn the_anchor_turns_the_map_by_the_mount_yaw_the_travel_angle_finds() {
+        let mount = UnitQuaternion::from_euler_angles(0.0, 0.0, 0.5f64.to_radians());
+        let base: Vec<Isometry3<f64>> = (0..5)
+            .map(|i| planar(0.4 * i as f64, 0.0, 0.3, 0.0))
+            .collect();
+        let truth: Vec<Isometry3<f64>> = base
+            .iter()
+            .map(|b| b * Isometry3::from_parts(Translation3::identity(), mount))
+            .collect();
+        let mut graph = PoseGraph::new(1e3f64.to_radians());
+        graph.push_node(0, base[0]);
+        graph.anchor_first(base[0]);
+        for i in 1..5u32 {
+            let wrong = planar(0.01, -0.02, 0.0, -0.8) * base[i as usize];
+            graph.push_node(i, wrong);
+            graph.add_tie(Tie {
+                from: i - 1,
+                to: i,
+                from_to: base[i as usize - 1].inverse() * base[i as usize],
+                information: information(2.0, 0.8),
+                kind: TieKind::Odometry,
+                travel: None,
+            });
+            for from in i.saturating_sub(3)..i {
+                graph.add_tie(Tie {
+                    from,
+                    to: i,
+                    from_to: truth[from as usize].inverse() * truth[i as usize],
+                    information: information(2.0, 0.2),
+                    kind: TieKind::Registration,
+                    travel: None,
+                });
+            }
+        }
+        assert!(graph.solve_dropping(Dof::Planar, 16.27).is_empty());
+        let travel_deg = graph.crab_rad().to_degrees();
+        assert!(
+            (travel_deg + 0.5).abs() < 1e-4,
+            "travel angle {travel_deg} deg"
+        );
+        assert_on(&graph, &truth, 1e-6);
     }
 }
