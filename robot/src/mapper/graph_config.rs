@@ -21,8 +21,8 @@ pub struct PoseGraphConfig {
     /// 3 degrees of freedom (planar); 22.46 is that of 6.
     pub max_tie_chi2: f64,
     /// How far the direction the sensor sees the robot travel may lie from the odometry's
-    /// (the sensor's mount yaw; a turn the odometry missed, which moves the sensor ahead of
-    /// the turn's centre sideways), deg: the standard
+    /// once the window's headings are in the odometry's travel (the sensor's mount yaw, a
+    /// sideways slip of the tracks), deg: the standard
     /// deviation of the zero-mean prior on the angle the window estimates between them.
     /// Default 1, twice a 0.5 deg mounting tolerance.
     pub travel_angle_deg: f64,

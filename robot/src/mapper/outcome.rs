@@ -95,8 +95,8 @@ pub struct Registration {
     pub scene_share: Option<SceneShare>,
     /// `icp_pose_graph` only: the angle its window estimated, when the scan was added,
     /// from the direction the odometry says the robot travelled to the one the sensor saw
-    /// (minus the sensor's mount yaw, plus the sideways travel of a turn the odometry
-    /// missed), deg.
+    /// (minus the sensor's mount yaw: a sensor turned on its bracket sees the travel turned
+    /// the other way), deg.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub travel_angle_deg: Option<f64>,
 }

@@ -6,10 +6,11 @@
 //!
 //! Besides the poses the window estimates one more unknown: the angle between the
 //! direction the odometry says the robot travelled and the direction the sensor saw it
-//! travel (the sensor's mount yaw; a turn the odometry missed, which moves a sensor ahead of
-//! the turn's centre sideways). Without it the window
-//! explains a sensor that sees itself move a little sideways on every step by bending the
-//! heading, scan after scan.
+//! travel (the sensor's mount yaw), with the odometry's travel turned as the window turns
+//! the robot (a turn the odometry missed moves a sensor ahead of the turn's centre
+//! sideways). Without it the window explains a sensor that sees itself move a little
+//! sideways on every step by bending the heading, scan after scan. While the run's first
+//! scan is in the window, the map faces the odometry's start turned by that angle.
 
 use nalgebra::{DMatrix, DVector, Isometry3, Matrix3, Matrix6, UnitQuaternion, Vector3, Vector6};
 
@@ -593,5 +594,72 @@ mod tests {
             "travel angle {travel_deg} deg"
         );
         assert_on(&graph, &truth, 1e-6);
+    }
+
+    /// A robot turning 2 deg on each 0.4 m step whose odometry says it drove straight, its
+    /// sensor 0.2 m ahead of the base: the registrations hold the headings, and the
+    /// odometry ties, taking only their distance from the tracks, put every sensor where it
+    /// stood (a tie that kept the odometry's straight chord would pull them off it).
+    #[test]
+    fn an_odometry_tie_follows_the_turn_the_window_finds() {
+        let laser = Isometry3::translation(0.2, 0.0, 0.3);
+        let turn = 2f64.to_radians();
+        // Constant curvature: each step an arc of 0.4 m turning by `turn`.
+        let radius = 0.4 / turn;
+        let base: Vec<Isometry3<f64>> = (0..5)
+            .map(|i| {
+                let heading = turn * i as f64;
+                planar(
+                    radius * heading.sin(),
+                    radius * (1.0 - heading.cos()),
+                    0.0,
+                    heading.to_degrees(),
+                )
+            })
+            .collect();
+        let truth: Vec<Isometry3<f64>> = base.iter().map(|b| b * laser).collect();
+        let straight = Isometry3::translation(0.4, 0.0, 0.0);
+        let mut graph = PoseGraph::new(1e-3f64.to_radians());
+        for (i, pose) in truth.iter().enumerate() {
+            let start = if i == 0 {
+                *pose
+            } else {
+                planar(0.01, 0.01, 0.0, 0.5) * pose
+            };
+            graph.push_node(i as u32, start);
+        }
+        for to in 1..5u32 {
+            let travel = Travel {
+                base_from_to: straight,
+                from_laser: laser,
+                to_laser: laser,
+            };
+            assert!(
+                (travel.sensor_translation(0.0)
+                    - (laser.inverse() * straight * laser).translation.vector)
+                    .norm()
+                    < 1e-12
+            );
+            graph.add_tie(Tie {
+                from: to - 1,
+                to,
+                from_to: laser.inverse() * straight * laser,
+                information: information(2.0, 5.0),
+                kind: TieKind::Odometry,
+                travel: Some(travel),
+            });
+            graph.add_tie(Tie {
+                from: to - 1,
+                to,
+                from_to: truth[to as usize - 1].inverse() * truth[to as usize],
+                information: Matrix6::from_diagonal(&Vector6::new(0.0, 0.0, 0.0, 0.0, 0.0, 1e8)),
+                kind: TieKind::Registration,
+                travel: None,
+            });
+        }
+        assert!(graph.solve_dropping(Dof::Planar, 16.27).is_empty());
+        // The arc's chord is 0.4 m less a fraction of a millimetre: the tracks' distance
+        // is the arc's, which the chord model keeps to within that.
+        assert_on(&graph, &truth, 1e-4);
     }
 }
