@@ -328,6 +328,23 @@ fn a_mapping_study_summarises_each_method_over_the_seeds() {
     ]);
     assert!(!outcome.success && !outcome.stderr.contains("panicked"));
     assert!(outcome.stderr.contains("wrold"), "{}", outcome.stderr);
+    // So is a pose-graph window too short to hold a tie.
+    let outcome = twin([
+        "study",
+        "scenarios/corridor.toml",
+        "--seeds",
+        "1",
+        "--set",
+        "mapping.mapper.pose_graph.window_scans=1",
+    ]);
+    assert!(!outcome.success && !outcome.stderr.contains("panicked"));
+    assert!(
+        outcome
+            .stderr
+            .contains("mapping.mapper.pose_graph.window_scans = 1: expected at least 2"),
+        "{}",
+        outcome.stderr
+    );
     // A robot is calibrated on a sensing run of a known scene, not on a mapping run.
     let outcome = twin([
         "study",
