@@ -318,47 +318,22 @@ fn a_mapping_study_summarises_each_method_over_the_seeds() {
     let best: u64 = methods.iter().filter_map(|m| m["best_in"].as_u64()).sum();
     assert_eq!(best, 2, "one best method per seed");
     // A setting the mapper does not know is a clean error naming it.
-    let outcome = twin([
-        "study",
-        "scenarios/corridor.toml",
-        "--seeds",
-        "1",
-        "--set",
-        "mapping.mapper.interpolation=wrold",
-    ]);
-    assert!(!outcome.success && !outcome.stderr.contains("panicked"));
-    assert!(outcome.stderr.contains("wrold"), "{}", outcome.stderr);
+    let study_of_one = ["study", "scenarios/corridor.toml", "--seeds", "1"];
+    let refused = |extra: [&str; 2], named: &str| {
+        let outcome = twin(study_of_one.iter().chain(&extra).copied());
+        assert!(!outcome.success && !outcome.stderr.contains("panicked"));
+        assert!(outcome.stderr.contains(named), "{}", outcome.stderr);
+    };
+    refused(["--set", "mapping.mapper.interpolation=wrold"], "wrold");
     // So is a pose-graph window too short to hold a tie.
-    let outcome = twin([
-        "study",
-        "scenarios/corridor.toml",
-        "--seeds",
-        "1",
-        "--set",
-        "mapping.mapper.pose_graph.window_scans=1",
-    ]);
-    assert!(!outcome.success && !outcome.stderr.contains("panicked"));
-    assert!(
-        outcome
-            .stderr
-            .contains("mapping.mapper.pose_graph.window_scans = 1: expected at least 2"),
-        "{}",
-        outcome.stderr
+    refused(
+        ["--set", "mapping.mapper.pose_graph.window_scans=1"],
+        "mapping.mapper.pose_graph.window_scans = 1: expected at least 2",
     );
     // A robot is calibrated on a sensing run of a known scene, not on a mapping run.
-    let outcome = twin([
-        "study",
-        "scenarios/corridor.toml",
-        "--seeds",
-        "1",
+    refused(
+        ["--calibrate-on", "scenarios/corridor.toml"],
         "--calibrate-on",
-        "scenarios/corridor.toml",
-    ]);
-    assert!(!outcome.success && !outcome.stderr.contains("panicked"));
-    assert!(
-        outcome.stderr.contains("--calibrate-on"),
-        "{}",
-        outcome.stderr
     );
 }
 

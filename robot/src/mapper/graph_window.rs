@@ -2,9 +2,9 @@
 //! its odometry pose and its record, so that a solve revises their placements and a
 //! dropped registration their outcomes.
 
-use nalgebra::{Isometry3, Matrix6, UnitQuaternion, Vector3};
+use nalgebra::{Isometry3, Matrix6, Vector3};
 
-use super::pose_graph::{PoseGraph, Tie, TieKind, Travel};
+use super::pose_graph::{PoseGraph, Tie, TieKind, Travel, moved_about_sensor};
 use super::registration::Accepted;
 use super::{
     MappedScan, MapperConfig, ModelUsed, Registration, Rejection, ScanOutcome, SceneShare,
@@ -67,14 +67,14 @@ impl GraphWindow {
 
     /// Adds `new` with its accepted registrations onto earlier scans in the window (`model
     /// scan, registration`) and solves the window; with none, `failure` is its outcome.
-    /// Gives back every scan in the window as it now stands, the new one last.
+    /// Gives back the new scan and the earlier ones in the window as they now stand.
     pub(super) fn add(
         &mut self,
         new: NewScan,
         registrations: Vec<(u32, Accepted)>,
         failure: ScanOutcome,
         config: &MapperConfig,
-    ) -> Vec<MappedScan> {
+    ) -> (MappedScan, Vec<MappedScan>) {
         let dof = config.icp.dof;
         let outcome = match summary(&registrations, &new) {
             Some(registration) => ScanOutcome::Registered(registration),
@@ -90,20 +90,19 @@ impl GraphWindow {
                 &new.odometry_base,
                 dof,
             );
-            let from = previous.odometry_base * previous.base_from_laser;
-            let to = new.odometry_base * new.base_from_laser;
+            let travel = Travel {
+                base_from_to: previous.odometry_base.inverse() * new.odometry_base,
+                from_laser: previous.base_from_laser,
+                to_laser: new.base_from_laser,
+            };
             if let Some(information) = inverse(&covariance, dof) {
                 self.graph.add_tie(Tie {
                     from: previous.mapped.index,
                     to: new.index,
-                    from_to: from.inverse() * to,
+                    from_to: travel.sensor_from_to(),
                     information,
                     kind: TieKind::Odometry,
-                    travel: Some(Travel {
-                        base_from_to: previous.odometry_base.inverse() * new.odometry_base,
-                        from_laser: previous.base_from_laser,
-                        to_laser: new.base_from_laser,
-                    }),
+                    travel: Some(travel),
                 });
             }
         }
@@ -112,10 +111,7 @@ impl GraphWindow {
                 continue;
             };
             let scene = accepted.scene;
-            let mut seen = new.prior_laser;
-            seen.translation.vector += scene.moved.fixed_rows::<3>(0);
-            let turn = Vector3::new(scene.moved[3], scene.moved[4], scene.moved[5]);
-            seen.rotation = UnitQuaternion::from_scaled_axis(turn) * seen.rotation;
+            let seen = moved_about_sensor(&new.prior_laser, &scene.moved);
             self.graph.add_tie(Tie {
                 from: *model_scan,
                 to: new.index,
@@ -125,13 +121,14 @@ impl GraphWindow {
                 travel: None,
             });
         }
+        let at_prior = MappedScan {
+            index: new.index,
+            map_from_base: new.prior_laser * new.base_from_laser.inverse(),
+            map_from_laser: new.prior_laser,
+            outcome,
+        };
         self.scans.push(WindowScan {
-            mapped: MappedScan {
-                index: new.index,
-                map_from_base: new.prior_laser * new.base_from_laser.inverse(),
-                map_from_laser: new.prior_laser,
-                outcome,
-            },
+            mapped: at_prior.clone(),
             odometry_base: new.odometry_base,
             base_from_laser: new.base_from_laser,
         });
@@ -141,7 +138,10 @@ impl GraphWindow {
         self.scans.drain(..excess);
         self.solve_dropping_contradicted(config);
         self.place(&new);
-        self.scans.iter().map(|s| s.mapped.clone()).collect()
+        let mut placed: Vec<MappedScan> = self.scans.iter().map(|s| s.mapped.clone()).collect();
+        // The new scan is the newest node, which the window always keeps.
+        let newest = placed.pop().unwrap_or(at_prior);
+        (newest, placed)
     }
 
     /// Solves the window, dropping the registrations it contradicts, and records each drop
@@ -199,7 +199,7 @@ impl GraphWindow {
                 .rotation
                 .angle_to(&new.prior_laser.rotation)
                 .to_degrees();
-            registration.travel_angle_deg = Some(self.graph.crab_rad().to_degrees());
+            registration.travel_angle_deg = Some(self.graph.travel_angle_rad().to_degrees());
         }
     }
 }
@@ -231,4 +231,123 @@ fn summary(registrations: &[(u32, Accepted)], new: &NewScan) -> Option<Registrat
             .map(|prior| SceneShare::of(&scene, &prior, &new.heading)),
         travel_angle_deg: None,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use nalgebra::{Point3, Vector6};
+
+    use super::*;
+    use crate::mapper::ModelError;
+    use crate::mapper::registration::SceneMeasurement;
+
+    fn scan(index: u32, x_m: f64) -> NewScan {
+        let pose = Isometry3::translation(x_m, 0.0, 0.3);
+        NewScan {
+            index,
+            odometry_base: pose,
+            base_from_laser: Isometry3::identity(),
+            prior_laser: pose,
+            prior_information: None,
+            heading: Vector3::x(),
+        }
+    }
+
+    /// A registration that puts the scan `across_m` sideways of where the odometry does,
+    /// with the information of a wall on each side (1 mm across, 0.05 deg).
+    fn registration_across(model_scan: u32, across_m: f64) -> (u32, Accepted) {
+        let information = Matrix6::from_diagonal(&Vector6::new(
+            0.0,
+            1e6,
+            0.0,
+            0.0,
+            0.0,
+            1.0 / 0.05f64.to_radians().powi(2),
+        ));
+        let record = Registration {
+            model: ModelUsed::Nearest { scan: model_scan },
+            iterations: 5,
+            rms_m: 0.005,
+            inlier_ratio: 0.9,
+            correction_m: across_m,
+            correction_deg: 0.0,
+            prior_chi2: Some(1.0),
+            scene_share: None,
+            travel_angle_deg: None,
+        };
+        let accepted = Accepted {
+            registration: record,
+            correction: Isometry3::translation(0.0, across_m, 0.0),
+            covariance: None,
+            scene: SceneMeasurement {
+                moved: Vector6::new(0.0, across_m, 0.0, 0.0, 0.0, 0.0),
+                information,
+            },
+        };
+        (model_scan, accepted)
+    }
+
+    /// After three scans 0.4 m apart that the registrations and the odometry agree on, a
+    /// scan whose only registration puts it 10 cm sideways of the straight step the
+    /// odometry holds to 2 mm: the window cannot place it there, drops the registration,
+    /// and the scan's outcome says why, with the residual, keeping the scan where the odometry
+    /// put it; 1 mm sideways is kept as a tie.
+    #[test]
+    fn a_scan_whose_every_registration_the_window_contradicts_is_rejected_with_its_residual() {
+        let config = MapperConfig::default();
+        let failure = || ScanOutcome::ModelFailed {
+            error: ModelError::NoScanInWindow { window_m: 2.0 },
+        };
+        for (across_m, contradicted) in [(0.1, true), (0.001, false)] {
+            let mut window = GraphWindow::new(&config);
+            let (first, _) = window.add(scan(0, 0.0), Vec::new(), ScanOutcome::FirstScan, &config);
+            assert_eq!(first.outcome, ScanOutcome::FirstScan);
+            for i in 1..3u32 {
+                let agreed = vec![registration_across(i - 1, 0.0)];
+                window.add(scan(i, 0.4 * f64::from(i)), agreed, failure(), &config);
+            }
+            let (last, earlier) = window.add(
+                scan(3, 1.2),
+                vec![registration_across(2, across_m)],
+                failure(),
+                &config,
+            );
+            assert_eq!(earlier.len(), 3, "the earlier scans are in the window");
+            let sideways_m = (last.map_from_laser * Point3::origin()).y;
+            println!(
+                "{across_m} m registered: {:?}, placed {sideways_m} m sideways",
+                last.outcome
+            );
+            match (&last.outcome, contradicted) {
+                (
+                    ScanOutcome::Rejected {
+                        rejection:
+                            Rejection::ContradictedByLaterScans {
+                                chi2,
+                                max_chi2,
+                                dropped: 1,
+                            },
+                    },
+                    true,
+                ) => {
+                    assert!(chi2 > max_chi2, "chi2 {chi2}");
+                    assert!(
+                        sideways_m.abs() < 1e-3,
+                        "kept where the odometry put it: {sideways_m} m"
+                    );
+                }
+                (ScanOutcome::Registered(registration), false) => {
+                    assert!(matches!(
+                        registration.model,
+                        ModelUsed::PoseGraph {
+                            ties: 1,
+                            dropped: 0,
+                            ..
+                        }
+                    ));
+                }
+                (outcome, _) => panic!("{across_m} m: {outcome:?}"),
+            }
+        }
+    }
 }

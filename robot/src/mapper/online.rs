@@ -244,18 +244,12 @@ impl Mapper {
                 .and_then(|c| inverse(&c, self.config.icp.dof)),
             heading: prior.heading,
         };
-        let mut window = self.window.add(new, registrations, failure, &self.config);
-        for revised in &window {
-            if let Some(i) = self.indices.iter().rposition(|&i| i == revised.index) {
-                self.placed[i].world_from_base = revised.map_from_base;
+        let (newest, revised) = self.window.add(new, registrations, failure, &self.config);
+        for earlier in &revised {
+            if let Some(i) = self.indices.iter().rposition(|&i| i == earlier.index) {
+                self.placed[i].world_from_base = earlier.map_from_base;
             }
         }
-        let newest = window.pop().unwrap_or(MappedScan {
-            index: scan.index,
-            map_from_base: prior_base,
-            map_from_laser: prior_laser,
-            outcome: ScanOutcome::FirstScan,
-        });
         let covariance = self
             .window
             .newest_covariance(&self.config)
@@ -266,7 +260,7 @@ impl Mapper {
         AddedScan {
             points: newest.points_of(scan),
             scan: newest,
-            revised: window,
+            revised,
         }
     }
 

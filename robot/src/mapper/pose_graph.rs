@@ -65,6 +65,12 @@ pub(super) struct Travel {
 }
 
 impl Travel {
+    /// The later sensor in the earlier one's frame, as the odometry has it: the tie's
+    /// `from_to`.
+    pub(super) fn sensor_from_to(&self) -> Isometry3<f64> {
+        self.from_laser.inverse() * self.base_from_to * self.to_laser
+    }
+
     /// Where the later sensor stands in the earlier one's frame had the robot turned by
     /// `missed_rad` more than the odometry says, evenly along the way: the chord of the
     /// travel turns by half of it, and the later sensor with the whole.
@@ -90,9 +96,9 @@ pub(super) struct PoseGraph {
     ties: Vec<Tie>,
     /// The odometry's travel turned by this about the map's z axis is the travel the
     /// sensor sees, rad.
-    crab_rad: f64,
-    /// The information of the zero-mean prior on `crab_rad`, rad⁻².
-    crab_prior: f64,
+    travel_angle_rad: f64,
+    /// The information of the zero-mean prior on `travel_angle_rad`, rad⁻².
+    travel_prior: f64,
     /// While the run's first scan is the oldest node: where the odometry put its sensor.
     /// The node stays there but for its heading, which is the start's turned back by the
     /// travel angle (a sensor whose mount is turned sees the travel turned the other way).
@@ -100,13 +106,13 @@ pub(super) struct PoseGraph {
 }
 
 impl PoseGraph {
-    /// An empty window whose travel angle has a zero-mean prior of `crab_sigma_rad`.
-    pub(super) fn new(crab_sigma_rad: f64) -> Self {
+    /// An empty window whose travel angle has a zero-mean prior of `travel_sigma_rad`.
+    pub(super) fn new(travel_sigma_rad: f64) -> Self {
         Self {
             nodes: Vec::new(),
             ties: Vec::new(),
-            crab_rad: 0.0,
-            crab_prior: 1.0 / (crab_sigma_rad * crab_sigma_rad),
+            travel_angle_rad: 0.0,
+            travel_prior: 1.0 / (travel_sigma_rad * travel_sigma_rad),
             anchor: None,
         }
     }
@@ -125,8 +131,8 @@ impl PoseGraph {
     }
 
     /// The estimated angle from the odometry's travel to the sensor's, rad.
-    pub(super) fn crab_rad(&self) -> f64 {
-        self.crab_rad
+    pub(super) fn travel_angle_rad(&self) -> f64 {
+        self.travel_angle_rad
     }
 
     /// The nodes, oldest first: scan index and the sensor in the map.
@@ -180,7 +186,7 @@ impl PoseGraph {
             None => predicted.translation.vector - from.translation.vector,
         };
         if tie.kind == TieKind::Odometry {
-            lever = UnitQuaternion::from_axis_angle(&Vector3::z_axis(), self.crab_rad) * lever;
+            lever = self.turned_by_travel_angle(lever);
         }
         let moved = to.translation.vector - from.translation.vector - lever;
         let turned = (to.rotation * predicted.rotation.inverse()).scaled_axis();
@@ -208,9 +214,14 @@ impl PoseGraph {
         const STEP_RAD: f64 = 1e-6;
         let from = self.pose(tie.from)?;
         let missed = self.missed_turn(tie)?;
-        let crab = UnitQuaternion::from_axis_angle(&Vector3::z_axis(), self.crab_rad);
-        let at = |e: f64| crab * (from.rotation * travel.sensor_translation(e));
+        let at = |e: f64| self.turned_by_travel_angle(from.rotation * travel.sensor_translation(e));
         Some((at(missed + STEP_RAD) - at(missed - STEP_RAD)) / (2.0 * STEP_RAD))
+    }
+
+    /// `travel` (map axes) as the sensor saw it: turned by the travel angle about the map's
+    /// z axis.
+    fn turned_by_travel_angle(&self, travel: Vector3<f64>) -> Vector3<f64> {
+        UnitQuaternion::from_axis_angle(&Vector3::z_axis(), self.travel_angle_rad) * travel
     }
 
     /// The tie's squared Mahalanobis residual under its own information.
@@ -296,12 +307,12 @@ impl PoseGraph {
             .checked_sub(first_free)
             .filter(|&n| n > 0)?;
         // The travel angle is the last unknown, held by its prior.
-        let crab = free * unknowns.len();
-        let size = crab + 1;
+        let angle = free * unknowns.len();
+        let size = angle + 1;
         let mut normal = DMatrix::zeros(size, size);
         let mut gradient = DVector::zeros(size);
-        normal[(crab, crab)] = self.crab_prior;
-        gradient[crab] = -self.crab_prior * self.crab_rad;
+        normal[(angle, angle)] = self.travel_prior;
+        gradient[angle] = -self.travel_prior * self.travel_angle_rad;
         if let (Some(start), Some((_, first))) = (self.anchor, self.nodes.first()) {
             let moved = first.translation.vector - start.translation.vector;
             let turned = (first.rotation * start.rotation.inverse()).scaled_axis();
@@ -311,7 +322,7 @@ impl PoseGraph {
                 moved.z,
                 turned.x,
                 turned.y,
-                turned.z + self.crab_rad,
+                turned.z + self.travel_angle_rad,
             );
             let r = mask(r, dof);
             let information = mask_matrix(Matrix6::identity() * ANCHOR_INFORMATION, dof);
@@ -322,10 +333,10 @@ impl PoseGraph {
             view += &block(&information, dof);
             // Its heading residual moves with the travel angle one for one.
             let yaw = unknowns.iter().position(|&i| i == 5)?;
-            normal[(crab, crab)] += ANCHOR_INFORMATION;
-            gradient[crab] -= ANCHOR_INFORMATION * r[5];
-            normal[(yaw, crab)] += ANCHOR_INFORMATION;
-            normal[(crab, yaw)] += ANCHOR_INFORMATION;
+            normal[(angle, angle)] += ANCHOR_INFORMATION;
+            gradient[angle] -= ANCHOR_INFORMATION * r[5];
+            normal[(yaw, angle)] += ANCHOR_INFORMATION;
+            normal[(angle, yaw)] += ANCHOR_INFORMATION;
         }
         for tie in &self.ties {
             let (r, lever) = self.residual(tie)?;
@@ -356,16 +367,16 @@ impl PoseGraph {
                 let turn = Vector3::z().cross(&lever);
                 let column = -mask(Vector6::new(turn.x, turn.y, turn.z, 0.0, 0.0, 0.0), dof);
                 let weighted = information * column;
-                normal[(crab, crab)] += column.dot(&weighted);
-                gradient[crab] -= weighted.dot(&r);
+                normal[(angle, angle)] += column.dot(&weighted);
+                gradient[angle] -= weighted.dot(&r);
                 for &(a, ja) in &blocks {
                     let Some(a) = a.checked_sub(first_free) else {
                         continue;
                     };
                     let cross = block_vector(&(ja.transpose() * weighted), dof);
                     for (k, value) in cross.iter().enumerate() {
-                        normal[(a * unknowns.len() + k, crab)] += value;
-                        normal[(crab, a * unknowns.len() + k)] += value;
+                        normal[(a * unknowns.len() + k, angle)] += value;
+                        normal[(angle, a * unknowns.len() + k)] += value;
                     }
                 }
             }
@@ -398,7 +409,7 @@ impl PoseGraph {
     fn apply(&mut self, step: &DVector<f64>, dof: Dof) {
         let unknowns = dof.unknowns();
         if let Some(turn) = step.as_slice().last() {
-            self.crab_rad += turn;
+            self.travel_angle_rad += turn;
         }
         let first_free = self.first_free();
         for (n, node) in self.nodes.iter_mut().skip(first_free).enumerate() {
@@ -406,12 +417,19 @@ impl PoseGraph {
             for (k, &i) in unknowns.iter().enumerate() {
                 delta[i] = step[n * unknowns.len() + k];
             }
-            let pose = &mut node.1;
-            pose.translation.vector += delta.fixed_rows::<3>(0);
-            let turn = UnitQuaternion::from_scaled_axis(Vector3::new(delta[3], delta[4], delta[5]));
-            pose.rotation = turn * pose.rotation;
+            node.1 = moved_about_sensor(&node.1, &delta);
         }
     }
+}
+
+/// `pose` moved by `delta` (`[x, y, z, rotation]`, map axes): the translation added to its
+/// sensor's position, the rotation applied about the sensor.
+pub(super) fn moved_about_sensor(pose: &Isometry3<f64>, delta: &Vector6<f64>) -> Isometry3<f64> {
+    let turn = UnitQuaternion::from_scaled_axis(Vector3::new(delta[3], delta[4], delta[5]));
+    Isometry3::from_parts(
+        (pose.translation.vector + delta.fixed_rows::<3>(0)).into(),
+        turn * pose.rotation,
+    )
 }
 
 /// The rows of `v` that `dof` estimates.
@@ -453,9 +471,9 @@ mod tests {
     }
 
     /// A window over `truth`: the nodes started off it (but the first), an odometry tie
-    /// between consecutive scans whose travel is turned by `crab_deg` from the true one,
+    /// between consecutive scans whose travel is turned by `travel_deg` from the true one,
     /// and exact registrations from each scan to the three before it.
-    fn window(truth: &[Isometry3<f64>], crab_deg: f64) -> PoseGraph {
+    fn window(truth: &[Isometry3<f64>], travel_deg: f64) -> PoseGraph {
         // A prior on the travel angle far wider than the angle, so the ties alone decide.
         let mut graph = PoseGraph::new(1e3f64.to_radians());
         for (i, pose) in truth.iter().enumerate() {
@@ -464,9 +482,9 @@ mod tests {
         }
         for to in 1..truth.len() as u32 {
             let (a, b) = (truth[to as usize - 1], truth[to as usize]);
-            // The sensor saw itself travel `crab_deg` to the left of where the odometry
+            // The sensor saw itself travel `travel_deg` to the left of where the odometry
             // says it went.
-            let turn = UnitQuaternion::from_euler_angles(0.0, 0.0, -crab_deg.to_radians());
+            let turn = UnitQuaternion::from_euler_angles(0.0, 0.0, -travel_deg.to_radians());
             let travel = turn * (b.translation.vector - a.translation.vector);
             let odometry = Isometry3::from_parts(
                 Translation3::from(a.rotation.inverse() * travel),
@@ -517,8 +535,11 @@ mod tests {
         let mut graph = window(&truth, 0.6);
         assert!(graph.solve_dropping(Dof::Planar, 16.27).is_empty());
         assert_on(&graph, &truth, 1e-9);
-        let crab_deg = graph.crab_rad().to_degrees();
-        assert!((crab_deg - 0.6).abs() < 1e-6, "travel angle {crab_deg} deg");
+        let travel_deg = graph.travel_angle_rad().to_degrees();
+        assert!(
+            (travel_deg - 0.6).abs() < 1e-6,
+            "travel angle {travel_deg} deg"
+        );
         for tie in graph.ties() {
             assert!(graph.chi2(tie, Dof::Planar) < 1e-9);
         }
@@ -588,7 +609,7 @@ mod tests {
             }
         }
         assert!(graph.solve_dropping(Dof::Planar, 16.27).is_empty());
-        let travel_deg = graph.crab_rad().to_degrees();
+        let travel_deg = graph.travel_angle_rad().to_degrees();
         assert!(
             (travel_deg + 0.5).abs() < 1e-4,
             "travel angle {travel_deg} deg"
