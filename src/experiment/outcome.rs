@@ -28,7 +28,7 @@ pub struct RunOutcome {
     pub lines: Vec<ScanLine>,
     /// The device links' health, for a run through the drivers.
     pub link_summary: Option<String>,
-    /// What went wrong that did not spoil the run (a mesh not drawn, the laser not turned
-    /// off).
+    /// What went wrong that did not spoil the run (a mesh not drawn, heights of a drive
+    /// out of the arm's reach, the laser not turned off).
     pub warnings: Vec<String>,
 }

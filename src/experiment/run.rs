@@ -41,7 +41,7 @@ impl Experiment {
             evaluation: &evaluation,
             report: &report,
         })?;
-        warnings.extend(record.close_warning.clone());
+        warnings.extend(record.warnings.iter().cloned());
         warnings.extend(laser_gap_warnings(&record.lines));
         Ok(RunOutcome {
             report,

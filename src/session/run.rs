@@ -43,8 +43,9 @@ pub struct RunRecord {
     /// base_link's true pose when the run started (after landing), if known: the twin's
     /// own, or a server's truth log's start line.
     pub true_start: Option<Isometry3<f64>>,
-    /// What went wrong ending the run on the robot (the laser not turned off), if anything.
-    pub close_warning: Option<String>,
+    /// What went wrong that did not stop the run: heights of a drive out of the arm's
+    /// reach, the laser not turned off at the end.
+    pub warnings: Vec<String>,
     /// The device links' health, for a run through the drivers.
     pub link_summary: Option<String>,
 }
@@ -116,7 +117,7 @@ pub fn run_session<R: SessionRobot>(
 
     // The plan's own failures stop the run where it is (what was measured is kept);
     // a plan that cannot start is refused before the robot moves.
-    let outcome: std::result::Result<Vec<RecordedScan>, Failure> = match kind {
+    let outcome: std::result::Result<(Vec<RecordedScan>, Option<String>), Failure> = match kind {
         RunKind::Sensing => {
             let controller =
                 SensingController::new(&loaded.arm, base_from_imu).with_feedback(feedback);
@@ -126,7 +127,7 @@ pub fn run_session<R: SessionRobot>(
                     .run(&mut observed, &loaded.scenario.sensing, |scan| {
                         observer.borrow_mut().scan(scan);
                     })
-                    .map(|run| run.scans)
+                    .map(|run| (run.scans, None))
                     .map_err(Failure::Stopped),
             }
         }
@@ -144,7 +145,7 @@ pub fn run_session<R: SessionRobot>(
                 feedback,
                 |scan, _| observer.borrow_mut().scan(scan),
             )
-            .map(|run| run.scans)
+            .map(|run| (run.scans, run.out_of_reach.map(|held| held.to_string())))
             .map_err(Failure::Stopped),
         },
     };
@@ -152,7 +153,7 @@ pub fn run_session<R: SessionRobot>(
     let robot = observed.inner_mut();
     let close_warning = robot.close();
     let link_summary = robot.link_summary();
-    let scans = outcome.map_err(|failure| match failure {
+    let (scans, plan_warning) = outcome.map_err(|failure| match failure {
         Failure::Refused(err) => err,
         Failure::Stopped(source) => stopped(end, source),
     })?;
@@ -184,7 +185,7 @@ pub fn run_session<R: SessionRobot>(
         lines,
         end,
         true_start,
-        close_warning,
+        warnings: plan_warning.into_iter().chain(close_warning).collect(),
         link_summary,
     })
 }

@@ -323,7 +323,7 @@ fn driving_straight_on_true_tracks_while_the_arm_swings_keeps_the_heading() {
 /// self-consistent. Calibrated first on a known scene, as a user would (`twin run
 /// scenarios/valley.toml`, `twin calibrate`), the same robot maps the corridor well: seed 6,
 /// the worst of seeds 0..7 at phase 0, measured 40.3 / 36.0 / 36.4 mm uncalibrated and
-/// 10.9 / 8.7 / 4.3 mm calibrated (nearest / interpolated / local map).
+/// 10.1 / 8.9 / 4.1 mm calibrated (nearest / interpolated / local map).
 #[test]
 fn a_robot_calibrated_on_a_known_scene_maps_the_corridor_within_25_mm() {
     let dir = temp_files(&[]);
@@ -364,7 +364,7 @@ fn a_robot_calibrated_on_a_known_scene_maps_the_corridor_within_25_mm() {
         assert!(after < before, "{method}: {before:.1} -> {after:.1} mm");
     }
     // The pose graph, every scan tied to the four before it, places this robot best
-    // (measured 3.6..4.7 mm over the mirror's phases, the local map 4.3..6.8 mm); and even
+    // (measured 3.5..3.9 mm over the mirror's phases, the local map 4.1..7.5 mm); and even
     // uncalibrated, for its window finds the mount's yaw as the angle between the travel
     // the odometry gives and the one the sensor sees, and turns the map back by it
     // (measured 5.5 mm, where every other method is at 36..40 mm).
@@ -414,4 +414,87 @@ fn a_robot_calibrated_on_a_known_scene_maps_the_corridor_within_25_mm() {
             "{method}: study {studied} mm, by hand {by_hand} mm"
         );
     }
+}
+
+/// Every joint target the session commanded, in order.
+#[derive(Clone, Default)]
+struct JointTargets(std::rc::Rc<std::cell::RefCell<Vec<crawler_robot::kinematics::ArmJoints>>>);
+
+impl crawler_twin::session::RunObserver for JointTargets {
+    fn event(
+        &mut self,
+        _at: crawler_robot::time::Timestamp,
+        event: &crawler_twin::session::RobotEvent<'_>,
+    ) {
+        if let crawler_twin::session::RobotEvent::JointTargets(joints) = event {
+            self.0.borrow_mut().push(*joints);
+        }
+    }
+}
+
+impl crawler_twin::RunSink for JointTargets {
+    fn finish(self: Box<Self>, _end: &crawler_twin::RunEnd<'_>) -> crawler_twin::Result<()> {
+        Ok(())
+    }
+}
+
+/// A calibration's elbow zero of -1.2 deg (seed 1's, fitted on the valley) asks 1.2 deg
+/// more of the folded elbow at the wave's lowest heights, past its 170 deg on the elbow-up
+/// branch. The arm used to swing over to the mirror image for each low point of the wave
+/// and back (21 times a run, the shoulder through 170 deg); over Bluetooth, where the
+/// control loop waits on the link, scans fell mid-swing (120 mm and 50 deg off) and every
+/// method mapped worse calibrated than not (8.1 mm against 4.1 for the pose graph). Now the
+/// drive keeps one branch, holds the heights past its reach at the nearest it reaches, and
+/// says so.
+#[test]
+fn a_calibrated_arm_keeps_one_elbow_branch_through_the_drive_and_says_what_it_held() {
+    let calibration = crawler_robot::kinematics::ArmCalibration {
+        joint_zero_rad: [0.0, (-1.2f64).to_radians(), 0.0],
+        ..Default::default()
+    };
+    let experiment = crawler_twin::Experiment::load(common::root().join("scenarios/corridor.toml"))
+        .and_then(|e| e.with_field("mapping.drive.distance_m", 2.5))
+        .and_then(|e| e.with_calibration(calibration))
+        .unwrap_or_else(|err| panic!("{err}"));
+    let targets = JointTargets::default();
+    let outcome = experiment
+        .run(
+            &crawler_twin::Backend::Twin,
+            vec![Box::new(targets.clone())],
+        )
+        .unwrap_or_else(|err| panic!("{err}"));
+    let targets = targets.0.borrow();
+    // The first target takes the arm from its parking pose to the wave's first height.
+    let largest_step_deg = targets
+        .windows(2)
+        .skip(1)
+        .map(|pair| pair[1].max_abs_diff(pair[0]).to_degrees())
+        .fold(0.0, f64::max);
+    println!(
+        "{} targets, largest step {largest_step_deg:.2} deg; warnings {:?}",
+        targets.len(),
+        outcome.warnings
+    );
+    assert!(targets.len() > 100, "{} targets", targets.len());
+    for joints in targets.iter() {
+        assert!(
+            joints.elbow_rad > 0.0,
+            "a target on the other branch: {joints:?}"
+        );
+    }
+    // The wave moves the joints some 2 deg a control tick, and some 15 deg over the 0.2 s
+    // a scan holds the loop (measured 14.5); a swing over is 170 deg.
+    assert_within(
+        "largest step between targets, deg",
+        largest_step_deg,
+        0.0,
+        30.0,
+    );
+    assert!(
+        outcome.warnings.iter().any(|warning| warning
+            .contains("not all in reach on the elbow's up branch")
+            && warning.contains("elbow_pitch")),
+        "{:?}",
+        outcome.warnings
+    );
 }

@@ -25,10 +25,22 @@ impl ArmModel {
         x_m: f64,
         body_pitch_rad: f64,
     ) -> Result<ArmJoints, IkError> {
-        self.solve_flat(
+        self.solve(self.flat_at_height(height_above_top_m, x_m, body_pitch_rad))
+    }
+
+    /// The laser's pose in base_link that [`ArmModel::solve_flat_at_height`] solves for:
+    /// the scan origin `height_above_top_m` above the body's upper surface at `x_m`, level
+    /// in the world for a body pitched by `body_pitch_rad`.
+    pub fn flat_at_height(
+        &self,
+        height_above_top_m: f64,
+        x_m: f64,
+        body_pitch_rad: f64,
+    ) -> PlanarPose {
+        PlanarPose::new(
             x_m,
             self.body_top_height_m() + height_above_top_m,
-            body_pitch_rad,
+            -body_pitch_rad,
         )
     }
 

@@ -36,6 +36,34 @@ impl ArmModel {
         target: PlanarPose,
         preferred: ElbowBranch,
     ) -> Result<ArmJoints, IkError> {
+        let cos_relative = self.checked_cos_relative(target)?;
+        let mut least_violating: Option<(f64, [f64; 3])> = None;
+        for branch in [preferred, preferred.other()] {
+            match self.within_limits(target, cos_relative, branch) {
+                Ok(joints) => return Ok(joints),
+                Err((total_rad, angles_rad)) => {
+                    if least_violating.is_none_or(|(best_rad, _)| total_rad < best_rad) {
+                        least_violating = Some((total_rad, angles_rad));
+                    }
+                }
+            }
+        }
+        let angles_rad = least_violating.map_or([0.0; 3], |(_, angles_rad)| angles_rad);
+        Err(self.limit_error(target, angles_rad))
+    }
+
+    /// The joint angles that put the laser at `target` on `branch` alone, never the other:
+    /// for a motion that must not swing the arm over to the mirror image halfway (a
+    /// continuous setpoint stream). Errors as [`ArmModel::solve_with`], the limit error
+    /// for this branch's solution.
+    pub fn solve_on(&self, target: PlanarPose, branch: ElbowBranch) -> Result<ArmJoints, IkError> {
+        let cos_relative = self.checked_cos_relative(target)?;
+        self.within_limits(target, cos_relative, branch)
+            .map_err(|(_, angles_rad)| self.limit_error(target, angles_rad))
+    }
+
+    /// [`Self::cos_relative_elbow`] for a finite target.
+    fn checked_cos_relative(&self, target: PlanarPose) -> Result<f64, IkError> {
         if !target.is_finite() {
             return Err(IkError::NonFiniteTarget {
                 x_m: target.x_m,
@@ -43,28 +71,30 @@ impl ArmModel {
                 pitch_deg: target.pitch_rad.to_degrees(),
             });
         }
-        let cos_relative = self.cos_relative_elbow(target)?;
+        self.cos_relative_elbow(target)
+    }
+
+    /// One branch's solution clamped onto the limits it meets within rounding, or its total
+    /// violation and raw angles, rad.
+    fn within_limits(
+        &self,
+        target: PlanarPose,
+        cos_relative: f64,
+        branch: ElbowBranch,
+    ) -> Result<ArmJoints, (f64, [f64; 3])> {
         let limits = self.joint_limits();
-        let mut least_violating: Option<(f64, [f64; 3])> = None;
-        for branch in [preferred, preferred.other()] {
-            let angles_rad = self.branch_solution(target, cos_relative, branch);
-            let violations_rad: [f64; 3] =
-                std::array::from_fn(|index| limits[index].violation_rad(angles_rad[index]));
-            if violations_rad
-                .iter()
-                .all(|&violation_rad| violation_rad <= LIMIT_TOLERANCE_RAD)
-            {
-                return Ok(ArmJoints::from_array(std::array::from_fn(|index| {
-                    angles_rad[index].clamp(limits[index].lower_rad, limits[index].upper_rad)
-                })));
-            }
-            let total_rad: f64 = violations_rad.iter().sum();
-            if least_violating.is_none_or(|(best_rad, _)| total_rad < best_rad) {
-                least_violating = Some((total_rad, angles_rad));
-            }
+        let angles_rad = self.branch_solution(target, cos_relative, branch);
+        let violations_rad: [f64; 3] =
+            std::array::from_fn(|index| limits[index].violation_rad(angles_rad[index]));
+        if violations_rad
+            .iter()
+            .all(|&violation_rad| violation_rad <= LIMIT_TOLERANCE_RAD)
+        {
+            return Ok(ArmJoints::from_array(std::array::from_fn(|index| {
+                angles_rad[index].clamp(limits[index].lower_rad, limits[index].upper_rad)
+            })));
         }
-        let angles_rad = least_violating.map_or([0.0; 3], |(_, angles_rad)| angles_rad);
-        Err(self.limit_error(target, angles_rad))
+        Err((violations_rad.iter().sum(), angles_rad))
     }
 
     /// Cosine of the forearm's angle relative to the upper arm that puts the wrist axis

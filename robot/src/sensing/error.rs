@@ -17,6 +17,16 @@ pub enum SensingError {
         #[source]
         source: IkError,
     },
+    /// A mapping drive's height the arm cannot hold the sensor flat at (checked before the
+    /// robot moves).
+    #[error("mapping.drive: {target} is out of the arm's reach")]
+    DriveOutOfReach {
+        /// The height or heights, described.
+        target: String,
+        /// Why the inverse kinematics failed.
+        #[source]
+        source: IkError,
+    },
     /// The arm did not settle on its target in time: blocked by the scene or a servo fault.
     #[error(
         "the arm did not settle within {timeout_s} s on sweep {sweep} target {target}: joint \

@@ -4,6 +4,7 @@
 
 mod controller;
 mod drive_plan;
+mod drive_reach;
 mod error;
 mod feedback;
 mod moving;
@@ -16,6 +17,7 @@ mod tilt;
 
 pub use controller::SensingController;
 pub use drive_plan::DrivePlan;
+pub use drive_reach::{DriveReach, OutOfReach};
 pub use error::SensingError;
 pub use feedback::{ArmFeedback, wait_open_loop};
 pub use moving::{MovingRun, run_moving};

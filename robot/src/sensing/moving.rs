@@ -7,6 +7,7 @@ use std::time::Duration;
 use nalgebra::{UnitQuaternion, Vector3};
 
 use super::drive_plan::DrivePlan;
+use super::drive_reach::{DriveReach, OutOfReach};
 use super::error::SensingError;
 use super::feedback::{ArmFeedback, angles_for_scan, read_if_measured, wait_open_loop};
 use super::plan::SettleConfig;
@@ -16,7 +17,7 @@ use super::scan_motion::ScanMotion;
 use super::settle::{ArmSettle, wait_for_arm};
 use super::tilt::{estimate_tilt, tilt_from_specific_force};
 use crate::devices::{Robot, TrackSpeeds};
-use crate::kinematics::ArmModel;
+use crate::kinematics::{ArmJoints, ArmModel, IkError};
 use crate::odometry::{OdometryConfig, Pose2, SkidSteerOdometry};
 
 /// A moving run's scans with the odometry pose each was taken at.
@@ -26,6 +27,9 @@ pub struct MovingRun {
     pub scans: Vec<RecordedScan>,
     /// The odometry pose of each scan, interpolated to the time of its front step.
     pub odometry: Vec<Pose2>,
+    /// The wave's heights the arm could not hold the sensor flat at (held at the nearest
+    /// it could), if any.
+    pub out_of_reach: Option<OutOfReach>,
 }
 
 /// Drives `robot` by `plan`: tracks at the plan's speed, the arm's setpoint following the
@@ -80,7 +84,12 @@ fn drive(
     odometry.update(robot.track_travel()?);
     let tick = Duration::from_secs_f64(plan.control_interval_s);
     let alpha = (plan.control_interval_s / plan.tilt_time_constant_s).min(1.0);
-    let mut run = MovingRun::default();
+    let reach = DriveReach::of(arm, plan, tilt.pitch_rad)?;
+    let solve_at = |height_m: f64, pitch_rad: f64| reach.solve(arm, plan, height_m, pitch_rad);
+    let mut run = MovingRun {
+        out_of_reach: reach.out_of_reach.clone(),
+        ..MovingRun::default()
+    };
     let mut next_scan_m = 0.0;
     let mut last_joints = {
         // Before the first scan the robot waits, standing, for the arm to reach the
@@ -88,11 +97,9 @@ fn drive(
         // parking pose is smeared, and every later scan is registered onto it. With
         // feedback the host sees the arm settle; without, it waits by time.
         let height_m = plan.height_above_top_m(0.0);
-        let joints = arm
-            .solve_flat_at_height(height_m, plan.sensor_x_m, tilt.pitch_rad)
-            .map_err(|source| SensingError::Unreachable {
-                sweep: 0,
-                target: format!("height {:.0} mm", height_m * 1e3),
+        let joints =
+            solve_at(height_m, tilt.pitch_rad).map_err(|source| SensingError::DriveOutOfReach {
+                target: format!("its first height, {:.0} mm", height_m * 1e3),
                 source,
             })?;
         robot.set_joint_targets(joints)?;
@@ -120,8 +127,9 @@ fn drive(
     loop {
         let t_s = (robot.now() - start).as_secs_f64();
         let height_m = plan.height_above_top_m(t_s);
-        // A height out of reach keeps the last setpoint.
-        if let Ok(joints) = arm.solve_flat_at_height(height_m, plan.sensor_x_m, tilt.pitch_rad) {
+        // A height out of reach (on the drive's branch, for the tilt now) keeps the last
+        // setpoint.
+        if let Ok(joints) = solve_at(height_m, tilt.pitch_rad) {
             robot.set_joint_targets(joints)?;
             last_joints = joints;
         }
@@ -157,7 +165,13 @@ fn drive(
                         / span_s
                 }
                 // Without: the setpoint's rate over the sweep (the arm follows it).
-                _ => setpoint_rate(arm, plan, tilt.pitch_rad, &scan, start),
+                _ => setpoint_rate(
+                    arm,
+                    plan,
+                    |height_m| solve_at(height_m, tilt.pitch_rad),
+                    &scan,
+                    start,
+                ),
             };
             let motion = base_motion(&before_pose, &after_pose, span_s, laser_velocity_mps);
             let recorded = RecordedScan {
@@ -215,11 +229,12 @@ fn base_motion(
 }
 
 /// The laser's velocity in base_link as the arm's setpoint moves over `scan`'s sweep (the
-/// plan's height profile, flat), m/s; zero where a height is out of reach.
+/// plan's height profile, solved by `solve_at_height`), m/s; zero where a height is out of
+/// reach.
 fn setpoint_rate(
     arm: &ArmModel,
     plan: &DrivePlan,
-    pitch_rad: f64,
+    solve_at_height: impl Fn(f64) -> Result<ArmJoints, IkError>,
     scan: &crate::devices::LaserScan,
     start: crate::time::Timestamp,
 ) -> Vector3<f64> {
@@ -227,7 +242,7 @@ fn setpoint_rate(
     let at = |step: u16| (scan.time_of_step(step) - start).as_secs_f64();
     let (t0, t1) = (at(geometry.first_step), at(geometry.last_step));
     let laser_at = |t_s: f64| {
-        arm.solve_flat_at_height(plan.height_above_top_m(t_s), plan.sensor_x_m, pitch_rad)
+        solve_at_height(plan.height_above_top_m(t_s))
             .ok()
             .map(|joints| arm.base_from_laser(joints).translation.vector)
     };

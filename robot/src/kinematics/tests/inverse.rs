@@ -71,6 +71,33 @@ fn the_other_branch_is_used_when_the_preferred_one_breaks_a_limit() {
 }
 
 #[test]
+fn solving_on_one_branch_never_falls_back_on_the_other() {
+    let model = crawler();
+    // The target above, whose elbow-up solution breaks the wrist's limit.
+    let target = PlanarPose::new(0.14 + 0.25, 0.18, -60f64.to_radians());
+    let err = model
+        .solve_on(target, ElbowBranch::Up)
+        .expect_err("elbow-up breaks a limit");
+    assert!(
+        matches!(&err, IkError::JointLimit { joint, .. } if joint == "wrist_pitch"),
+        "{err}"
+    );
+    let down = model
+        .solve_on(target, ElbowBranch::Down)
+        .unwrap_or_else(|err| panic!("{err}"));
+    assert_eq!(down, solved(&model, target));
+    // Where both reach, each branch gives its own solution.
+    let both = PlanarPose::new(0.34, 0.28, 0.0);
+    for branch in [ElbowBranch::Up, ElbowBranch::Down] {
+        assert_eq!(
+            model.solve_on(both, branch),
+            model.solve_with(both, branch),
+            "{branch:?}"
+        );
+    }
+}
+
+#[test]
 fn an_unreachable_target_is_out_of_reach_with_its_distance() {
     let err = unsolvable(&crawler(), PlanarPose::new(0.14 + 0.40, 0.18, 0.0));
     let IkError::OutOfReach {
