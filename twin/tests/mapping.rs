@@ -416,9 +416,12 @@ fn a_robot_calibrated_on_a_known_scene_maps_the_corridor_within_25_mm() {
     }
 }
 
+/// What a test's sink saw, shared with the test (the sink itself goes to the run).
+type Seen<T> = std::rc::Rc<std::cell::RefCell<Vec<T>>>;
+
 /// Every joint target the session commanded, in order.
 #[derive(Clone, Default)]
-struct JointTargets(std::rc::Rc<std::cell::RefCell<Vec<crawler_robot::kinematics::ArmJoints>>>);
+struct JointTargets(Seen<crawler_robot::kinematics::ArmJoints>);
 
 impl crawler_twin::session::RunObserver for JointTargets {
     fn event(
@@ -496,5 +499,96 @@ fn a_calibrated_arm_keeps_one_elbow_branch_through_the_drive_and_says_what_it_he
             && warning.contains("elbow_pitch")),
         "{:?}",
         outcome.warnings
+    );
+}
+
+/// The laser's true height in base_link at every true pose the session reported (every
+/// 20 ms of robot time and right after each scan): (robot time s, scan just taken, m).
+#[derive(Clone, Default)]
+struct TrueLaserHeights(Seen<(f64, Option<u32>, f64)>);
+
+impl crawler_twin::session::RunObserver for TrueLaserHeights {
+    fn event(
+        &mut self,
+        at: crawler_robot::time::Timestamp,
+        event: &crawler_twin::session::RobotEvent<'_>,
+    ) {
+        if let crawler_twin::session::RobotEvent::TruePose {
+            world_from_links,
+            world_from_base,
+            scan,
+        } = event
+        {
+            let laser = world_from_links
+                .iter()
+                .find(|(name, _)| name == "laser")
+                .map(|(_, pose)| pose)
+                .expect("the laser link");
+            let base_from_laser = world_from_base.inverse() * laser;
+            self.0
+                .borrow_mut()
+                .push((at.as_secs_f64(), *scan, base_from_laser.translation.z));
+        }
+    }
+
+    fn pose_period(&self) -> Option<std::time::Duration> {
+        Some(std::time::Duration::from_millis(20))
+    }
+}
+
+impl crawler_twin::RunSink for TrueLaserHeights {
+    fn finish(self: Box<Self>, _end: &crawler_twin::RunEnd<'_>) -> crawler_twin::Result<()> {
+        Ok(())
+    }
+}
+
+/// Each beam of a moving scan is placed at its own time with the laser's velocity on the
+/// arm. Without angle feedback the host has only its setpoints, and it sends none while it
+/// waits on a scan: the arm comes to the last one and stays. The recorded velocity used to
+/// be the wave's rate (0.187 m/s) while the arm all but stood: from the scan's front step
+/// (its truth, mid-sweep) to its end the laser moved 0.4 mm at most and was recorded
+/// moving 7.2 mm. The mount is left true so that the truth's scan frame is the laser's.
+#[test]
+fn a_moving_scan_s_arm_motion_is_what_the_arm_did_while_it_was_taken() {
+    let experiment = crawler_twin::Experiment::load(common::root().join("scenarios/corridor.toml"))
+        .and_then(|e| e.with_field("mapping.drive.distance_m", 2.5))
+        .and_then(|e| e.with_field("profile.kinematic_errors", false))
+        .unwrap_or_else(|err| panic!("{err}"));
+    let heights = TrueLaserHeights::default();
+    let outcome = experiment
+        .run(
+            &crawler_twin::Backend::Twin,
+            vec![Box::new(heights.clone())],
+        )
+        .unwrap_or_else(|err| panic!("{err}"));
+    let heights = heights.0.borrow();
+    // The front step, 384, passes 384 / 1024 of a 100 ms rotation after step 0.
+    let front_after_stamp_s = 384.0 / 1024.0 * 0.1;
+    let mut worst_mm: f64 = 0.0;
+    for line in &outcome.lines {
+        let truth = line.truth.as_ref().expect("the twin knows its poses");
+        let front =
+            truth.world_from_base.to_isometry().inverse() * truth.world_from_laser.to_isometry();
+        let front_s = line.stamp_ns as f64 * 1e-9 + front_after_stamp_s;
+        let &(end_s, _, end_z_m) = heights
+            .iter()
+            .find(|(_, scan, _)| *scan == Some(line.index))
+            .expect("a true pose at the end of every scan");
+        let moved_mm = (end_z_m - front.translation.z) * 1e3;
+        let recorded_mm = line.motion.laser_velocity_mps[2] * (end_s - front_s) * 1e3;
+        println!(
+            "scan {}: over the {:.0} ms from its front step to its end the laser rose \
+             {moved_mm:.1} mm, recorded {recorded_mm:.1} mm",
+            line.index,
+            (end_s - front_s) * 1e3
+        );
+        worst_mm = worst_mm.max((recorded_mm - moved_mm).abs());
+    }
+    assert!(outcome.lines.len() >= 6, "{} scans", outcome.lines.len());
+    assert_within(
+        "largest error of a scan's recorded arm motion, mm",
+        worst_mm,
+        0.0,
+        2.5,
     );
 }

@@ -17,7 +17,7 @@ use super::scan_motion::ScanMotion;
 use super::settle::{ArmSettle, wait_for_arm};
 use super::tilt::{estimate_tilt, tilt_from_specific_force};
 use crate::devices::{Robot, TrackSpeeds};
-use crate::kinematics::{ArmJoints, ArmModel, IkError};
+use crate::kinematics::ArmModel;
 use crate::odometry::{OdometryConfig, Pose2, SkidSteerOdometry};
 
 /// A moving run's scans with the odometry pose each was taken at.
@@ -164,14 +164,11 @@ fn drive(
                         - arm.base_from_laser(before).translation.vector)
                         / span_s
                 }
-                // Without: the setpoint's rate over the sweep (the arm follows it).
-                _ => setpoint_rate(
-                    arm,
-                    plan,
-                    |height_m| solve_at(height_m, tilt.pitch_rad),
-                    &scan,
-                    start,
-                ),
+                // Without: at rest. The loop sends no setpoint while it waits on the scan,
+                // so the arm comes to the last one and stops there (measured on the twin
+                // in the corridor: 2..4 mm of its lag closed over the 80 ms, where the
+                // wave's rate would have moved it 15 mm).
+                _ => Vector3::zeros(),
             };
             let motion = base_motion(&before_pose, &after_pose, span_s, laser_velocity_mps);
             let recorded = RecordedScan {
@@ -225,30 +222,6 @@ fn base_motion(
         ],
         base_yaw_rate_radps: (after.yaw_rad - before.yaw_rad) / span_s,
         laser_velocity_mps: laser_velocity_mps.into(),
-    }
-}
-
-/// The laser's velocity in base_link as the arm's setpoint moves over `scan`'s sweep (the
-/// plan's height profile, solved by `solve_at_height`), m/s; zero where a height is out of
-/// reach.
-fn setpoint_rate(
-    arm: &ArmModel,
-    plan: &DrivePlan,
-    solve_at_height: impl Fn(f64) -> Result<ArmJoints, IkError>,
-    scan: &crate::devices::LaserScan,
-    start: crate::time::Timestamp,
-) -> Vector3<f64> {
-    let geometry = scan.geometry;
-    let at = |step: u16| (scan.time_of_step(step) - start).as_secs_f64();
-    let (t0, t1) = (at(geometry.first_step), at(geometry.last_step));
-    let laser_at = |t_s: f64| {
-        solve_at_height(plan.height_above_top_m(t_s))
-            .ok()
-            .map(|joints| arm.base_from_laser(joints).translation.vector)
-    };
-    match (laser_at(t0), laser_at(t1)) {
-        (Some(a), Some(b)) if t1 > t0 => (b - a) / (t1 - t0),
-        _ => Vector3::zeros(),
     }
 }
 
