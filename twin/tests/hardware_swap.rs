@@ -317,8 +317,8 @@ fn the_corridor_mapping_run_through_the_drivers_is_measured_against_the_servers_
             );
         }
         // The scans on the host's time base against the server's truth (measured: within
-        // 0.5..0.9 ms at 4x, the server's pacing a fraction of a millisecond behind the
-        // wall clock; no drift found or served).
+        // 0.45..0.51 ms over direct links, 0.09..0.45 ms over Bluetooth, the server's pacing
+        // a fraction of a millisecond behind the wall clock; no drift found or served).
         let largest_ms = clock_figure(&stdout, "largest");
         let drift_ppm = clock_figure(&stdout, "drift found");
         assert!(
@@ -326,13 +326,21 @@ fn the_corridor_mapping_run_through_the_drivers_is_measured_against_the_servers_
             "{what}: step 0 off by up to {largest_ms} ms"
         );
         assert!(drift_ppm.abs() < 10.0, "{what}: drift {drift_ppm} ppm");
-        // The odometry integrates the same encoders over the same drive: measured 118.1..
-        // 118.7 mm through direct links, 115.5..117.7 direct. Over Bluetooth 128.3..128.7:
+        // The odometry integrates the same encoders over the same drive: measured 113.7..
+        // 114.5 mm through direct links, 114.5..116.1 direct. Over Bluetooth 127.7..128.6:
         // the control loop waits on the link, so its scans fall some 30 mm further along,
         // where the drift (growing with the square of the distance) is larger, and the
         // arm's moves start later in the drive; at the 8 ms step the tracks' slip, 16 %
         // short of its converged value, moves with when they start.
         let hw_odometry = ate(&hw, MappingMethod::Odometry);
+        let sim_odometry: Vec<f64> = direct
+            .iter()
+            .map(|sim| ate(sim, MappingMethod::Odometry))
+            .collect();
+        println!(
+            "{what}: odometry ATE {hw_odometry:.1} mm, direct over the mirror's phase \
+             {sim_odometry:.1?} mm"
+        );
         for sim in &direct {
             let sim_odometry = ate(sim, MappingMethod::Odometry);
             assert!(
@@ -340,28 +348,40 @@ fn the_corridor_mapping_run_through_the_drivers_is_measured_against_the_servers_
                 "{what}: odometry ATE hw {hw_odometry:.1} mm, sim {sim_odometry:.1} mm"
             );
         }
-        // Measured (ideal profile, seed 0): direct over the five phases, nearest 21.9..26.2
-        // mm and interpolated 36.9..44.2 mm; through the drivers, nearest 19.2..25.6 and
-        // interpolated 31.3..47.3 mm over direct links at 1x and 4x, 17.8..57.5 and
-        // 14.2..58.0 mm over Bluetooth, and once 109.5 mm (interpolated; a wrong
-        // registration kept, worse than the odometry). The scans fall a few milliseconds
-        // away from any direct run's (over Bluetooth some 30 mm of travel further along),
-        // and the ICP's result moves by 10..30 mm with that alone, either way: a run through
-        // the drivers may land lower than all five direct runs, or well above them, by
-        // chance. So over direct links only the side a fault would show on is bounded, and
-        // loosely: no worse than the direct runs' worst by more than the spread single runs
-        // show, and short of the odometry (a mapper that does not register). Over Bluetooth
-        // what the link must not change is bounded above (every scan, the clock, the
-        // odometry); how the ICP copes with where its scans fall is the mapper's, not the
-        // link's.
-        for method in [MappingMethod::IcpNearest, MappingMethod::IcpInterpolated] {
+        // Measured (ideal profile, seed 0; three invocations): direct over the five
+        // phases, nearest 3.2..3.8 mm, interpolated 3.5..4.4, the local map 2.9..3.2, the
+        // pose graph 3.1..3.6; through the drivers, nearest 3.1..3.9, interpolated
+        // 3.3..4.1, the local map 2.7..3.0, the pose graph 1.9..2.9 over direct links at 1x
+        // and 4x, and 5.1..6.3, 4.7..6.1, 3.3..4.5 and 1.5..1.9 over Bluetooth. The scans
+        // fall a few milliseconds away from any direct run's (over Bluetooth some 30 mm of travel further along), and a single
+        // registration moves with that alone: over direct links nearest and interpolated
+        // are bounded on the side a fault would show on, no worse than the direct runs'
+        // worst by more than PHASE_MARGIN_MM and short of the odometry (a mapper that does
+        // not register). The pose graph, which ties each scan to four others and solves
+        // eight together, is held within GOAL_MM of the direct runs' mean on every link,
+        // Bluetooth too.
+        for method in [
+            MappingMethod::IcpNearest,
+            MappingMethod::IcpInterpolated,
+            MappingMethod::IcpLocalMap,
+            MappingMethod::IcpPoseGraph,
+        ] {
             let hw_ate = ate(&hw, method);
             let sims: Vec<f64> = direct.iter().map(|sim| ate(sim, method)).collect();
             let high = sims.iter().copied().fold(0.0, f64::max);
+            let mean = sims.iter().sum::<f64>() / sims.len() as f64;
             println!(
                 "{what}: {method} ATE {hw_ate:.1} mm, direct over the mirror's phase {sims:.1?} mm"
             );
-            if link == "bluetooth" {
+            if method == MappingMethod::IcpPoseGraph {
+                assert!(
+                    (hw_ate - mean).abs() <= GOAL_MM,
+                    "{what}: {method} {hw_ate:.1} mm, more than {GOAL_MM} mm from the direct \
+                     runs' mean {mean:.1} mm"
+                );
+                continue;
+            }
+            if link == "bluetooth" || method == MappingMethod::IcpLocalMap {
                 continue;
             }
             assert!(
@@ -384,11 +404,14 @@ fn the_corridor_mapping_run_through_the_drivers_is_measured_against_the_servers_
 /// The mirror phases the direct corridor runs are taken at, ms.
 const MIRROR_PHASES_MS: [f64; 5] = [0.0, 20.0, 40.0, 60.0, 80.0];
 /// How far above the direct runs' worst the drivers' ICP ATE may fall, mm: the spread
-/// the mirror's phase alone gives.
-const PHASE_MARGIN_MM: f64 = 35.0;
+/// the mirror's phase alone gives a single registration, with room.
+const PHASE_MARGIN_MM: f64 = 10.0;
+/// How far from the direct runs' mean the drivers' pose graph may land, mm (the goal the
+/// hardware path is held to).
+const GOAL_MM: f64 = 3.0;
 /// Largest ICP ATE, as a fraction of the run's odometry ATE, that still shows the scans
-/// were registered: a mapper that keeps the odometry poses scores 1; the direct runs' chance
-/// reaches about half (45 mm against 84 mm), and single runs over Bluetooth 0.7 (58 mm).
+/// were registered: a mapper that keeps the odometry poses scores 1; the registered runs
+/// measured stay under 0.06 of it (6.3 mm against 128 mm).
 const UNREGISTERED_FRACTION: f64 = 0.85;
 
 /// The direct corridor run (ideal profile) with the URG's mirror at `phase_ms`.

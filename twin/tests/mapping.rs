@@ -214,11 +214,10 @@ fn the_corridor_run_measures_every_method_and_both_icp_methods_remove_the_drift(
 /// The paper's robot (the scenario's default, real profile): eq. (1) from the commanded
 /// angles while the arm lags its triangle wave, with the calibration errors and the range
 /// offset. Measured over seeds 0..7 at mirror phases 0, 25, 50 and 75 ms: ICP ATE nearest
-/// 11.5..39.9 mm and once 98.0 (a wrong registration kept, seed 3 at 25 ms), interpolated
-/// 11.5..53.1 mm, otherwise at most 0.46 of the odometry's, map RMS at most 38.5 mm, p95
-/// 70.9 mm, odometry 114.7..115.9 mm (the heading a 0.3 % differential gives through the
-/// skid-steer's slip; 138 mm with 1/4 ms steps); the bounds leave room for seed and
-/// platform and still fail a mapper that does not register (the odometry's 115 mm).
+/// 3.5..40.3 mm, interpolated 3.8..35.5 mm, at most 0.35 of the odometry's, map RMS at
+/// most 37.9 mm, p95 75.6 mm, odometry 114.7..115.9 mm (the heading a 0.3 % differential
+/// gives through the skid-steer's slip); the bounds leave room for seed and platform and
+/// still fail a mapper that does not register (the odometry's 115 mm).
 #[test]
 fn on_the_real_profile_both_icp_methods_still_remove_most_of_the_drift() {
     let dir = temp_files(&[]);
@@ -322,7 +321,7 @@ fn driving_straight_on_true_tracks_while_the_arm_swings_keeps_the_heading() {
 /// sensor mount gives every scan alike (its yaw tolerance is 0.5 deg), which keeps the map
 /// self-consistent. Calibrated first on a known scene, as a user would (`twin run
 /// scenarios/valley.toml`, `twin calibrate`), the same robot maps the corridor well: seed 6,
-/// the worst of seeds 0..7 at phase 0, measured 40.3 / 36.0 / 36.4 mm uncalibrated and
+/// the worst of seeds 0..7 at phase 0, measured 40.3 / 35.5 / 36.0 mm uncalibrated and
 /// 10.1 / 8.9 / 4.1 mm calibrated (nearest / interpolated / local map).
 #[test]
 fn a_robot_calibrated_on_a_known_scene_maps_the_corridor_within_25_mm() {
@@ -364,7 +363,7 @@ fn a_robot_calibrated_on_a_known_scene_maps_the_corridor_within_25_mm() {
         assert!(after < before, "{method}: {before:.1} -> {after:.1} mm");
     }
     // The pose graph, every scan tied to the four before it, places this robot best
-    // (measured 3.5..3.9 mm over the mirror's phases, the local map 4.1..7.5 mm); and even
+    // (measured 3.4..3.9 mm over the mirror's phases, the local map 4.1..7.8 mm); and even
     // uncalibrated, for its window finds the mount's yaw as the angle between the travel
     // the odometry gives and the one the sensor sees, and turns the map back by it
     // (measured 5.5 mm, where every other method is at 36..40 mm).
