@@ -23,6 +23,7 @@ pub mod mcu;
 #[cfg(feature = "host")]
 pub mod monotonic;
 pub mod odometry;
+pub mod planner;
 pub mod rig;
 pub mod scip;
 pub mod sensing;

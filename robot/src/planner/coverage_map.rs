@@ -1,0 +1,293 @@
+//! What the robot knows of its region of interest from its own scans: each voxel unknown,
+//! seen free (a beam passed through it), or measured (a beam ended in it), and how well
+//! the best reading of a measured voxel measured it.
+
+use std::ops::ControlFlow;
+
+use nalgebra::{Isometry3, Matrix3, Point3, Vector3};
+
+use super::error::PlannerError;
+use super::measurement_quality::MeasurementQuality;
+use super::region::Region;
+use super::voxel_walk::Grid;
+use crate::devices::RangeReading;
+use crate::sensing::RecordedScan;
+
+/// Most voxels a map holds (128 MiB of cells).
+const MAX_VOXELS: usize = 1 << 24;
+/// The URG-04LX's error code for a beam that found nothing: "possibly an object at 22 m",
+/// beyond its range.
+const NOTHING_WITHIN_RANGE: u16 = 0;
+
+/// One beam of a scan, in the laser frame.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Beam {
+    /// It returned from this point.
+    Return(Point3<f64>),
+    /// It found nothing within the sensor's range, along this direction.
+    NothingWithinRange(Vector3<f64>),
+}
+
+/// What the scans say of one voxel.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum VoxelState {
+    /// No beam has reached it.
+    #[default]
+    Unknown,
+    /// A beam passed through it.
+    Free,
+    /// A beam ended in it: a surface is there.
+    Measured,
+}
+
+#[derive(Debug, Clone, Copy, Default)]
+struct Cell {
+    state: VoxelState,
+    /// The best quality of a reading that ended in it, 0..1.
+    quality: f32,
+}
+
+/// How many voxels of the map are in each state, and the measured ones' mean quality.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct CoverageCounts {
+    /// Voxels no beam has reached.
+    pub unknown: usize,
+    /// Voxels a beam passed through.
+    pub free: usize,
+    /// Voxels a beam ended in.
+    pub measured: usize,
+    /// The measured voxels' summed quality.
+    pub quality_sum: f64,
+}
+
+/// A voxel map of a [`Region`] in the map frame.
+#[derive(Debug, Clone)]
+pub struct CoverageMap {
+    region: Region,
+    grid: Grid,
+    cells: Vec<Cell>,
+    quality: MeasurementQuality,
+}
+
+impl CoverageMap {
+    /// An all-unknown map of `region` in voxels of `voxel_m`, judging readings by
+    /// `quality`.
+    pub fn new(
+        region: Region,
+        voxel_m: f64,
+        quality: MeasurementQuality,
+    ) -> Result<Self, PlannerError> {
+        region.validate()?;
+        if !(voxel_m.is_finite() && voxel_m > 0.0) {
+            return Err(crate::ConfigError::new("voxel_m", voxel_m, "a finite edge > 0, m").into());
+        }
+        let size_m = region.size_m();
+        let dims_f = size_m.map(|edge| (edge / voxel_m).ceil().max(1.0));
+        let voxels = dims_f.iter().map(|&cells| cells as u128).product::<u128>();
+        if voxels > MAX_VOXELS as u128 {
+            return Err(PlannerError::TooManyVoxels {
+                size_m,
+                voxel_m,
+                voxels,
+                max: MAX_VOXELS,
+            });
+        }
+        let dims = dims_f.map(|cells| cells as usize);
+        Ok(Self {
+            region,
+            grid: Grid {
+                origin_m: Point3::from(region.min_m),
+                voxel_m,
+                dims,
+            },
+            cells: vec![Cell::default(); voxels as usize],
+            quality,
+        })
+    }
+
+    /// The region it maps.
+    pub fn region(&self) -> &Region {
+        &self.region
+    }
+
+    /// The voxel edge, m.
+    pub fn voxel_m(&self) -> f64 {
+        self.grid.voxel_m
+    }
+
+    /// The sensor model it judges readings by.
+    pub fn quality_model(&self) -> &MeasurementQuality {
+        &self.quality
+    }
+
+    pub(super) fn grid(&self) -> &Grid {
+        &self.grid
+    }
+
+    fn index(&self, [i, j, k]: [usize; 3]) -> usize {
+        (k * self.grid.dims[1] + j) * self.grid.dims[0] + i
+    }
+
+    /// The state of the voxel holding `point_m` (map frame), `None` outside the region.
+    pub fn state_at(&self, point_m: &Point3<f64>) -> Option<VoxelState> {
+        self.grid
+            .voxel_of(point_m)
+            .map(|voxel| self.cells[self.index(voxel)].state)
+    }
+
+    pub(super) fn cell(&self, voxel: [usize; 3]) -> (VoxelState, f64) {
+        let cell = self.cells[self.index(voxel)];
+        (cell.state, f64::from(cell.quality))
+    }
+
+    /// The voxels in each state.
+    pub fn counts(&self) -> CoverageCounts {
+        let mut counts = CoverageCounts::default();
+        for cell in &self.cells {
+            match cell.state {
+                VoxelState::Unknown => counts.unknown += 1,
+                VoxelState::Free => counts.free += 1,
+                VoxelState::Measured => {
+                    counts.measured += 1;
+                    counts.quality_sum += f64::from(cell.quality);
+                }
+            }
+        }
+        counts
+    }
+
+    /// Adds a scan's readings, its laser frame at `map_from_laser`: each returned beam frees
+    /// the voxels it crossed and measures the one it ended in, at the quality its range and
+    /// its incidence on the surface there give (the surface's normal from the measured
+    /// voxels around it, once every beam of the scan is in); a beam that found nothing
+    /// within the sensor's range frees the voxels along all of it.
+    pub fn insert(
+        &mut self,
+        map_from_laser: &Isometry3<f64>,
+        beams: impl IntoIterator<Item = Beam>,
+    ) {
+        let origin = map_from_laser * Point3::origin();
+        let mut ends: Vec<(Point3<f64>, f64)> = Vec::new();
+        for beam in beams {
+            let (ray, returned) = match beam {
+                Beam::Return(point) => (map_from_laser * point - origin, true),
+                Beam::NothingWithinRange(direction) => (
+                    map_from_laser.rotation * direction.normalize() * self.quality.max_range_m,
+                    false,
+                ),
+            };
+            let range_m = ray.norm();
+            if !(range_m.is_finite() && range_m > 0.0) {
+                continue;
+            }
+            let end = origin + ray;
+            let direction = ray / range_m;
+            let end_voxel = returned.then(|| self.grid.voxel_of(&end)).flatten();
+            let cells = &mut self.cells;
+            let dims = self.grid.dims;
+            let index = |[i, j, k]: [usize; 3]| (k * dims[1] + j) * dims[0] + i;
+            self.grid.walk(
+                &origin,
+                &direction,
+                range_m,
+                |voxel, _| -> ControlFlow<()> {
+                    if Some(voxel) == end_voxel {
+                        return ControlFlow::Break(());
+                    }
+                    let cell = &mut cells[index(voxel)];
+                    if cell.state == VoxelState::Unknown {
+                        cell.state = VoxelState::Free;
+                    }
+                    ControlFlow::Continue(())
+                },
+            );
+            if let Some(voxel) = end_voxel {
+                let at = self.index(voxel);
+                self.cells[at].state = VoxelState::Measured;
+                ends.push((end, range_m));
+            }
+        }
+        for (end, range_m) in ends {
+            let Some(voxel) = self.grid.voxel_of(&end) else {
+                continue;
+            };
+            let incidence_deg = self
+                .normal_at(voxel)
+                .map_or(0.0, |normal| incidence_deg(&(end - origin), &normal));
+            let quality = self.quality.of(range_m, incidence_deg) as f32;
+            let at = self.index(voxel);
+            self.cells[at].quality = self.cells[at].quality.max(quality);
+        }
+    }
+
+    /// Adds a recorded scan placed at `map_from_base` (its odometry's or the mapper's):
+    /// [`CoverageMap::insert`] of its beams (eq. (1), each at its own time).
+    pub fn insert_scan(&mut self, scan: &RecordedScan, map_from_base: &Isometry3<f64>) {
+        let map_from_laser = map_from_base * scan.base_from_laser;
+        let returns = scan.laser_points().map(|(_, point)| Beam::Return(point));
+        let nothing = scan
+            .scan
+            .beams()
+            .filter(|(_, _, reading)| {
+                *reading
+                    == RangeReading::Error {
+                        code: NOTHING_WITHIN_RANGE,
+                    }
+            })
+            .map(|(_, angle_rad, _)| {
+                Beam::NothingWithinRange(Vector3::new(angle_rad.cos(), angle_rad.sin(), 0.0))
+            });
+        self.insert(&map_from_laser, returns.chain(nothing).collect::<Vec<_>>());
+    }
+
+    /// The surface normal at a measured voxel: the direction of least spread of the
+    /// measured voxels within two of it (at least 6 of them, not all on a line).
+    pub(super) fn normal_at(&self, voxel: [usize; 3]) -> Option<Vector3<f64>> {
+        let mut centres: Vec<Vector3<f64>> = Vec::with_capacity(125);
+        let reach = 2_i64;
+        for dk in -reach..=reach {
+            for dj in -reach..=reach {
+                for di in -reach..=reach {
+                    let neighbour = [di, dj, dk]
+                        .iter()
+                        .zip(voxel)
+                        .map(|(delta, cell)| cell as i64 + delta)
+                        .collect::<Vec<i64>>();
+                    if neighbour
+                        .iter()
+                        .zip(self.grid.dims)
+                        .any(|(&cell, dim)| cell < 0 || cell >= dim as i64)
+                    {
+                        continue;
+                    }
+                    let neighbour = [neighbour[0], neighbour[1], neighbour[2]].map(|c| c as usize);
+                    if self.cells[self.index(neighbour)].state == VoxelState::Measured {
+                        centres.push(self.grid.centre_of(neighbour).coords);
+                    }
+                }
+            }
+        }
+        if centres.len() < 6 {
+            return None;
+        }
+        let mean = centres.iter().sum::<Vector3<f64>>() / centres.len() as f64;
+        let scatter = centres
+            .iter()
+            .map(|centre| (centre - mean) * (centre - mean).transpose())
+            .sum::<Matrix3<f64>>();
+        let eigen = scatter.symmetric_eigen();
+        let mut order = [0, 1, 2];
+        order.sort_by(|&a, &b| eigen.eigenvalues[a].total_cmp(&eigen.eigenvalues[b]));
+        // A line of voxels has two small spreads: no plane, no normal.
+        if eigen.eigenvalues[order[1]] < 0.1 * eigen.eigenvalues[order[2]] {
+            return None;
+        }
+        Some(eigen.eigenvectors.column(order[0]).into_owned())
+    }
+}
+
+/// The angle between a ray and a surface's normal (either side), deg.
+pub(super) fn incidence_deg(ray: &Vector3<f64>, normal: &Vector3<f64>) -> f64 {
+    let cos = (ray.dot(normal) / (ray.norm() * normal.norm())).abs();
+    cos.clamp(0.0, 1.0).acos().to_degrees()
+}

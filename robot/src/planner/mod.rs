@@ -1,0 +1,23 @@
+//! Beyond the paper: the robot chooses where to look (the paper's open problem, sec. VII).
+//! What the robot knows of a region of interest from its own scans (a voxel map of unknown,
+//! free and measured space, each measured voxel with how well it was measured under the
+//! sensor's error model), and what a planar scan from a given pose would add to it.
+//!
+//! Robot side only: it uses the scans, the arm's kinematics and the sensor model, never
+//! the simulator's scene, so the same planner runs on the real robot.
+
+mod coverage_map;
+mod error;
+mod measurement_quality;
+mod region;
+mod view_gain;
+mod voxel_walk;
+
+pub use coverage_map::{Beam, CoverageCounts, CoverageMap, VoxelState};
+pub use error::PlannerError;
+pub use measurement_quality::MeasurementQuality;
+pub use region::Region;
+pub use view_gain::{PlanarView, ViewGain};
+
+#[cfg(test)]
+mod tests;

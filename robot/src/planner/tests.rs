@@ -1,0 +1,236 @@
+//! The coverage map and the view gain on scenes cast by hand: a wall, and a step whose top
+//! face a level scan in front of it cannot see.
+
+use std::ops::ControlFlow;
+
+use nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion, Vector3};
+
+use super::voxel_walk::Grid;
+use super::*;
+use crate::devices::ScanGeometry;
+
+/// Boxes (min, max corners) the hand-cast scans hit.
+type Scene = [([f64; 3], [f64; 3])];
+
+/// Where a ray from `origin` along the unit `direction` first meets a box of `scene`
+/// within `max_m`.
+fn cast(scene: &Scene, origin: &Point3<f64>, direction: &Vector3<f64>, max_m: f64) -> Option<f64> {
+    scene
+        .iter()
+        .filter_map(|(low, high)| {
+            let (mut t_in, mut t_out) = (0.0_f64, max_m);
+            for axis in 0..3 {
+                if direction[axis].abs() < 1e-12 {
+                    if origin[axis] < low[axis] || origin[axis] > high[axis] {
+                        return None;
+                    }
+                    continue;
+                }
+                let a = (low[axis] - origin[axis]) / direction[axis];
+                let b = (high[axis] - origin[axis]) / direction[axis];
+                t_in = t_in.max(a.min(b));
+                t_out = t_out.min(a.max(b));
+            }
+            (t_in <= t_out && t_in > 0.0).then_some(t_in)
+        })
+        .min_by(f64::total_cmp)
+}
+
+/// The beams a URG-04LX scan from `map_from_laser` would give in `scene`.
+fn scan(scene: &Scene, map_from_laser: &Isometry3<f64>) -> Vec<Beam> {
+    let geometry = ScanGeometry::URG_04LX;
+    let origin = map_from_laser * Point3::origin();
+    (geometry.first_step..=geometry.last_step)
+        .map(|step| {
+            let angle = geometry.angle_rad(step);
+            let in_laser = Vector3::new(angle.cos(), angle.sin(), 0.0);
+            let direction = map_from_laser.rotation * in_laser;
+            match cast(scene, &origin, &direction, 5.6) {
+                Some(range) => Beam::Return(Point3::from(in_laser * range)),
+                None => Beam::NothingWithinRange(in_laser),
+            }
+        })
+        .collect()
+}
+
+/// The laser at `position` pitched `pitch_deg` nose down, looking along +x.
+fn laser_at(position: [f64; 3], pitch_deg: f64) -> Isometry3<f64> {
+    Isometry3::from_parts(
+        Translation3::from(Vector3::from(position)),
+        UnitQuaternion::from_euler_angles(0.0, pitch_deg.to_radians(), 0.0),
+    )
+}
+
+fn view(map_from_laser: Isometry3<f64>) -> PlanarView {
+    PlanarView {
+        map_from_laser,
+        geometry: ScanGeometry::URG_04LX,
+        step_stride: 1,
+    }
+}
+
+#[test]
+fn a_ray_crosses_every_voxel_on_its_way_in_order() {
+    let grid = Grid {
+        origin_m: Point3::origin(),
+        voxel_m: 0.1,
+        dims: [10, 10, 10],
+    };
+    let mut seen = Vec::new();
+    grid.walk(
+        &Point3::new(-0.5, 0.05, 0.05),
+        &Vector3::x(),
+        2.0,
+        |voxel, _| -> ControlFlow<()> {
+            seen.push(voxel);
+            ControlFlow::Continue(())
+        },
+    );
+    assert_eq!(seen, (0..10).map(|i| [i, 0, 0]).collect::<Vec<_>>());
+    // A diagonal in the plane steps one axis at a time, never skipping a voxel.
+    let mut diagonal = Vec::new();
+    let direction = Vector3::new(1.0, 1.0, 0.0).normalize();
+    grid.walk(
+        &Point3::new(0.01, 0.02, 0.05),
+        &direction,
+        0.5,
+        |voxel, _| -> ControlFlow<()> {
+            diagonal.push(voxel);
+            ControlFlow::Continue(())
+        },
+    );
+    for pair in diagonal.windows(2) {
+        let steps: usize = (0..3)
+            .map(|axis| pair[0][axis].abs_diff(pair[1][axis]))
+            .sum();
+        assert_eq!(steps, 1, "{diagonal:?}");
+    }
+    // A segment that misses the grid visits nothing.
+    assert_eq!(
+        grid.walk(&Point3::new(-1.0, 2.0, 0.5), &Vector3::x(), 5.0, |_, _| {
+            ControlFlow::Break(())
+        }),
+        None
+    );
+}
+
+#[test]
+fn a_scan_frees_the_space_before_a_wall_and_measures_the_wall_by_range_and_incidence() {
+    let region = Region {
+        min_m: [0.0, -1.0, -0.1],
+        max_m: [2.0, 1.0, 0.1],
+    };
+    let mut map = CoverageMap::new(region, 0.02, MeasurementQuality::default())
+        .unwrap_or_else(|err| panic!("{err}"));
+    let wall: &Scene = &[([1.0, -1.0, -0.5], [1.1, 1.0, 0.5])];
+    let laser = laser_at([0.0, 0.0, 0.0], 0.0);
+    map.insert(&laser, scan(wall, &laser));
+    assert_eq!(
+        map.state_at(&Point3::new(0.5, 0.0, 0.0)),
+        Some(VoxelState::Free)
+    );
+    assert_eq!(
+        map.state_at(&Point3::new(1.005, 0.0, 0.0)),
+        Some(VoxelState::Measured)
+    );
+    assert_eq!(
+        map.state_at(&Point3::new(1.5, 0.0, 0.0)),
+        Some(VoxelState::Unknown)
+    );
+    assert_eq!(
+        map.state_at(&Point3::new(0.5, 0.0, 0.09)),
+        Some(VoxelState::Unknown)
+    );
+    // Met normally at 1 m the wall is measured at the datasheet's accuracy (quality 1);
+    // 0.5 m to the side, at 27 deg, and 1 m to the side, at 45 deg, worse.
+    let quality = |y_m: f64| {
+        let voxel = map
+            .grid()
+            .voxel_of(&Point3::new(1.005, y_m, 0.0))
+            .expect("inside");
+        map.cell(voxel).1
+    };
+    let (straight, side, far_side) = (quality(0.0), quality(0.5), quality(0.95));
+    println!("quality straight {straight:.3}, at 27 deg {side:.3}, at 44 deg {far_side:.3}");
+    assert!(straight > 0.95, "{straight}");
+    assert!(
+        side < straight && far_side < side,
+        "{straight} {side} {far_side}"
+    );
+}
+
+#[test]
+fn a_view_over_the_edge_of_a_step_gains_what_a_level_scan_before_it_cannot() {
+    // A step 0.3 m high from x = 0.6 m; the robot's level scan at 0.15 m sees its front
+    // face only. Again from there it adds nothing; pitched 35 deg down from 0.5 m above
+    // the floor, 0.3 m before the edge, it sees the step's top.
+    let region = Region {
+        min_m: [0.0, -0.6, 0.0],
+        max_m: [1.6, 0.6, 0.6],
+    };
+    let step: &Scene = &[
+        ([0.6, -2.0, -0.1], [3.0, 2.0, 0.3]),
+        ([-1.0, -2.0, -0.2], [3.0, 2.0, 0.0]),
+    ];
+    let mut map = CoverageMap::new(region, 0.02, MeasurementQuality::default())
+        .unwrap_or_else(|err| panic!("{err}"));
+    let level = laser_at([0.1, 0.0, 0.15], 0.0);
+    map.insert(&level, scan(step, &level));
+    let again = map.gain_of(&view(level));
+    let over = map.gain_of(&view(laser_at([0.3, 0.0, 0.5], 35.0)));
+    println!("again {again:?}\nover the edge {over:?}");
+    assert!(again.total() < 1.0, "{again:?}");
+    assert!(over.unknown_voxels > 100.0, "{over:?}");
+    assert!(
+        over.total() > 50.0 * again.total().max(0.1),
+        "{over:?} against {again:?}"
+    );
+    // Seen from over the edge, the top is measured and the same view gains little more.
+    let top = laser_at([0.3, 0.0, 0.5], 35.0);
+    let before = map.counts();
+    map.insert(&top, scan(step, &top));
+    let after = map.counts();
+    assert!(
+        after.measured > before.measured + 100,
+        "{before:?} -> {after:?}"
+    );
+    let repeat = map.gain_of(&view(top));
+    assert!(
+        repeat.total() < 0.1 * over.total(),
+        "{repeat:?} against {over:?}"
+    );
+}
+
+#[test]
+fn a_region_too_fine_for_a_map_is_an_error_naming_the_sizes() {
+    let region = Region {
+        min_m: [0.0; 3],
+        max_m: [10.0, 10.0, 10.0],
+    };
+    let err = CoverageMap::new(region, 0.001, MeasurementQuality::default())
+        .err()
+        .map(|err| err.to_string())
+        .unwrap_or_default();
+    assert!(err.contains("voxels") && err.contains("0.001"), "{err}");
+    let flat = Region {
+        min_m: [0.0; 3],
+        max_m: [1.0, 1.0, 0.0],
+    };
+    let err = CoverageMap::new(flat, 0.02, MeasurementQuality::default())
+        .err()
+        .map(|err| err.to_string())
+        .unwrap_or_default();
+    assert!(err.contains("min_m[2]"), "{err}");
+}
+
+#[test]
+fn the_sensor_model_prefers_close_normal_readings_and_expects_no_grazing_far_return() {
+    let model = MeasurementQuality::default();
+    assert!((model.of(0.5, 0.0) - 1.0).abs() < 1e-12);
+    assert!(model.of(2.0, 0.0) < model.of(1.0, 0.0));
+    assert!(model.of(0.5, 60.0) < model.of(0.5, 20.0));
+    assert!((model.incidence_bias_m(30.0) - 0.5 * (0.0103 + 0.0139)).abs() < 1e-12);
+    assert_eq!(model.of(1.0, 80.0), 0.0);
+    assert!(model.of(0.5, 80.0) > 0.0);
+    assert_eq!(model.of(6.0, 0.0), 0.0);
+}

@@ -1,0 +1,119 @@
+//! What a planar scan from a given pose would add to a coverage map: the unknown voxels its
+//! beams would reach, each weighted by how well a reading there would measure a surface,
+//! and how much better it would measure the surfaces already seen.
+
+use std::ops::ControlFlow;
+
+use nalgebra::{Isometry3, Point3, Vector3};
+
+use super::coverage_map::{CoverageMap, VoxelState, incidence_deg};
+use crate::devices::ScanGeometry;
+
+/// A planar scan as the planner considers it: where its laser frame would be, and which of
+/// the device's steps it casts.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PlanarView {
+    /// The laser frame in the map frame.
+    pub map_from_laser: Isometry3<f64>,
+    /// The device's steps and range.
+    pub geometry: ScanGeometry,
+    /// Every this many steps is cast (the gain scales back by it). 1 casts them all.
+    pub step_stride: u16,
+}
+
+/// A view's expected gain.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct ViewGain {
+    /// Unknown voxels its beams would reach (beams stop at measured voxels only).
+    pub unknown_voxels: f64,
+    /// Their summed quality: each as a surface met normally at its range would be
+    /// measured.
+    pub unknown_quality: f64,
+    /// How much better it would measure the measured voxels its beams end on (the new
+    /// quality over the best so far, where it is better), summed.
+    pub quality_gain: f64,
+}
+
+impl ViewGain {
+    /// The gain in measured-voxel equivalents: the quality new voxels would be measured at
+    /// plus the quality added to voxels measured before.
+    pub fn total(&self) -> f64 {
+        self.unknown_quality + self.quality_gain
+    }
+}
+
+impl CoverageMap {
+    /// The expected gain of `view`: each cast beam walks the map from the scan's origin up
+    /// to the device's range, counting the unknown voxels it crosses (it cannot know
+    /// whether one holds a surface, so it goes on) and ending on the first measured voxel,
+    /// where it counts the quality it would add.
+    pub fn gain_of(&self, view: &PlanarView) -> ViewGain {
+        let geometry = view.geometry;
+        let stride = view.step_stride.max(1);
+        let origin = view.map_from_laser * Point3::origin();
+        let max_range_m = self
+            .quality_model()
+            .max_range_m
+            .min(f64::from(geometry.max_range_mm) * 1e-3);
+        let min_range_m = f64::from(geometry.min_range_mm) * 1e-3;
+        let mut gain = ViewGain::default();
+        let mut step = geometry.first_step;
+        while step <= geometry.last_step {
+            let angle_rad = geometry.angle_rad(step);
+            let direction =
+                view.map_from_laser.rotation * Vector3::new(angle_rad.cos(), angle_rad.sin(), 0.0);
+            let beam = self.beam_gain(&origin, &direction, min_range_m, max_range_m);
+            gain.unknown_voxels += beam.unknown_voxels;
+            gain.unknown_quality += beam.unknown_quality;
+            gain.quality_gain += beam.quality_gain;
+            step = step.saturating_add(stride);
+            if step == u16::MAX {
+                break;
+            }
+        }
+        let scale = f64::from(stride);
+        ViewGain {
+            unknown_voxels: gain.unknown_voxels * scale,
+            unknown_quality: gain.unknown_quality * scale,
+            quality_gain: gain.quality_gain * scale,
+        }
+    }
+
+    /// One beam's gain (see [`CoverageMap::gain_of`]).
+    fn beam_gain(
+        &self,
+        origin: &Point3<f64>,
+        direction: &Vector3<f64>,
+        min_range_m: f64,
+        max_range_m: f64,
+    ) -> ViewGain {
+        let quality = *self.quality_model();
+        let mut gain = ViewGain::default();
+        let mut entered_m = 0.0;
+        self.grid()
+            .walk(origin, direction, max_range_m, |voxel, leaves_m| {
+                let range_m = 0.5 * (entered_m + leaves_m);
+                entered_m = leaves_m;
+                if range_m < min_range_m {
+                    return ControlFlow::Continue(());
+                }
+                match self.cell(voxel) {
+                    (VoxelState::Unknown, _) => {
+                        gain.unknown_voxels += 1.0;
+                        gain.unknown_quality += quality.of(range_m, 0.0);
+                        ControlFlow::Continue(())
+                    }
+                    (VoxelState::Free, _) => ControlFlow::Continue(()),
+                    (VoxelState::Measured, best) => {
+                        let incidence = self
+                            .normal_at(voxel)
+                            .map_or(0.0, |normal| incidence_deg(direction, &normal));
+                        let new = quality.of(range_m, incidence);
+                        gain.quality_gain += (new - best).max(0.0);
+                        ControlFlow::Break(())
+                    }
+                }
+            });
+        gain
+    }
+}
