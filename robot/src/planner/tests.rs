@@ -234,3 +234,83 @@ fn the_sensor_model_prefers_close_normal_readings_and_expects_no_grazing_far_ret
     assert!(model.of(0.5, 80.0) > 0.0);
     assert_eq!(model.of(6.0, 0.0), 0.0);
 }
+
+#[test]
+fn views_are_ranked_by_gain_per_second_and_the_pose_just_scanned_from_is_worth_nothing() {
+    // The crawler's arm (base_link = map frame) before a step 150 mm above its upper
+    // surface, 0.55 m ahead, the region of interest the space over the step. After a
+    // level scan 50 mm above the upper surface, the same pose gains nothing; the views
+    // come best first by gain per second, each costing its slowest joint's travel at the
+    // servo's rated speed, the settling and the scan.
+    let description = crate::description::RobotDescription::from_str(
+        include_str!("../../../urdf/crawler.urdf"),
+        "crawler.urdf",
+    )
+    .unwrap_or_else(|err| panic!("{err}"));
+    let arm = crate::kinematics::ArmModel::from_description(&description)
+        .unwrap_or_else(|err| panic!("{err}"));
+    let top_m = arm.body_top_height_m();
+    let step_top_m = top_m + 0.15;
+    let step: &Scene = &[
+        ([0.55, -2.0, -0.2], [3.0, 2.0, step_top_m]),
+        ([-1.0, -2.0, -0.3], [3.0, 2.0, -0.1]),
+    ];
+    let region = Region {
+        min_m: [0.3, -0.5, -0.1],
+        max_m: [1.5, 0.5, step_top_m + 0.2],
+    };
+    let mut map = CoverageMap::new(region, 0.02, MeasurementQuality::default())
+        .unwrap_or_else(|err| panic!("{err}"));
+    let start = arm
+        .solve_flat_at_height(0.05, 0.14, 0.0)
+        .unwrap_or_else(|err| panic!("{err}"));
+    let level = arm.base_from_laser(start);
+    map.insert(&level, scan(step, &level));
+    let mut targets = Vec::new();
+    for x_m in [0.14, 0.24, 0.34] {
+        for above_mm in [50.0, 150.0, 250.0, 350.0] {
+            for pitch_deg in [0.0, 15.0, 30.0, 45.0, 60.0_f64] {
+                targets.push(crate::kinematics::PlanarPose::new(
+                    x_m,
+                    top_m + above_mm * 1e-3,
+                    pitch_deg.to_radians(),
+                ));
+            }
+        }
+    }
+    let cost = ViewCost::default();
+    let scored = map.score_views(&arm, &Isometry3::identity(), start, &targets, &cost, 2);
+    assert!(
+        scored.len() > 20,
+        "{} of {} reachable",
+        scored.len(),
+        targets.len()
+    );
+    for pair in scored.windows(2) {
+        assert!(pair[0].rate() >= pair[1].rate(), "{pair:?}");
+    }
+    let limits = arm.joint_limits();
+    for view in &scored {
+        let travel_s = (0..3)
+            .map(|i| {
+                (view.joints.to_array()[i] - start.to_array()[i]).abs() / limits[i].velocity_radps
+            })
+            .fold(0.0, f64::max);
+        let expected_s = travel_s + cost.settle_s + cost.scan_s;
+        assert!(
+            (view.cost.as_secs_f64() - expected_s).abs() < 1e-6,
+            "{view:?}"
+        );
+    }
+    let again = scored
+        .iter()
+        .find(|view| view.joints.max_abs_diff(start) < 1e-6)
+        .expect("the start pose is among the targets");
+    println!(
+        "best {:?}
+again {again:?}",
+        scored[0]
+    );
+    assert!(again.gain.total() < 1.0, "{again:?}");
+    assert!(scored[0].gain.total() > 1000.0, "{:?}", scored[0]);
+}

@@ -1,0 +1,99 @@
+//! The next view: among arm poses the arm can reach, the one whose expected gain per second
+//! (moving the arm there and scanning) is highest.
+
+use std::time::Duration;
+
+use nalgebra::Isometry3;
+
+use super::coverage_map::CoverageMap;
+use super::view_gain::{PlanarView, ViewGain};
+use crate::devices::ScanGeometry;
+use crate::kinematics::{ArmJoints, ArmModel, PlanarPose};
+
+/// What taking a view costs besides the arm's move at its servos' rated speed.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ViewCost {
+    /// The arm coming to rest after a move, s (the sensing controller's wait without
+    /// feedback, [`SettleConfig::open_loop_wait_s`](crate::sensing::SettleConfig)).
+    pub settle_s: f64,
+    /// The scan: up to a turn of the mirror to the sweep's start, and the sweep, s.
+    pub scan_s: f64,
+}
+
+impl Default for ViewCost {
+    fn default() -> Self {
+        let period_s = ScanGeometry::URG_04LX.scan_period.as_secs_f64();
+        Self {
+            settle_s: 0.5,
+            scan_s: 2.0 * period_s,
+        }
+    }
+}
+
+impl ViewCost {
+    /// The time to move the arm from `from` to `to` (its slowest joint at its rated
+    /// speed), settle and scan.
+    pub fn of(&self, arm: &ArmModel, from: ArmJoints, to: ArmJoints) -> Duration {
+        let limits = arm.joint_limits();
+        let move_s = (0..3)
+            .map(|i| {
+                (to.to_array()[i] - from.to_array()[i]).abs() / limits[i].velocity_radps.max(1e-6)
+            })
+            .fold(0.0, f64::max);
+        Duration::from_secs_f64(move_s + self.settle_s + self.scan_s)
+    }
+}
+
+/// A view the arm can take, scored.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ScoredView {
+    /// The laser's pose in base_link.
+    pub target: PlanarPose,
+    /// The joints that put it there.
+    pub joints: ArmJoints,
+    /// What it is expected to add.
+    pub gain: ViewGain,
+    /// What it costs.
+    pub cost: Duration,
+}
+
+impl ScoredView {
+    /// Expected gain per second.
+    pub fn rate(&self) -> f64 {
+        self.gain.total() / self.cost.as_secs_f64().max(1e-9)
+    }
+}
+
+impl CoverageMap {
+    /// Every reachable one of `targets` scored for the robot at `map_from_base` with its arm
+    /// at `from`, best first (by gain per second; ties keep the targets' order).
+    pub fn score_views(
+        &self,
+        arm: &ArmModel,
+        map_from_base: &Isometry3<f64>,
+        from: ArmJoints,
+        targets: &[PlanarPose],
+        cost: &ViewCost,
+        step_stride: u16,
+    ) -> Vec<ScoredView> {
+        let mut scored: Vec<ScoredView> = targets
+            .iter()
+            .filter_map(|&target| {
+                let joints = arm.solve(target).ok()?;
+                let view = PlanarView {
+                    map_from_laser: map_from_base * arm.base_from_laser(joints),
+                    geometry: ScanGeometry::URG_04LX,
+                    step_stride,
+                };
+                Some(ScoredView {
+                    target,
+                    joints,
+                    gain: self.gain_of(&view),
+                    cost: cost.of(arm, from, joints),
+                })
+            })
+            .collect();
+        scored.sort_by(|a, b| b.rate().total_cmp(&a.rate()));
+        scored
+    }
+}
