@@ -9,6 +9,7 @@ use nalgebra::{Isometry3, Matrix3, Point3, Vector3};
 use super::error::PlannerError;
 use super::measurement_quality::MeasurementQuality;
 use super::region::Region;
+use super::surface_prior::SurfacePrior;
 use super::voxel_walk::Grid;
 use crate::devices::RangeReading;
 use crate::sensing::RecordedScan;
@@ -67,6 +68,7 @@ pub struct CoverageMap {
     grid: Grid,
     cells: Vec<Cell>,
     quality: MeasurementQuality,
+    prior: SurfacePrior,
 }
 
 impl CoverageMap {
@@ -102,6 +104,7 @@ impl CoverageMap {
             },
             cells: vec![Cell::default(); voxels as usize],
             quality,
+            prior: SurfacePrior::default(),
         })
     }
 
@@ -118,6 +121,17 @@ impl CoverageMap {
     /// The sensor model it judges readings by.
     pub fn quality_model(&self) -> &MeasurementQuality {
         &self.quality
+    }
+
+    /// The same map expecting unseen surfaces by `prior`.
+    pub fn with_surface_prior(mut self, prior: SurfacePrior) -> Self {
+        self.prior = prior;
+        self
+    }
+
+    /// What it expects of unseen space.
+    pub fn surface_prior(&self) -> &SurfacePrior {
+        &self.prior
     }
 
     pub(super) fn grid(&self) -> &Grid {

@@ -10,6 +10,7 @@ mod coverage_map;
 mod error;
 mod measurement_quality;
 mod region;
+mod surface_prior;
 mod view_choice;
 mod view_gain;
 mod voxel_walk;
@@ -18,6 +19,7 @@ pub use coverage_map::{Beam, CoverageCounts, CoverageMap, VoxelState};
 pub use error::PlannerError;
 pub use measurement_quality::MeasurementQuality;
 pub use region::Region;
+pub use surface_prior::SurfacePrior;
 pub use view_choice::{ScoredView, ViewCost};
 pub use view_gain::{PlanarView, ViewGain};
 

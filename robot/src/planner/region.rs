@@ -32,6 +32,11 @@ impl Region {
         Ok(())
     }
 
+    /// `true` when `point` (map frame) lies inside the box.
+    pub fn contains(&self, point: &nalgebra::Point3<f64>) -> bool {
+        (0..3).all(|axis| (self.min_m[axis]..=self.max_m[axis]).contains(&point[axis]))
+    }
+
     /// The box's edge lengths, m.
     pub fn size_m(&self) -> [f64; 3] {
         std::array::from_fn(|axis| self.max_m[axis] - self.min_m[axis])

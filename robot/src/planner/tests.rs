@@ -176,8 +176,8 @@ fn a_view_over_the_edge_of_a_step_gains_what_a_level_scan_before_it_cannot() {
         .unwrap_or_else(|err| panic!("{err}"));
     let level = laser_at([0.1, 0.0, 0.15], 0.0);
     map.insert(&level, scan(step, &level));
-    let again = map.gain_of(&view(level));
-    let over = map.gain_of(&view(laser_at([0.3, 0.0, 0.5], 35.0)));
+    let again = map.gain_of(&view(level), &region);
+    let over = map.gain_of(&view(laser_at([0.3, 0.0, 0.5], 35.0)), &region);
     println!("again {again:?}\nover the edge {over:?}");
     assert!(again.total() < 1.0, "{again:?}");
     assert!(over.unknown_voxels > 100.0, "{over:?}");
@@ -194,7 +194,7 @@ fn a_view_over_the_edge_of_a_step_gains_what_a_level_scan_before_it_cannot() {
         after.measured > before.measured + 100,
         "{before:?} -> {after:?}"
     );
-    let repeat = map.gain_of(&view(top));
+    let repeat = map.gain_of(&view(top), &region);
     assert!(
         repeat.total() < 0.1 * over.total(),
         "{repeat:?} against {over:?}"
@@ -279,7 +279,15 @@ fn views_are_ranked_by_gain_per_second_and_the_pose_just_scanned_from_is_worth_n
         }
     }
     let cost = ViewCost::default();
-    let scored = map.score_views(&arm, &Isometry3::identity(), start, &targets, &cost, 2);
+    let scored = map.score_views(
+        &region,
+        &arm,
+        &Isometry3::identity(),
+        start,
+        &targets,
+        &cost,
+        2,
+    );
     assert!(
         scored.len() > 20,
         "{} of {} reachable",
@@ -312,5 +320,23 @@ again {again:?}",
         scored[0]
     );
     assert!(again.gain.total() < 1.0, "{again:?}");
-    assert!(scored[0].gain.total() > 1000.0, "{:?}", scored[0]);
+    assert!(scored[0].gain.total() > 50.0, "{:?}", scored[0]);
+}
+
+#[test]
+fn the_surface_prior_expects_level_surfaces_met_from_above_and_walls_met_level() {
+    let prior = SurfacePrior::default();
+    let quality = MeasurementQuality::default();
+    let down = prior.expected_quality(&quality, 0.5, &Vector3::new(0.0, 0.0, -1.0));
+    let level = prior.expected_quality(&quality, 0.5, &Vector3::x());
+    let slant = prior.expected_quality(&quality, 0.5, &Vector3::new(1.0, 0.0, -1.0).normalize());
+    println!("straight down {down:.3}, level {level:.3}, 45 deg down {slant:.3}");
+    // Straight down: the level half met normally, the walls grazed.
+    assert!((down - 0.5).abs() < 1e-9, "{down}");
+    // Level: the level half grazed, the walls met at every azimuth.
+    assert!(level > 0.2 && level < 0.5, "{level}");
+    assert!(slant > level, "{slant} {level}");
+    // The chance a voxel holds a surface grows with its size.
+    assert!(prior.chance_in(0.02) < prior.chance_in(0.05));
+    assert!((prior.chance_in(0.5) - (1.0 - (-1.0f64).exp())).abs() < 1e-12);
 }

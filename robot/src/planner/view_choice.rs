@@ -6,6 +6,7 @@ use std::time::Duration;
 use nalgebra::Isometry3;
 
 use super::coverage_map::CoverageMap;
+use super::region::Region;
 use super::view_gain::{PlanarView, ViewGain};
 use crate::devices::ScanGeometry;
 use crate::kinematics::{ArmJoints, ArmModel, PlanarPose};
@@ -66,9 +67,12 @@ impl ScoredView {
 
 impl CoverageMap {
     /// Every reachable one of `targets` scored for the robot at `map_from_base` with its arm
-    /// at `from`, best first (by gain per second; ties keep the targets' order).
+    /// at `from`, by its gain in the region of `interest`, best first (by gain per second;
+    /// ties keep the targets' order).
+    #[allow(clippy::too_many_arguments)]
     pub fn score_views(
         &self,
+        interest: &Region,
         arm: &ArmModel,
         map_from_base: &Isometry3<f64>,
         from: ArmJoints,
@@ -88,7 +92,7 @@ impl CoverageMap {
                 Some(ScoredView {
                     target,
                     joints,
-                    gain: self.gain_of(&view),
+                    gain: self.gain_of(&view, interest),
                     cost: cost.of(arm, from, joints),
                 })
             })

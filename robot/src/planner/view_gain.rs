@@ -7,6 +7,7 @@ use std::ops::ControlFlow;
 use nalgebra::{Isometry3, Point3, Vector3};
 
 use super::coverage_map::{CoverageMap, VoxelState, incidence_deg};
+use super::region::Region;
 use crate::devices::ScanGeometry;
 
 /// A planar scan as the planner considers it: where its laser frame would be, and which of
@@ -24,10 +25,10 @@ pub struct PlanarView {
 /// A view's expected gain.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct ViewGain {
-    /// Unknown voxels its beams would reach (beams stop at measured voxels only).
+    /// Unknown voxels its beams would be expected to reach (a beam stops at a measured
+    /// voxel, and at an unknown one with the surface prior's chance).
     pub unknown_voxels: f64,
-    /// Their summed quality: each as a surface met normally at its range would be
-    /// measured.
+    /// The expected quality of the surfaces they would measure there.
     pub unknown_quality: f64,
     /// How much better it would measure the measured voxels its beams end on (the new
     /// quality over the best so far, where it is better), summed.
@@ -43,11 +44,12 @@ impl ViewGain {
 }
 
 impl CoverageMap {
-    /// The expected gain of `view`: each cast beam walks the map from the scan's origin up
-    /// to the device's range, counting the unknown voxels it crosses (it cannot know
-    /// whether one holds a surface, so it goes on) and ending on the first measured voxel,
-    /// where it counts the quality it would add.
-    pub fn gain_of(&self, view: &PlanarView) -> ViewGain {
+    /// The expected gain of `view` in the region of `interest`: each cast beam walks the
+    /// map from the scan's origin up to the device's range, through unknown voxels while
+    /// no surface stops it (each holds one with the surface prior's chance), ending on the
+    /// first measured voxel; it counts what it would measure inside `interest` only, and is
+    /// stopped by what lies anywhere in the map.
+    pub fn gain_of(&self, view: &PlanarView, interest: &Region) -> ViewGain {
         let geometry = view.geometry;
         let stride = view.step_stride.max(1);
         let origin = view.map_from_laser * Point3::origin();
@@ -62,7 +64,7 @@ impl CoverageMap {
             let angle_rad = geometry.angle_rad(step);
             let direction =
                 view.map_from_laser.rotation * Vector3::new(angle_rad.cos(), angle_rad.sin(), 0.0);
-            let beam = self.beam_gain(&origin, &direction, min_range_m, max_range_m);
+            let beam = self.beam_gain(&origin, &direction, min_range_m, max_range_m, interest);
             gain.unknown_voxels += beam.unknown_voxels;
             gain.unknown_quality += beam.unknown_quality;
             gain.quality_gain += beam.quality_gain;
@@ -79,16 +81,23 @@ impl CoverageMap {
         }
     }
 
-    /// One beam's gain (see [`CoverageMap::gain_of`]).
+    /// One beam's gain (see [`CoverageMap::gain_of`]): through unknown voxels it goes on
+    /// only while no surface stops it, each holding one with the prior's chance; a surface
+    /// met there would be measured at the quality its range and the prior's orientations
+    /// give.
     fn beam_gain(
         &self,
         origin: &Point3<f64>,
         direction: &Vector3<f64>,
         min_range_m: f64,
         max_range_m: f64,
+        interest: &Region,
     ) -> ViewGain {
         let quality = *self.quality_model();
+        let prior = *self.surface_prior();
+        let surface_chance = prior.chance_in(self.voxel_m());
         let mut gain = ViewGain::default();
+        let mut reaches = 1.0;
         let mut entered_m = 0.0;
         self.grid()
             .walk(origin, direction, max_range_m, |voxel, leaves_m| {
@@ -97,10 +106,19 @@ impl CoverageMap {
                 if range_m < min_range_m {
                     return ControlFlow::Continue(());
                 }
+                let counts = interest.contains(&self.grid().centre_of(voxel));
                 match self.cell(voxel) {
+                    (VoxelState::Unknown, _) if !counts => {
+                        reaches *= 1.0 - surface_chance;
+                        ControlFlow::Continue(())
+                    }
+                    (VoxelState::Measured, _) if !counts => ControlFlow::Break(()),
                     (VoxelState::Unknown, _) => {
-                        gain.unknown_voxels += 1.0;
-                        gain.unknown_quality += quality.of(range_m, 0.0);
+                        gain.unknown_voxels += reaches;
+                        gain.unknown_quality += reaches
+                            * surface_chance
+                            * prior.expected_quality(&quality, range_m, direction);
+                        reaches *= 1.0 - surface_chance;
                         ControlFlow::Continue(())
                     }
                     (VoxelState::Free, _) => ControlFlow::Continue(()),
@@ -109,7 +127,7 @@ impl CoverageMap {
                             .normal_at(voxel)
                             .map_or(0.0, |normal| incidence_deg(direction, &normal));
                         let new = quality.of(range_m, incidence);
-                        gain.quality_gain += (new - best).max(0.0);
+                        gain.quality_gain += reaches * (new - best).max(0.0);
                         ControlFlow::Break(())
                     }
                 }
