@@ -14,8 +14,8 @@ use super::voxel_walk::Grid;
 use crate::devices::RangeReading;
 use crate::sensing::RecordedScan;
 
-/// Most voxels a map holds (128 MiB of cells).
-const MAX_VOXELS: usize = 1 << 24;
+/// Most voxels a map holds (80 MiB of cells).
+const MAX_VOXELS: usize = 1 << 22;
 /// The URG-04LX's error code for a beam that found nothing: "possibly an object at 22 m",
 /// beyond its range.
 const NOTHING_WITHIN_RANGE: u16 = 0;
@@ -44,8 +44,11 @@ pub enum VoxelState {
 #[derive(Debug, Clone, Copy, Default)]
 struct Cell {
     state: VoxelState,
-    /// The best quality of a reading that ended in it, 0..1.
-    quality: f32,
+    /// The best reading that ended in it: its range, m, and its unit direction (map
+    /// frame). Its quality is worked out with the surface's normal as the map has it now,
+    /// so that a reading and the next are judged alike.
+    range_m: f32,
+    direction: [f32; 3],
 }
 
 /// How many voxels of the map are in each state, and the measured ones' mean quality.
@@ -149,21 +152,57 @@ impl CoverageMap {
             .map(|voxel| self.cells[self.index(voxel)].state)
     }
 
+    /// A voxel's state and, measured, its best reading's quality.
     pub(super) fn cell(&self, voxel: [usize; 3]) -> (VoxelState, f64) {
         let cell = self.cells[self.index(voxel)];
-        (cell.state, f64::from(cell.quality))
+        match cell.state {
+            VoxelState::Measured => (cell.state, self.reading_quality(voxel, &cell)),
+            _ => (cell.state, 0.0),
+        }
+    }
+
+    /// The quality of `cell`'s best reading with the surface's normal at `voxel` now.
+    fn reading_quality(&self, voxel: [usize; 3], cell: &Cell) -> f64 {
+        let direction = Vector3::from(cell.direction.map(f64::from));
+        self.quality_along(voxel, f64::from(cell.range_m), &direction)
+    }
+
+    /// The quality of a reading along `direction` ending at `voxel` from `range_m`, with
+    /// the surface's normal there as the map has it (met normally where it has none).
+    pub(super) fn quality_along(
+        &self,
+        voxel: [usize; 3],
+        range_m: f64,
+        direction: &Vector3<f64>,
+    ) -> f64 {
+        let incidence = self
+            .normal_at(voxel)
+            .map_or(0.0, |normal| incidence_deg(direction, &normal));
+        self.quality.of(range_m, incidence)
     }
 
     /// The voxels in each state.
     pub fn counts(&self) -> CoverageCounts {
+        self.counts_in(&self.region)
+    }
+
+    /// The voxels in each state whose centres lie in `region`.
+    pub fn counts_in(&self, region: &Region) -> CoverageCounts {
         let mut counts = CoverageCounts::default();
-        for cell in &self.cells {
-            match cell.state {
-                VoxelState::Unknown => counts.unknown += 1,
-                VoxelState::Free => counts.free += 1,
-                VoxelState::Measured => {
-                    counts.measured += 1;
-                    counts.quality_sum += f64::from(cell.quality);
+        for k in 0..self.grid.dims[2] {
+            for j in 0..self.grid.dims[1] {
+                for i in 0..self.grid.dims[0] {
+                    if !region.contains(&self.grid.centre_of([i, j, k])) {
+                        continue;
+                    }
+                    match self.cell([i, j, k]) {
+                        (VoxelState::Unknown, _) => counts.unknown += 1,
+                        (VoxelState::Free, _) => counts.free += 1,
+                        (VoxelState::Measured, quality) => {
+                            counts.measured += 1;
+                            counts.quality_sum += quality;
+                        }
+                    }
                 }
             }
         }
@@ -225,12 +264,17 @@ impl CoverageMap {
             let Some(voxel) = self.grid.voxel_of(&end) else {
                 continue;
             };
-            let incidence_deg = self
-                .normal_at(voxel)
-                .map_or(0.0, |normal| incidence_deg(&(end - origin), &normal));
-            let quality = self.quality.of(range_m, incidence_deg) as f32;
+            let direction = (end - origin) / range_m;
             let at = self.index(voxel);
-            self.cells[at].quality = self.cells[at].quality.max(quality);
+            let cell = self.cells[at];
+            let better = cell.range_m == 0.0
+                || self.quality_along(voxel, range_m, &direction)
+                    > self.reading_quality(voxel, &cell);
+            if better {
+                self.cells[at].range_m = range_m as f32;
+                self.cells[at].direction =
+                    [direction.x, direction.y, direction.z].map(|c| c as f32);
+            }
         }
     }
 

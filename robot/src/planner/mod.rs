@@ -13,6 +13,7 @@ mod region;
 mod surface_prior;
 mod view_choice;
 mod view_gain;
+mod view_loop;
 mod voxel_walk;
 
 pub use coverage_map::{Beam, CoverageCounts, CoverageMap, VoxelState};
@@ -22,6 +23,7 @@ pub use region::Region;
 pub use surface_prior::SurfacePrior;
 pub use view_choice::{ScoredView, ViewCost};
 pub use view_gain::{PlanarView, ViewGain};
+pub use view_loop::{TakenView, ViewBudget, ViewsEnded};
 
 #[cfg(test)]
 mod tests;

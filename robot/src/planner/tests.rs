@@ -340,3 +340,115 @@ fn the_surface_prior_expects_level_surfaces_met_from_above_and_walls_met_level()
     assert!(prior.chance_in(0.02) < prior.chance_in(0.05));
     assert!((prior.chance_in(0.5) - (1.0 - (-1.0f64).exp())).abs() < 1e-12);
 }
+
+#[test]
+fn the_planner_looks_into_a_trench_within_a_few_views_and_stops_when_nothing_is_left_to_gain() {
+    // The valley of the paper in small: a trench 0.4 m wide and 0.3 m deep across the
+    // robot's way, 0.6 m ahead, is the region of interest; the map covers the robot's
+    // surroundings. The robot's first scan, low and pitched 30 deg down, met the ground
+    // just short of the trench. No level view can see into it; the planner, knowing only
+    // its scans, finds views that do, and stops once the best left is worth under 1
+    // measured surface a second, within a 20 s budget. It expects unseen ground to let its
+    // beams pass (the surface prior's 0.5 m mean free path), so its first views may still
+    // meet the ground short of the trench (measured: views 0 and 1, then 9.7 and 25.4
+    // surfaces of the trench from views 2 and 4; 19 views in 16.7 s, stopped at 0.18 a
+    // second).
+    let description = crate::description::RobotDescription::from_str(
+        include_str!("../../../urdf/crawler.urdf"),
+        "crawler.urdf",
+    )
+    .unwrap_or_else(|err| panic!("{err}"));
+    let arm = crate::kinematics::ArmModel::from_description(&description)
+        .unwrap_or_else(|err| panic!("{err}"));
+    let top_m = arm.body_top_height_m();
+    let ground_m = -0.05;
+    let trench: &Scene = &[
+        ([-1.0, -2.0, ground_m - 0.5], [0.6, 2.0, ground_m]),
+        ([1.0, -2.0, ground_m - 0.5], [3.0, 2.0, ground_m]),
+        ([-1.0, -2.0, ground_m - 0.5], [3.0, 2.0, ground_m - 0.3]),
+    ];
+    let surroundings = Region {
+        min_m: [0.0, -0.6, ground_m - 0.34],
+        max_m: [1.6, 0.6, top_m + 0.5],
+    };
+    let interest = Region {
+        min_m: [0.6, -0.4, ground_m - 0.3],
+        max_m: [1.0, 0.4, ground_m],
+    };
+    let mut map = CoverageMap::new(surroundings, 0.02, MeasurementQuality::default())
+        .unwrap_or_else(|err| panic!("{err}"));
+    let first = arm
+        .solve(crate::kinematics::PlanarPose::new(
+            0.14,
+            top_m + 0.05,
+            30f64.to_radians(),
+        ))
+        .unwrap_or_else(|err| panic!("{err}"));
+    let first_view = arm.base_from_laser(first);
+    map.insert(&first_view, scan(trench, &first_view));
+    assert_eq!(map.counts_in(&interest).measured, 0, "the trench is unseen");
+    let mut targets = Vec::new();
+    for x_m in [0.14, 0.24, 0.34] {
+        for above_mm in [50.0, 100.0, 150.0, 200.0, 250.0, 300.0, 350.0] {
+            for pitch_deg in [0.0, 15.0, 30.0, 45.0, 60.0_f64] {
+                targets.push(crate::kinematics::PlanarPose::new(
+                    x_m,
+                    top_m + above_mm * 1e-3,
+                    pitch_deg.to_radians(),
+                ));
+            }
+        }
+    }
+    let budget = ViewBudget {
+        budget: std::time::Duration::from_secs(20),
+        min_gain_per_s: 1.0,
+        cost: ViewCost::default(),
+        step_stride: 2,
+    };
+    let (taken, ended) = map
+        .take_views(
+            &interest,
+            &arm,
+            &Isometry3::identity(),
+            first,
+            &targets,
+            &budget,
+            |view| -> Result<_, std::convert::Infallible> {
+                let laser = arm.base_from_laser(view.joints);
+                Ok((laser, scan(trench, &laser)))
+            },
+        )
+        .unwrap_or_else(|never| match never {});
+    for (index, view) in taken.iter().enumerate() {
+        println!(
+            "view {index}: x {:.2} m, {:.0} mm above the upper surface, pitch {:.0} deg: \
+             expected {:.1}, got {:.1} in {:.2} s",
+            view.view.target.x_m,
+            (view.view.target.z_m - top_m) * 1e3,
+            view.view.target.pitch_rad.to_degrees(),
+            view.view.gain.total(),
+            view.actual_gain,
+            view.view.cost.as_secs_f64()
+        );
+    }
+    let counts = map.counts_in(&interest);
+    println!("ended {ended:?}; trench {counts:?}");
+    let spent: f64 = taken.iter().map(|view| view.view.cost.as_secs_f64()).sum();
+    assert!(spent <= 20.0, "{spent} s");
+    let first_measuring = taken
+        .iter()
+        .position(|view| view.actual_gain > 10.0)
+        .expect("a view into the trench");
+    assert!(
+        first_measuring < 6,
+        "the trench first measured by view {first_measuring}"
+    );
+    assert!(counts.measured > 100, "{counts:?}");
+    assert!(
+        matches!(ended, ViewsEnded::GainTooLow { best_gain_per_s } if best_gain_per_s < 1.0),
+        "{ended:?}"
+    );
+    for view in &taken {
+        assert!(view.view.target.pitch_rad > 0.1, "a level view: {view:?}");
+    }
+}

@@ -6,9 +6,12 @@ use std::ops::ControlFlow;
 
 use nalgebra::{Isometry3, Point3, Vector3};
 
-use super::coverage_map::{CoverageMap, VoxelState, incidence_deg};
+use super::coverage_map::{CoverageMap, VoxelState};
 use super::region::Region;
 use crate::devices::ScanGeometry;
+
+/// Least improvement of a measured voxel's quality a view is credited with.
+const MIN_QUALITY_GAIN: f64 = 0.05;
 
 /// A planar scan as the planner considers it: where its laser frame would be, and which of
 /// the device's steps it casts.
@@ -123,11 +126,13 @@ impl CoverageMap {
                     }
                     (VoxelState::Free, _) => ControlFlow::Continue(()),
                     (VoxelState::Measured, best) => {
-                        let incidence = self
-                            .normal_at(voxel)
-                            .map_or(0.0, |normal| incidence_deg(direction, &normal));
-                        let new = quality.of(range_m, incidence);
-                        gain.quality_gain += reaches * (new - best).max(0.0);
+                        // Improvements within the margin are the estimate's own error
+                        // (the voxel's centre for the reading's end), not a better
+                        // reading.
+                        let better = self.quality_along(voxel, range_m, direction) - best;
+                        if better > MIN_QUALITY_GAIN {
+                            gain.quality_gain += reaches * better;
+                        }
                         ControlFlow::Break(())
                     }
                 }
