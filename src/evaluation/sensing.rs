@@ -53,7 +53,7 @@ pub fn evaluate_sensing(
         let (points, stats) = scan_points(&scan, &scan.map_from_base);
         match scan.target {
             ScanTarget::Height { .. } => vertical_cloud.extend(points.iter().copied()),
-            ScanTarget::Pitch { .. } | ScanTarget::Rig { .. } => {
+            ScanTarget::Pitch { .. } | ScanTarget::Rig { .. } | ScanTarget::View { .. } => {
                 tilt_cloud.extend(points.iter().copied())
             }
         }

@@ -282,20 +282,7 @@ impl CoverageMap {
     /// [`CoverageMap::insert`] of its beams (eq. (1), each at its own time).
     pub fn insert_scan(&mut self, scan: &RecordedScan, map_from_base: &Isometry3<f64>) {
         let map_from_laser = map_from_base * scan.base_from_laser;
-        let returns = scan.laser_points().map(|(_, point)| Beam::Return(point));
-        let nothing = scan
-            .scan
-            .beams()
-            .filter(|(_, _, reading)| {
-                *reading
-                    == RangeReading::Error {
-                        code: NOTHING_WITHIN_RANGE,
-                    }
-            })
-            .map(|(_, angle_rad, _)| {
-                Beam::NothingWithinRange(Vector3::new(angle_rad.cos(), angle_rad.sin(), 0.0))
-            });
-        self.insert(&map_from_laser, returns.chain(nothing).collect::<Vec<_>>());
+        self.insert(&map_from_laser, beams_of(scan));
     }
 
     /// The surface normal at a measured voxel: the direction of least spread of the
@@ -342,6 +329,25 @@ impl CoverageMap {
         }
         Some(eigen.eigenvectors.column(order[0]).into_owned())
     }
+}
+
+/// A recorded scan's beams in its laser frame: its returns (eq. (1), each at its own time)
+/// and the beams that found nothing within range.
+pub fn beams_of(scan: &RecordedScan) -> Vec<Beam> {
+    let returns = scan.laser_points().map(|(_, point)| Beam::Return(point));
+    let nothing = scan
+        .scan
+        .beams()
+        .filter(|(_, _, reading)| {
+            *reading
+                == RangeReading::Error {
+                    code: NOTHING_WITHIN_RANGE,
+                }
+        })
+        .map(|(_, angle_rad, _)| {
+            Beam::NothingWithinRange(Vector3::new(angle_rad.cos(), angle_rad.sin(), 0.0))
+        });
+    returns.chain(nothing).collect()
 }
 
 /// The angle between a ray and a surface's normal (either side), deg.

@@ -9,6 +9,7 @@
 mod coverage_map;
 mod error;
 mod measurement_quality;
+mod planned_run;
 mod region;
 mod surface_prior;
 mod view_choice;
@@ -16,9 +17,10 @@ mod view_gain;
 mod view_loop;
 mod voxel_walk;
 
-pub use coverage_map::{Beam, CoverageCounts, CoverageMap, VoxelState};
+pub use coverage_map::{Beam, CoverageCounts, CoverageMap, VoxelState, beams_of};
 pub use error::PlannerError;
 pub use measurement_quality::MeasurementQuality;
+pub use planned_run::{PlannedRun, ViewPlan, run_planned};
 pub use region::Region;
 pub use surface_prior::SurfacePrior;
 pub use view_choice::{ScoredView, ViewCost};

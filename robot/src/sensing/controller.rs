@@ -7,7 +7,7 @@ use super::error::SensingError;
 use super::feedback::{
     ArmFeedback, angles_for_scan, approach_from_below, read_if_measured, wait_open_loop,
 };
-use super::plan::{SensingPlan, Sweep};
+use super::plan::{SensingPlan, SettleConfig, Sweep};
 use super::record::{RecordedScan, ScanTarget, SensingRun};
 use super::settle::{ArmSettle, wait_for_arm};
 use super::tilt::{TiltEstimate, estimate_tilt};
@@ -38,6 +38,16 @@ impl<'a> SensingController<'a> {
     pub fn with_feedback(mut self, feedback: ArmFeedback) -> Self {
         self.feedback = feedback;
         self
+    }
+
+    /// The arm it moves.
+    pub fn arm(&self) -> &'a ArmModel {
+        self.arm
+    }
+
+    /// The accelerometer's mount in base_link.
+    pub fn base_from_imu(&self) -> &UnitQuaternion<f64> {
+        &self.base_from_imu
     }
 
     /// The joint targets of a sweep for a body tilt, in order; the first unreachable
@@ -129,69 +139,98 @@ impl<'a> SensingController<'a> {
             let tilt = estimate_tilt(robot, &self.base_from_imu, &plan.tilt)?;
             let targets = self.sweep_targets(sweep_index, sweep, &tilt)?;
             for (target, joints) in targets {
-                if self.feedback == ArmFeedback::Commanded
-                    && let Some(via) = approach_from_below(
-                        last_command,
-                        joints,
-                        &self.arm.joint_limits(),
-                        plan.settle.approach_overshoot_deg.to_radians(),
-                    )
-                {
-                    robot.set_joint_targets(via)?;
-                    wait_open_loop(
-                        robot,
-                        last_command,
-                        via,
-                        &self.arm.joint_limits(),
-                        &plan.settle,
-                    )?;
-                    last_command = Some(via);
-                }
-                robot.set_joint_targets(joints)?;
-                let before = match self.feedback {
-                    ArmFeedback::Measured => match wait_for_arm(robot, joints, &plan.settle)? {
-                        ArmSettle::Settled(angles) => Some(angles),
-                        ArmSettle::TimedOut(angles) => {
-                            return Err(SensingError::arm_not_settled(
-                                sweep_index,
-                                target.to_string(),
-                                joints,
-                                angles,
-                                plan.settle.timeout_s,
-                            ));
-                        }
-                    },
-                    ArmFeedback::Commanded => {
-                        wait_open_loop(
-                            robot,
-                            last_command,
-                            joints,
-                            &self.arm.joint_limits(),
-                            &plan.settle,
-                        )?;
-                        None
-                    }
-                };
-                last_command = Some(joints);
-                let scan = robot.scan()?;
-                let after = read_if_measured(self.feedback, robot)?;
-                let measured = angles_for_scan(self.feedback, joints, before, after);
-                let recorded = RecordedScan {
-                    index: u32::try_from(run.scans.len()).unwrap_or(u32::MAX),
+                let at = ScanAt {
                     sweep: sweep_index,
+                    index: u32::try_from(run.scans.len()).unwrap_or(u32::MAX),
                     target,
-                    scan,
-                    joints: measured,
-                    tilt,
-                    base_from_laser: self.arm.base_from_laser(measured),
-                    map_from_base: tilt.map_from_base(),
-                    range_offset_m: self.arm.range_offset_m(),
-                    motion: super::ScanMotion::default(),
+                    joints,
                 };
+                let recorded = self.scan_at(robot, at, &tilt, &plan.settle, &mut last_command)?;
                 on_scan(&recorded);
                 run.scans.push(recorded);
             }
         }
         Ok(run)
     }
+
+    /// One scan of a plan: moves the arm to `at.joints` (without feedback, from below, see
+    /// [`approach_from_below`]), waits for it to settle (by reading it, or by time), scans,
+    /// and records the scan with the joint angles (measured, or commanded) and `tilt`.
+    /// `last_command` is the arm's last target, updated.
+    pub fn scan_at(
+        &self,
+        robot: &mut impl Robot,
+        at: ScanAt,
+        tilt: &TiltEstimate,
+        settle: &SettleConfig,
+        last_command: &mut Option<ArmJoints>,
+    ) -> Result<RecordedScan, SensingError> {
+        let ScanAt {
+            sweep,
+            index,
+            target,
+            joints,
+        } = at;
+        let limits = self.arm.joint_limits();
+        if self.feedback == ArmFeedback::Commanded
+            && let Some(via) = approach_from_below(
+                *last_command,
+                joints,
+                &limits,
+                settle.approach_overshoot_deg.to_radians(),
+            )
+        {
+            robot.set_joint_targets(via)?;
+            wait_open_loop(robot, *last_command, via, &limits, settle)?;
+            *last_command = Some(via);
+        }
+        robot.set_joint_targets(joints)?;
+        let before = match self.feedback {
+            ArmFeedback::Measured => match wait_for_arm(robot, joints, settle)? {
+                ArmSettle::Settled(angles) => Some(angles),
+                ArmSettle::TimedOut(angles) => {
+                    return Err(SensingError::arm_not_settled(
+                        sweep,
+                        target.to_string(),
+                        joints,
+                        angles,
+                        settle.timeout_s,
+                    ));
+                }
+            },
+            ArmFeedback::Commanded => {
+                wait_open_loop(robot, *last_command, joints, &limits, settle)?;
+                None
+            }
+        };
+        *last_command = Some(joints);
+        let scan = robot.scan()?;
+        let after = read_if_measured(self.feedback, robot)?;
+        let measured = angles_for_scan(self.feedback, joints, before, after);
+        Ok(RecordedScan {
+            index,
+            sweep,
+            target,
+            scan,
+            joints: measured,
+            tilt: *tilt,
+            base_from_laser: self.arm.base_from_laser(measured),
+            map_from_base: tilt.map_from_base(),
+            range_offset_m: self.arm.range_offset_m(),
+            motion: super::ScanMotion::default(),
+        })
+    }
+}
+
+/// Which scan of a plan [`SensingController::scan_at`] takes, and where.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ScanAt {
+    /// The sweep it belongs to.
+    pub sweep: usize,
+    /// Its place in the run, from 0.
+    pub index: u32,
+    /// The target, as recorded.
+    pub target: ScanTarget,
+    /// The joints that reach it.
+    pub joints: ArmJoints,
 }

@@ -15,7 +15,7 @@ mod scan_motion;
 mod settle;
 mod tilt;
 
-pub use controller::SensingController;
+pub use controller::{ScanAt, SensingController};
 pub use drive_plan::DrivePlan;
 pub use drive_reach::{DriveReach, OutOfReach};
 pub use error::SensingError;

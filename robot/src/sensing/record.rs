@@ -20,6 +20,9 @@ pub enum ScanTarget {
     /// links in file order, from 0) with the rig's one joint at `angle_rad` (0 for a rig of
     /// fixed sensors).
     Rig { sensor: usize, angle_rad: f64 },
+    /// A view the planner chose: the laser at (`x_m`, `z_m`) in base_link, pitched
+    /// `pitch_rad` (positive nose-down).
+    View { x_m: f64, z_m: f64, pitch_rad: f64 },
 }
 
 impl std::fmt::Display for ScanTarget {
@@ -30,6 +33,17 @@ impl std::fmt::Display for ScanTarget {
             Self::Rig { sensor, angle_rad } => {
                 write!(f, "sensor {sensor} at {:.1} deg", angle_rad.to_degrees())
             }
+            Self::View {
+                x_m,
+                z_m,
+                pitch_rad,
+            } => write!(
+                f,
+                "view x {:.0} mm, z {:.0} mm, pitch {:.1} deg",
+                x_m * 1e3,
+                z_m * 1e3,
+                pitch_rad.to_degrees()
+            ),
         }
     }
 }

@@ -1,0 +1,86 @@
+//! A sensing run the planner plans as it goes: the robot standing, each next view chosen
+//! from what its scans so far show, taken through the sensing controller as a plan's scans
+//! are.
+
+use super::coverage_map::{CoverageMap, beams_of};
+use super::region::Region;
+use super::view_loop::{TakenView, ViewBudget, ViewsEnded};
+use crate::devices::Robot;
+use crate::kinematics::{ArmJoints, PlanarPose};
+use crate::sensing::{
+    RecordedScan, ScanAt, ScanTarget, SensingController, SensingError, SensingRun, SettleConfig,
+    TiltConfig, estimate_tilt,
+};
+
+/// What a planned run took and why it stopped.
+#[derive(Debug, Clone, Default)]
+pub struct PlannedRun {
+    /// The scans, in order, as a plan's.
+    pub run: SensingRun,
+    /// Each view as the planner scored it, with what it added.
+    pub views: Vec<TakenView>,
+    /// Why it stopped; `None` for a run that took no view.
+    pub ended: Option<ViewsEnded>,
+}
+
+/// How a planned run looks.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ViewPlan<'a> {
+    /// The region whose surfaces it is to measure, map frame.
+    pub interest: &'a Region,
+    /// The laser poses in base_link it chooses among.
+    pub targets: &'a [PlanarPose],
+    /// When it stops.
+    pub budget: ViewBudget,
+    /// The arm's settling.
+    pub settle: SettleConfig,
+    /// The tilt estimate, taken once with the robot standing.
+    pub tilt: TiltConfig,
+}
+
+/// Runs `plan` on `robot` through `controller`, the arm starting at `start` (its parking
+/// pose), each scan added to `map` and shown to `on_scan` as it is recorded.
+pub fn run_planned(
+    controller: &SensingController<'_>,
+    robot: &mut impl Robot,
+    map: &mut CoverageMap,
+    plan: &ViewPlan<'_>,
+    start: ArmJoints,
+    mut on_scan: impl FnMut(&RecordedScan),
+) -> Result<PlannedRun, SensingError> {
+    let tilt = estimate_tilt(robot, controller.base_from_imu(), &plan.tilt)?;
+    let map_from_base = tilt.map_from_base();
+    let mut scans: Vec<RecordedScan> = Vec::new();
+    let mut last_command: Option<ArmJoints> = None;
+    let (views, ended) = map.take_views(
+        plan.interest,
+        controller.arm(),
+        &map_from_base,
+        start,
+        plan.targets,
+        &plan.budget,
+        |view| -> Result<_, SensingError> {
+            let at = ScanAt {
+                sweep: 0,
+                index: u32::try_from(scans.len()).unwrap_or(u32::MAX),
+                target: ScanTarget::View {
+                    x_m: view.target.x_m,
+                    z_m: view.target.z_m,
+                    pitch_rad: view.target.pitch_rad,
+                },
+                joints: view.joints,
+            };
+            let recorded = controller.scan_at(robot, at, &tilt, &plan.settle, &mut last_command)?;
+            on_scan(&recorded);
+            let map_from_laser = recorded.map_from_base * recorded.base_from_laser;
+            let beams = beams_of(&recorded);
+            scans.push(recorded);
+            Ok((map_from_laser, beams))
+        },
+    )?;
+    Ok(PlannedRun {
+        run: SensingRun { scans },
+        views,
+        ended: Some(ended),
+    })
+}
