@@ -415,28 +415,58 @@ fn a_robot_calibrated_on_a_known_scene_maps_the_corridor_within_25_mm() {
     }
 }
 
-/// What a test's sink saw, shared with the test (the sink itself goes to the run).
-type Seen<T> = std::rc::Rc<std::cell::RefCell<Vec<T>>>;
+/// A test's sink: what `pick` takes from each robot event, in order, shared with the test
+/// (the sink itself goes to the run); the robot's true poses every `pose_period` if given.
+#[derive(Clone)]
+struct Events<T> {
+    seen: std::rc::Rc<std::cell::RefCell<Vec<T>>>,
+    pick: fn(f64, &crawler_twin::session::RobotEvent<'_>) -> Option<T>,
+    pose_period: Option<std::time::Duration>,
+}
 
-/// Every joint target the session commanded, in order.
-#[derive(Clone, Default)]
-struct JointTargets(Seen<crawler_robot::kinematics::ArmJoints>);
-
-impl crawler_twin::session::RunObserver for JointTargets {
-    fn event(
-        &mut self,
-        _at: crawler_robot::time::Timestamp,
-        event: &crawler_twin::session::RobotEvent<'_>,
-    ) {
-        if let crawler_twin::session::RobotEvent::JointTargets(joints) = event {
-            self.0.borrow_mut().push(*joints);
+impl<T> Events<T> {
+    fn new(
+        pick: fn(f64, &crawler_twin::session::RobotEvent<'_>) -> Option<T>,
+        pose_period: Option<std::time::Duration>,
+    ) -> Self {
+        Self {
+            seen: Default::default(),
+            pick,
+            pose_period,
         }
     }
 }
 
-impl crawler_twin::RunSink for JointTargets {
+impl<T> crawler_twin::session::RunObserver for Events<T> {
+    fn event(
+        &mut self,
+        at: crawler_robot::time::Timestamp,
+        event: &crawler_twin::session::RobotEvent<'_>,
+    ) {
+        if let Some(picked) = (self.pick)(at.as_secs_f64(), event) {
+            self.seen.borrow_mut().push(picked);
+        }
+    }
+
+    fn pose_period(&self) -> Option<std::time::Duration> {
+        self.pose_period
+    }
+}
+
+impl<T: 'static> crawler_twin::RunSink for Events<T> {
     fn finish(self: Box<Self>, _end: &crawler_twin::RunEnd<'_>) -> crawler_twin::Result<()> {
         Ok(())
+    }
+}
+
+/// A joint target the session commanded.
+fn joint_target(
+    _at_s: f64,
+    event: &crawler_twin::session::RobotEvent<'_>,
+) -> Option<crawler_robot::kinematics::ArmJoints> {
+    match event {
+        crawler_twin::session::RobotEvent::JointTargets(joints) => Some(*joints),
+        _ => None,
     }
 }
 
@@ -458,14 +488,14 @@ fn a_calibrated_arm_keeps_one_elbow_branch_through_the_drive_and_says_what_it_he
         .and_then(|e| e.with_field("mapping.drive.distance_m", 2.5))
         .and_then(|e| e.with_calibration(calibration))
         .unwrap_or_else(|err| panic!("{err}"));
-    let targets = JointTargets::default();
+    let targets = Events::new(joint_target, None);
     let outcome = experiment
         .run(
             &crawler_twin::Backend::Twin,
             vec![Box::new(targets.clone())],
         )
         .unwrap_or_else(|err| panic!("{err}"));
-    let targets = targets.0.borrow();
+    let targets = targets.seen.borrow();
     // The first target takes the arm from its parking pose to the wave's first height.
     let largest_step_deg = targets
         .windows(2)
@@ -501,44 +531,27 @@ fn a_calibrated_arm_keeps_one_elbow_branch_through_the_drive_and_says_what_it_he
     );
 }
 
-/// The laser's true height in base_link at every true pose the session reported (every
-/// 20 ms of robot time and right after each scan): (robot time s, scan just taken, m).
-#[derive(Clone, Default)]
-struct TrueLaserHeights(Seen<(f64, Option<u32>, f64)>);
-
-impl crawler_twin::session::RunObserver for TrueLaserHeights {
-    fn event(
-        &mut self,
-        at: crawler_robot::time::Timestamp,
-        event: &crawler_twin::session::RobotEvent<'_>,
-    ) {
-        if let crawler_twin::session::RobotEvent::TruePose {
-            world_from_links,
-            world_from_base,
-            scan,
-        } = event
-        {
-            let laser = world_from_links
-                .iter()
-                .find(|(name, _)| name == "laser")
-                .map(|(_, pose)| pose)
-                .expect("the laser link");
-            let base_from_laser = world_from_base.inverse() * laser;
-            self.0
-                .borrow_mut()
-                .push((at.as_secs_f64(), *scan, base_from_laser.translation.z));
-        }
-    }
-
-    fn pose_period(&self) -> Option<std::time::Duration> {
-        Some(std::time::Duration::from_millis(20))
-    }
-}
-
-impl crawler_twin::RunSink for TrueLaserHeights {
-    fn finish(self: Box<Self>, _end: &crawler_twin::RunEnd<'_>) -> crawler_twin::Result<()> {
-        Ok(())
-    }
+/// The laser's true height in base_link at a true pose the session reported: (robot time
+/// s, scan just taken, m).
+fn true_laser_height(
+    at_s: f64,
+    event: &crawler_twin::session::RobotEvent<'_>,
+) -> Option<(f64, Option<u32>, f64)> {
+    let crawler_twin::session::RobotEvent::TruePose {
+        world_from_links,
+        world_from_base,
+        scan,
+    } = event
+    else {
+        return None;
+    };
+    let laser = world_from_links
+        .iter()
+        .find(|(name, _)| name == "laser")
+        .map(|(_, pose)| pose)
+        .expect("the laser link");
+    let base_from_laser = world_from_base.inverse() * laser;
+    Some((at_s, *scan, base_from_laser.translation.z))
 }
 
 /// Each beam of a moving scan is placed at its own time with the laser's velocity on the
@@ -553,14 +566,18 @@ fn a_moving_scan_s_arm_motion_is_what_the_arm_did_while_it_was_taken() {
         .and_then(|e| e.with_field("mapping.drive.distance_m", 2.5))
         .and_then(|e| e.with_field("profile.kinematic_errors", false))
         .unwrap_or_else(|err| panic!("{err}"));
-    let heights = TrueLaserHeights::default();
+    // True poses every 20 ms of robot time and right after each scan.
+    let heights = Events::new(
+        true_laser_height,
+        Some(std::time::Duration::from_millis(20)),
+    );
     let outcome = experiment
         .run(
             &crawler_twin::Backend::Twin,
             vec![Box::new(heights.clone())],
         )
         .unwrap_or_else(|err| panic!("{err}"));
-    let heights = heights.0.borrow();
+    let heights = heights.seen.borrow();
     // The front step, 384, passes 384 / 1024 of a 100 ms rotation after step 0.
     let front_after_stamp_s = 384.0 / 1024.0 * 0.1;
     let mut worst_mm: f64 = 0.0;

@@ -12,6 +12,7 @@ use crawler_robot::planner::{
 };
 use crawler_robot::sensing::{ArmFeedback, SensingController};
 use crawler_sim::NoiseMode;
+use crawler_sim::profile::ProfileName;
 
 /// The valley in the robot's levelled frame (base_link at the start): 320 mm long from
 /// 250 mm ahead, 1 m wide between the side blocks, 610 mm deep.
@@ -57,7 +58,9 @@ fn targets(top_m: f64) -> Vec<PlanarPose> {
 /// to at least half of the paper's.
 #[test]
 fn planned_views_measure_the_valley_in_less_than_the_paper_s_time() {
-    let valley = scenario("valley");
+    // The exact robot, read with angle feedback as the controller is told to.
+    let mut valley = scenario("valley");
+    valley.profile.name = ProfileName::Ideal;
     let arm = arm_model(&valley);
     let base_from_imu = nalgebra::UnitQuaternion::identity();
     let controller =
@@ -123,7 +126,7 @@ fn planned_views_measure_the_valley_in_less_than_the_paper_s_time() {
     assert!(!planned.views.is_empty());
     assert!(matches!(
         planned.ended,
-        Some(ViewsEnded::GainTooLow { .. } | ViewsEnded::BudgetSpent)
+        ViewsEnded::GainTooLow { .. } | ViewsEnded::BudgetSpent
     ));
     assert!(
         planned_counts.quality_sum >= 0.5 * paper_counts.quality_sum,

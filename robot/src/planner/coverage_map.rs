@@ -4,7 +4,7 @@
 
 use std::ops::ControlFlow;
 
-use nalgebra::{Isometry3, Matrix3, Point3, Vector3};
+use nalgebra::{Isometry3, Point3, Vector3};
 
 use super::error::PlannerError;
 use super::measurement_quality::MeasurementQuality;
@@ -12,10 +12,18 @@ use super::region::Region;
 use super::surface_prior::SurfacePrior;
 use super::voxel_walk::Grid;
 use crate::devices::RangeReading;
+use crate::evaluation::{PlaneFitConfig, fit_plane_with};
 use crate::sensing::RecordedScan;
 
 /// Most voxels a map holds (80 MiB of cells).
 const MAX_VOXELS: usize = 1 << 22;
+/// The fit of a measured voxel's neighbours that gives its normal: six voxels at least,
+/// their narrow spread in the plane a tenth of the wide one at least (a line of voxels has
+/// no plane).
+const NORMAL_FIT: PlaneFitConfig = PlaneFitConfig {
+    min_points: 6,
+    min_aspect_ratio: 0.1,
+};
 /// The URG-04LX's error code for a beam that found nothing: "possibly an object at 22 m",
 /// beyond its range.
 const NOTHING_WITHIN_RANGE: u16 = 0;
@@ -141,8 +149,8 @@ impl CoverageMap {
         &self.grid
     }
 
-    fn index(&self, [i, j, k]: [usize; 3]) -> usize {
-        (k * self.grid.dims[1] + j) * self.grid.dims[0] + i
+    fn index(&self, voxel: [usize; 3]) -> usize {
+        self.grid.index(voxel)
     }
 
     /// The state of the voxel holding `point_m` (map frame), `None` outside the region.
@@ -220,7 +228,7 @@ impl CoverageMap {
         beams: impl IntoIterator<Item = Beam>,
     ) {
         let origin = map_from_laser * Point3::origin();
-        let mut ends: Vec<(Point3<f64>, f64)> = Vec::new();
+        let mut ends: Vec<([usize; 3], Vector3<f64>, f64)> = Vec::new();
         for beam in beams {
             let (ray, returned) = match beam {
                 Beam::Return(point) => (map_from_laser * point - origin, true),
@@ -236,10 +244,8 @@ impl CoverageMap {
             let end = origin + ray;
             let direction = ray / range_m;
             let end_voxel = returned.then(|| self.grid.voxel_of(&end)).flatten();
-            let cells = &mut self.cells;
-            let dims = self.grid.dims;
-            let index = |[i, j, k]: [usize; 3]| (k * dims[1] + j) * dims[0] + i;
-            self.grid.walk(
+            let (grid, cells) = (&self.grid, &mut self.cells);
+            grid.walk(
                 &origin,
                 &direction,
                 range_m,
@@ -247,7 +253,7 @@ impl CoverageMap {
                     if Some(voxel) == end_voxel {
                         return ControlFlow::Break(());
                     }
-                    let cell = &mut cells[index(voxel)];
+                    let cell = &mut cells[grid.index(voxel)];
                     if cell.state == VoxelState::Unknown {
                         cell.state = VoxelState::Free;
                     }
@@ -257,14 +263,10 @@ impl CoverageMap {
             if let Some(voxel) = end_voxel {
                 let at = self.index(voxel);
                 self.cells[at].state = VoxelState::Measured;
-                ends.push((end, range_m));
+                ends.push((voxel, direction, range_m));
             }
         }
-        for (end, range_m) in ends {
-            let Some(voxel) = self.grid.voxel_of(&end) else {
-                continue;
-            };
-            let direction = (end - origin) / range_m;
+        for (voxel, direction, range_m) in ends {
             let at = self.index(voxel);
             let cell = self.cells[at];
             let better = cell.range_m == 0.0
@@ -285,49 +287,19 @@ impl CoverageMap {
         self.insert(&map_from_laser, beams_of(scan));
     }
 
-    /// The surface normal at a measured voxel: the direction of least spread of the
-    /// measured voxels within two of it (at least 6 of them, not all on a line).
+    /// The surface normal at a measured voxel: the plane fitted to the centres of the
+    /// measured voxels within two of it (at least 6 of them, spread across the plane, not
+    /// along a line).
     pub(super) fn normal_at(&self, voxel: [usize; 3]) -> Option<Vector3<f64>> {
-        let mut centres: Vec<Vector3<f64>> = Vec::with_capacity(125);
-        let reach = 2_i64;
-        for dk in -reach..=reach {
-            for dj in -reach..=reach {
-                for di in -reach..=reach {
-                    let neighbour = [di, dj, dk]
-                        .iter()
-                        .zip(voxel)
-                        .map(|(delta, cell)| cell as i64 + delta)
-                        .collect::<Vec<i64>>();
-                    if neighbour
-                        .iter()
-                        .zip(self.grid.dims)
-                        .any(|(&cell, dim)| cell < 0 || cell >= dim as i64)
-                    {
-                        continue;
-                    }
-                    let neighbour = [neighbour[0], neighbour[1], neighbour[2]].map(|c| c as usize);
-                    if self.cells[self.index(neighbour)].state == VoxelState::Measured {
-                        centres.push(self.grid.centre_of(neighbour).coords);
-                    }
-                }
-            }
-        }
-        if centres.len() < 6 {
-            return None;
-        }
-        let mean = centres.iter().sum::<Vector3<f64>>() / centres.len() as f64;
-        let scatter = centres
-            .iter()
-            .map(|centre| (centre - mean) * (centre - mean).transpose())
-            .sum::<Matrix3<f64>>();
-        let eigen = scatter.symmetric_eigen();
-        let mut order = [0, 1, 2];
-        order.sort_by(|&a, &b| eigen.eigenvalues[a].total_cmp(&eigen.eigenvalues[b]));
-        // A line of voxels has two small spreads: no plane, no normal.
-        if eigen.eigenvalues[order[1]] < 0.1 * eigen.eigenvalues[order[2]] {
-            return None;
-        }
-        Some(eigen.eigenvectors.column(order[0]).into_owned())
+        let centres: Vec<Point3<f64>> = self
+            .grid
+            .neighbours(voxel, 2)
+            .filter(|&neighbour| self.cells[self.index(neighbour)].state == VoxelState::Measured)
+            .map(|neighbour| self.grid.centre_of(neighbour))
+            .collect();
+        fit_plane_with(&centres, &NORMAL_FIT)
+            .ok()
+            .map(|fit| fit.plane.normal.into_inner())
     }
 }
 

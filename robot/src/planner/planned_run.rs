@@ -13,14 +13,14 @@ use crate::sensing::{
 };
 
 /// What a planned run took and why it stopped.
-#[derive(Debug, Clone, Default)]
+#[derive(Debug, Clone)]
 pub struct PlannedRun {
     /// The scans, in order, as a plan's.
     pub run: SensingRun,
     /// Each view as the planner scored it, with what it added.
     pub views: Vec<TakenView>,
-    /// Why it stopped; `None` for a run that took no view.
-    pub ended: Option<ViewsEnded>,
+    /// Why it stopped.
+    pub ended: ViewsEnded,
 }
 
 /// How a planned run looks.
@@ -81,6 +81,6 @@ pub fn run_planned(
     Ok(PlannedRun {
         run: SensingRun { scans },
         views,
-        ended: Some(ended),
+        ended,
     })
 }

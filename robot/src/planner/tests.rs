@@ -69,6 +69,36 @@ fn view(map_from_laser: Isometry3<f64>) -> PlanarView {
     }
 }
 
+/// The crawler's arm, from its URDF.
+fn crawler_arm() -> crate::kinematics::ArmModel {
+    let description = crate::description::RobotDescription::from_str(
+        include_str!("../../../urdf/crawler.urdf"),
+        "crawler.urdf",
+    )
+    .unwrap_or_else(|err| panic!("{err}"));
+    crate::kinematics::ArmModel::from_description(&description)
+        .unwrap_or_else(|err| panic!("{err}"))
+}
+
+/// Laser poses in base_link for the planner: 140, 240 and 340 mm ahead, at each of
+/// `above_top_mm` over the upper surface (at `top_m`), level to 60 deg nose down in 15 deg
+/// steps.
+fn arm_targets(top_m: f64, above_top_mm: &[f64]) -> Vec<crate::kinematics::PlanarPose> {
+    let mut targets = Vec::new();
+    for x_m in [0.14, 0.24, 0.34] {
+        for above_mm in above_top_mm {
+            for pitch_deg in [0.0, 15.0, 30.0, 45.0, 60.0_f64] {
+                targets.push(crate::kinematics::PlanarPose::new(
+                    x_m,
+                    top_m + above_mm * 1e-3,
+                    pitch_deg.to_radians(),
+                ));
+            }
+        }
+    }
+    targets
+}
+
 #[test]
 fn a_ray_crosses_every_voxel_on_its_way_in_order() {
     let grid = Grid {
@@ -242,13 +272,7 @@ fn views_are_ranked_by_gain_per_second_and_the_pose_just_scanned_from_is_worth_n
     // level scan 50 mm above the upper surface, the same pose gains nothing; the views
     // come best first by gain per second, each costing its slowest joint's travel at the
     // servo's rated speed, the settling and the scan.
-    let description = crate::description::RobotDescription::from_str(
-        include_str!("../../../urdf/crawler.urdf"),
-        "crawler.urdf",
-    )
-    .unwrap_or_else(|err| panic!("{err}"));
-    let arm = crate::kinematics::ArmModel::from_description(&description)
-        .unwrap_or_else(|err| panic!("{err}"));
+    let arm = crawler_arm();
     let top_m = arm.body_top_height_m();
     let step_top_m = top_m + 0.15;
     let step: &Scene = &[
@@ -266,18 +290,7 @@ fn views_are_ranked_by_gain_per_second_and_the_pose_just_scanned_from_is_worth_n
         .unwrap_or_else(|err| panic!("{err}"));
     let level = arm.base_from_laser(start);
     map.insert(&level, scan(step, &level));
-    let mut targets = Vec::new();
-    for x_m in [0.14, 0.24, 0.34] {
-        for above_mm in [50.0, 150.0, 250.0, 350.0] {
-            for pitch_deg in [0.0, 15.0, 30.0, 45.0, 60.0_f64] {
-                targets.push(crate::kinematics::PlanarPose::new(
-                    x_m,
-                    top_m + above_mm * 1e-3,
-                    pitch_deg.to_radians(),
-                ));
-            }
-        }
-    }
+    let targets = arm_targets(top_m, &[50.0, 150.0, 250.0, 350.0]);
     let cost = ViewCost::default();
     let scored = map.score_views(
         &region,
@@ -353,13 +366,7 @@ fn the_planner_looks_into_a_trench_within_a_few_views_and_stops_when_nothing_is_
     // meet the ground short of the trench (measured: views 0 and 1, then 9.7 and 25.4
     // surfaces of the trench from views 2 and 4; 19 views in 16.7 s, stopped at 0.18 a
     // second).
-    let description = crate::description::RobotDescription::from_str(
-        include_str!("../../../urdf/crawler.urdf"),
-        "crawler.urdf",
-    )
-    .unwrap_or_else(|err| panic!("{err}"));
-    let arm = crate::kinematics::ArmModel::from_description(&description)
-        .unwrap_or_else(|err| panic!("{err}"));
+    let arm = crawler_arm();
     let top_m = arm.body_top_height_m();
     let ground_m = -0.05;
     let trench: &Scene = &[
@@ -387,18 +394,7 @@ fn the_planner_looks_into_a_trench_within_a_few_views_and_stops_when_nothing_is_
     let first_view = arm.base_from_laser(first);
     map.insert(&first_view, scan(trench, &first_view));
     assert_eq!(map.counts_in(&interest).measured, 0, "the trench is unseen");
-    let mut targets = Vec::new();
-    for x_m in [0.14, 0.24, 0.34] {
-        for above_mm in [50.0, 100.0, 150.0, 200.0, 250.0, 300.0, 350.0] {
-            for pitch_deg in [0.0, 15.0, 30.0, 45.0, 60.0_f64] {
-                targets.push(crate::kinematics::PlanarPose::new(
-                    x_m,
-                    top_m + above_mm * 1e-3,
-                    pitch_deg.to_radians(),
-                ));
-            }
-        }
-    }
+    let targets = arm_targets(top_m, &[50.0, 100.0, 150.0, 200.0, 250.0, 300.0, 350.0]);
     let budget = ViewBudget {
         budget: std::time::Duration::from_secs(20),
         min_gain_per_s: 1.0,

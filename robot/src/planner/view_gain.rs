@@ -62,8 +62,7 @@ impl CoverageMap {
             .min(f64::from(geometry.max_range_mm) * 1e-3);
         let min_range_m = f64::from(geometry.min_range_mm) * 1e-3;
         let mut gain = ViewGain::default();
-        let mut step = geometry.first_step;
-        while step <= geometry.last_step {
+        for step in (geometry.first_step..=geometry.last_step).step_by(usize::from(stride)) {
             let angle_rad = geometry.angle_rad(step);
             let direction =
                 view.map_from_laser.rotation * Vector3::new(angle_rad.cos(), angle_rad.sin(), 0.0);
@@ -71,10 +70,6 @@ impl CoverageMap {
             gain.unknown_voxels += beam.unknown_voxels;
             gain.unknown_quality += beam.unknown_quality;
             gain.quality_gain += beam.quality_gain;
-            step = step.saturating_add(stride);
-            if step == u16::MAX {
-                break;
-            }
         }
         let scale = f64::from(stride);
         ViewGain {

@@ -28,6 +28,24 @@ impl Grid {
         Some(voxel)
     }
 
+    /// `voxel`'s place in a row-major (x fastest) array of the grid's voxels.
+    pub fn index(&self, [i, j, k]: [usize; 3]) -> usize {
+        (k * self.dims[1] + j) * self.dims[0] + i
+    }
+
+    /// The voxels within `reach` of `voxel` along every axis (itself included) that lie in
+    /// the grid.
+    pub fn neighbours(
+        &self,
+        voxel: [usize; 3],
+        reach: usize,
+    ) -> impl Iterator<Item = [usize; 3]> + '_ {
+        let span = move |axis: usize| {
+            voxel[axis].saturating_sub(reach)..=(voxel[axis] + reach).min(self.dims[axis] - 1)
+        };
+        span(2).flat_map(move |k| span(1).flat_map(move |j| span(0).map(move |i| [i, j, k])))
+    }
+
     /// The centre of `voxel`, m.
     pub fn centre_of(&self, voxel: [usize; 3]) -> Point3<f64> {
         self.origin_m + Vector3::from(voxel.map(|cell| (cell as f64 + 0.5) * self.voxel_m))
