@@ -58,6 +58,8 @@ mod docs_pages {
     struct McuProtocol;
     #[doc = include_str!("../docs/performance.md")]
     struct Performance;
+    #[doc = include_str!("../docs/planner.md")]
+    struct Planner;
     #[doc = include_str!("../docs/report.md")]
     struct Report;
     #[doc = include_str!("../docs/rerun.md")]

@@ -22,13 +22,31 @@ const MAPPING_KEYS: [&str; 8] = [
 const REFERENCE_KEYS: [&str; 3] = ["error_mm", "error_ratio_pct", "position_error_mm"];
 
 /// The run's figures by name (`mapping.icp_nearest.ate_rms_mm`, `reference.c.error_mm`,
-/// `summary.max_error_ratio_pct`, `scans`).
+/// `summary.max_error_ratio_pct`, `scans`, `arm_contacts`, `planned.quality_sum`).
 pub fn figures(report: &Value) -> BTreeMap<String, f64> {
     let mut out = BTreeMap::new();
     for key in ["scans", "sim_time_s"] {
         if let Some(v) = report[key].as_f64() {
             out.insert(key.to_owned(), v);
         }
+    }
+    if let Some(contacts) = report["arm_contacts"].as_array() {
+        out.insert("arm_contacts".to_owned(), contacts.len() as f64);
+    }
+    if let Some(views) = report["planned_views"]["views"].as_array() {
+        out.insert("planned.views".to_owned(), views.len() as f64);
+        if let Some(last) = views.last() {
+            for key in ["measured_voxels", "quality_sum"] {
+                if let Some(v) = last[key].as_f64() {
+                    out.insert(format!("planned.{key}"), v);
+                }
+            }
+        }
+        let unsafe_skipped: f64 = views
+            .iter()
+            .filter_map(|view| view["unsafe_skipped"].as_f64())
+            .sum();
+        out.insert("planned.unsafe_skipped".to_owned(), unsafe_skipped);
     }
     if let Some(methods) = report["mapping"].as_object() {
         for (method, figures) in methods {
@@ -75,6 +93,11 @@ mod tests {
                 "map_score": {"plane_rms_mm": 8.5, "mean_entropy_nats": null},
             }},
             "summary": {"max_error_ratio_pct": 1.1, "paper_max_error_ratio_pct": 7.6},
+            "arm_contacts": [{"at_s": 2.0, "link": "laser", "scene": "ground"}],
+            "planned_views": {"views": [
+                {"measured_voxels": 10, "quality_sum": 4.0, "unsafe_skipped": 2},
+                {"measured_voxels": 30, "quality_sum": 12.5, "unsafe_skipped": 1},
+            ]},
             "reference_points": [{"name": "a", "error_mm": 7.4, "error_ratio_pct": 1.1}],
         });
         let figures = figures(&report);
@@ -82,9 +105,14 @@ mod tests {
         assert_eq!(
             names,
             [
+                "arm_contacts",
                 "mapping.odometry.ate_rms_mm",
                 "mapping.odometry.map_score.plane_rms_mm",
                 "mapping.odometry.rejected_scans",
+                "planned.measured_voxels",
+                "planned.quality_sum",
+                "planned.unsafe_skipped",
+                "planned.views",
                 "reference.a.error_mm",
                 "reference.a.error_ratio_pct",
                 "scans",
@@ -92,5 +120,8 @@ mod tests {
                 "summary.max_error_ratio_pct",
             ]
         );
+        assert_eq!(figures["arm_contacts"], 1.0);
+        assert_eq!(figures["planned.quality_sum"], 12.5);
+        assert_eq!(figures["planned.unsafe_skipped"], 3.0);
     }
 }

@@ -12,6 +12,7 @@ pub mod profile;
 pub mod scenario;
 
 mod accelerometer;
+mod arm_contacts;
 mod backend;
 mod clearance;
 mod convert;
@@ -25,6 +26,7 @@ mod tracks;
 mod world;
 
 pub use accelerometer::{AccelerometerConfig, AccelerometerEmulator, IMU_LINK};
+pub use arm_contacts::ArmContact;
 pub use backend::SimBackend;
 pub use error::{Result, SimError};
 pub use lrf::{LrfConfig, LrfEmulator, ScanTruth};

@@ -9,6 +9,7 @@ use crawler_robot::time::Timestamp;
 use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
 use rapier3d::prelude::*;
 
+use crate::arm_contacts::{ArmContact, ArmContactLog};
 use crate::convert;
 use crate::error::{Result, SimError};
 use crate::profile::{KinematicErrors, RobotErrors, perturb_description};
@@ -50,6 +51,8 @@ pub struct SimWorld {
     imu: Option<ImuPoint>,
     /// The scene's colliders with their names, for clearance checks.
     pub(crate) scene_colliders: Vec<(ColliderHandle, String)>,
+    /// Every touch of the arm and the scene.
+    arm_contacts: ArmContactLog,
 }
 
 /// The origin of imu_link, followed across steps. Rapier integrates velocities first
@@ -137,6 +140,26 @@ impl SimWorld {
             servo.set_errors(servo_errors);
         }
         let step_nanos = (physics.time_step_s * 1e9).round() as u64;
+        let arm_colliders = robot
+            .links
+            .iter()
+            .filter(|link| link.body != robot.base)
+            .filter_map(|link| Some((link, bodies.get(link.body)?)))
+            .flat_map(|(link, body)| {
+                body.colliders()
+                    .iter()
+                    .map(|&handle| (handle, link.name.clone()))
+                    .collect::<Vec<_>>()
+            })
+            .fold(
+                Vec::new(),
+                |mut unique: Vec<(ColliderHandle, String)>, (handle, name)| {
+                    if !unique.iter().any(|(known, _)| *known == handle) {
+                        unique.push((handle, name));
+                    }
+                    unique
+                },
+            );
         let imu = robot
             .links
             .iter()
@@ -179,8 +202,14 @@ impl SimWorld {
             waited_until: Timestamp::ZERO,
             fault: None,
             scene_colliders,
+            arm_contacts: ArmContactLog::new(arm_colliders),
             imu,
         })
+    }
+
+    /// Every touch of the arm and the scene so far, from the physics, in order.
+    pub fn arm_contacts(&self) -> &[ArmContact] {
+        self.arm_contacts.contacts()
     }
 
     /// The physics time step.
@@ -229,6 +258,8 @@ impl SimWorld {
             &(),
         );
         self.step_count += 1;
+        self.arm_contacts
+            .update(self.time(), &self.narrow_phase, &self.scene_colliders);
         self.track_imu(dt_s);
         if let Err(fault) = self.check_health() {
             self.fault = Some(fault.clone());

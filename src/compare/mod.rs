@@ -107,6 +107,8 @@ pub fn compare(
                     wall_time_s: 0.0,
                     scans: 0,
                     points: 0,
+                    arm_contacts: None,
+                    planned_views: None,
                 };
                 let evaluation = evaluate_sensing(scenario, &taken.lines, header)?;
                 let coverage = evaluate_coverage(&grids, &on_faces);

@@ -97,6 +97,8 @@ impl Experiment {
             wall_time_s: 0.0,
             scans: 0,
             points: 0,
+            arm_contacts: record.arm_contacts.clone(),
+            planned_views: record.planned_views.clone(),
         };
         let mut evaluation = Evaluation::of_run(
             scenario,

@@ -6,6 +6,7 @@
 use std::path::PathBuf;
 use std::time::Duration;
 
+use crawler_robot::planner::{CoverageMap, TakenView};
 use crawler_robot::sensing::RecordedScan;
 use crawler_robot::time::Timestamp;
 
@@ -92,6 +93,12 @@ impl RunObserver for Sinks {
     fn scan(&mut self, scan: &RecordedScan) {
         for sink in &mut self.0 {
             sink.scan(scan);
+        }
+    }
+
+    fn view(&mut self, view: &TakenView, map: &CoverageMap) {
+        for sink in &mut self.0 {
+            sink.view(view, map);
         }
     }
 

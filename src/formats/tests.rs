@@ -44,6 +44,8 @@ fn header(noise: NoiseLabel) -> RunHeader {
         wall_time_s: 0.4412345678901234,
         scans: 2,
         points: 1234,
+        arm_contacts: Some(Vec::new()),
+        planned_views: None,
     }
 }
 

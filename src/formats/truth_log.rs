@@ -37,6 +37,8 @@ pub enum TruthLine {
         #[serde(default, skip_serializing_if = "Option::is_none")]
         step0_monotonic_ns: Option<u64>,
     },
+    /// The arm began to touch the scene (the twin's physics).
+    ArmContact(crawler_sim::ArmContact),
 }
 
 impl TruthLine {
@@ -54,6 +56,8 @@ pub struct TruthLog {
     pub start: Isometry3<f64>,
     /// How fast the served sensor's counter ran, ppm, if the log says.
     pub clock_drift_ppm: Option<f64>,
+    /// Each touch of the arm and the scene the server's twin counted, in order.
+    pub arm_contacts: Vec<crawler_sim::ArmContact>,
     scans: HashMap<u32, StoredTruth>,
     step0_monotonic_ns: HashMap<u32, u64>,
 }
@@ -71,6 +75,7 @@ impl TruthLog {
         let mut clock_drift_ppm = None;
         let mut scans = HashMap::new();
         let mut step0_monotonic_ns = HashMap::new();
+        let mut arm_contacts = Vec::new();
         for (number, line) in reader.lines().enumerate() {
             let location = format!("{source}:{}", number + 1);
             let line = line.map_err(|err| Error::format(&location, err))?;
@@ -101,12 +106,14 @@ impl TruthLog {
                         },
                     );
                 }
+                TruthLine::ArmContact(contact) => arm_contacts.push(contact),
             }
         }
         let start = start.ok_or_else(|| Error::format(source, "no start line"))?;
         Ok(Self {
             start,
             clock_drift_ppm,
+            arm_contacts,
             scans,
             step0_monotonic_ns,
         })

@@ -10,6 +10,7 @@ mod devices;
 mod loaded;
 mod observed;
 mod observer;
+mod planned;
 mod robot;
 mod run;
 

@@ -7,6 +7,7 @@ use std::time::Duration;
 
 use crawler_robot::devices::{AccelSample, TrackSpeeds, TrackTravel};
 use crawler_robot::kinematics::ArmJoints;
+use crawler_robot::planner::{CoverageMap, TakenView};
 use crawler_robot::sensing::RecordedScan;
 use crawler_robot::time::Timestamp;
 use crawler_sim::scenario::Scenario;
@@ -60,6 +61,10 @@ pub trait RunObserver {
     /// A scan was recorded, with the poses eq. (1) needs.
     fn scan(&mut self, _scan: &RecordedScan) {}
 
+    /// A planned run's view was taken (its scan reported just before), with the
+    /// planner's coverage map after it.
+    fn view(&mut self, _view: &TakenView, _map: &CoverageMap) {}
+
     /// How often (robot time) this observer wants the robot's true pose; `None` for never.
     fn pose_period(&self) -> Option<Duration> {
         None
@@ -91,6 +96,11 @@ impl<A: RunObserver, B: RunObserver> RunObserver for (A, B) {
         self.1.scan(scan);
     }
 
+    fn view(&mut self, view: &TakenView, map: &CoverageMap) {
+        self.0.view(view, map);
+        self.1.view(view, map);
+    }
+
     fn pose_period(&self) -> Option<Duration> {
         match (self.0.pose_period(), self.1.pose_period()) {
             (Some(a), Some(b)) => Some(a.min(b)),
@@ -114,6 +124,10 @@ impl<T: RunObserver + ?Sized> RunObserver for &mut T {
 
     fn scan(&mut self, scan: &RecordedScan) {
         (**self).scan(scan);
+    }
+
+    fn view(&mut self, view: &TakenView, map: &CoverageMap) {
+        (**self).view(view, map);
     }
 
     fn pose_period(&self) -> Option<Duration> {
@@ -142,6 +156,12 @@ impl<T: RunObserver> RunObserver for Option<T> {
     fn scan(&mut self, scan: &RecordedScan) {
         if let Some(inner) = self {
             inner.scan(scan);
+        }
+    }
+
+    fn view(&mut self, view: &TakenView, map: &CoverageMap) {
+        if let Some(inner) = self {
+            inner.view(view, map);
         }
     }
 

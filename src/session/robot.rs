@@ -52,6 +52,12 @@ pub trait SessionRobot: Robot {
         Ok(())
     }
 
+    /// Each touch of the arm and the scene so far, where the robot counts them (the twin,
+    /// from its physics); `None` where nothing does.
+    fn arm_contacts(&self) -> Option<Vec<crawler_sim::ArmContact>> {
+        None
+    }
+
     /// The truth of the scans taken, read once the run is over.
     fn truth(&self) -> Result<RunTruth> {
         Ok(RunTruth::Unknown)
@@ -108,6 +114,10 @@ impl SessionRobot for SimBackend {
 
     fn check_reach(&self, loaded: &Loaded, controller: &SensingController<'_>) -> Result<()> {
         check_clearance(loaded, controller, self.world())
+    }
+
+    fn arm_contacts(&self) -> Option<Vec<crawler_sim::ArmContact>> {
+        Some(self.world().arm_contacts().to_vec())
     }
 
     fn truth(&self) -> Result<RunTruth> {

@@ -7,17 +7,21 @@ use std::cell::RefCell;
 use std::path::Path;
 
 use crawler_robot::devices::Clock;
+use crawler_robot::planner::PlanKind;
 use crawler_robot::sensing::{
     ArmFeedback, RecordedScan, SensingController, SensingError, run_moving,
 };
 use crawler_robot::time::Timestamp;
+use crawler_sim::ArmContact;
 use crawler_sim::profile::ErrorSource;
 use nalgebra::Isometry3;
 
 use super::clock_check::ClockCheck;
 use super::observed::Observed;
+use super::planned::run_views;
 use super::{Loaded, RunObserver, RunStart, RunTruth, SessionRobot};
 use crate::error::{Error, Result};
+use crate::formats::report::PlannedViews;
 use crate::formats::{ScanLine, TruthLog};
 use crate::truth::{MapTruth, TruthSource, attach_truth, nominal_start};
 
@@ -28,6 +32,8 @@ pub enum RunKind {
     Sensing,
     /// The moving drive of `[mapping]` (paper sec. VI).
     Mapping,
+    /// Views the robot chooses itself (`plan = "auto"`, `[planner]`).
+    Planned,
 }
 
 /// What a session gives back: every scan as a scan line, with the truth attached where it
@@ -48,6 +54,10 @@ pub struct RunRecord {
     pub warnings: Vec<String>,
     /// The device links' health, for a run through the drivers.
     pub link_summary: Option<String>,
+    /// The arm's touches of the scene, where something counts them (the twin's physics).
+    pub arm_contacts: Option<Vec<ArmContact>>,
+    /// A planned run's views.
+    pub planned_views: Option<PlannedViews>,
 }
 
 impl RunRecord {
@@ -65,13 +75,15 @@ impl RunRecord {
 pub fn run_kind(loaded: &Loaded) -> Result<RunKind> {
     if loaded.scenario.mapping.is_some() {
         Ok(RunKind::Mapping)
+    } else if loaded.scenario.plan == PlanKind::Auto {
+        Ok(RunKind::Planned)
     } else if !loaded.scenario.sensing.sweeps.is_empty() {
         Ok(RunKind::Sensing)
     } else {
         Err(Error::format(
             loaded.scenario.source.display(),
-            "the scenario has neither [[sensing.sweep]] nor [mapping]: nothing to run; \
-             `twin check` shows what it holds",
+            "the scenario has neither [[sensing.sweep]], plan = \"auto\" nor [mapping]: \
+             nothing to run; `twin check` shows what it holds",
         ))
     }
 }
@@ -90,7 +102,7 @@ pub fn run_session<R: SessionRobot>(
     let base_from_imu = loaded.base_from_imu()?;
     let track_separation_m = match kind {
         RunKind::Mapping => loaded.track_separation_m()?,
-        RunKind::Sensing => 0.0,
+        RunKind::Sensing | RunKind::Planned => 0.0,
     };
     let feedback = arm_feedback(&loaded.scenario);
     let landing = robot.landing();
@@ -117,6 +129,7 @@ pub fn run_session<R: SessionRobot>(
 
     // The plan's own failures stop the run where it is (what was measured is kept);
     // a plan that cannot start is refused before the robot moves.
+    let mut planned_views = None;
     let outcome: std::result::Result<(Vec<RecordedScan>, Option<String>), Failure> = match kind {
         RunKind::Sensing => {
             let controller =
@@ -129,6 +142,24 @@ pub fn run_session<R: SessionRobot>(
                     })
                     .map(|run| (run.scans, None))
                     .map_err(Failure::Stopped),
+            }
+        }
+        RunKind::Planned => {
+            let controller =
+                SensingController::new(&loaded.arm, base_from_imu).with_feedback(feedback);
+            match run_views(loaded, &mut observed, &controller, &observer) {
+                Err(err) => Err(Failure::Refused(err)),
+                Ok(Err(stopped)) => Err(Failure::Stopped(stopped)),
+                Ok(Ok(planned)) => {
+                    if let Some(config) = &loaded.scenario.planner {
+                        planned_views = Some(PlannedViews::new(
+                            config.region,
+                            &planned.views,
+                            &planned.ended,
+                        ));
+                    }
+                    Ok((planned.run.scans, None))
+                }
             }
         }
         RunKind::Mapping => match &loaded.scenario.mapping {
@@ -153,6 +184,7 @@ pub fn run_session<R: SessionRobot>(
     let robot = observed.inner_mut();
     let close_warning = robot.close();
     let link_summary = robot.link_summary();
+    let arm_contacts = robot.arm_contacts();
     let (scans, plan_warning) = outcome.map_err(|failure| match failure {
         Failure::Refused(err) => err,
         Failure::Stopped(source) => stopped(end, source),
@@ -165,6 +197,7 @@ pub fn run_session<R: SessionRobot>(
         Some(log) => Some(log.start),
         None => true_start,
     };
+    let arm_contacts = arm_contacts.or_else(|| log.as_ref().map(|log| log.arm_contacts.clone()));
     let source = match (&log, &own_truth) {
         (Some(log), _) => TruthSource::Log(log),
         (None, RunTruth::Twin(truths)) => TruthSource::Twin(truths),
@@ -187,6 +220,8 @@ pub fn run_session<R: SessionRobot>(
         true_start,
         warnings: plan_warning.into_iter().chain(close_warning).collect(),
         link_summary,
+        arm_contacts,
+        planned_views,
     })
 }
 

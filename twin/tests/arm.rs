@@ -88,6 +88,29 @@ fn the_sensor_reaches_340_mm_above_the_upper_surface_while_flat() {
     assert_within("sensor pitch, deg", pitch.to_degrees().abs(), 0.0, 0.5);
 }
 
+/// The twin counts the arm's touches of the scene from its physics: none while the arm
+/// reaches out level above flat ground, one when it is then pitched down into the ground
+/// in front (the laser's case meets it) and held there.
+#[test]
+fn the_twin_counts_each_touch_of_the_arm_and_the_scene() {
+    let mut robot = backend(&scenario("flat"));
+    wait_s(&mut robot, 0.5);
+    robot
+        .set_joint_targets(ArmJoints::from_degrees([90.0, 0.0, -90.0]))
+        .expect("targets");
+    wait_s(&mut robot, 1.5);
+    assert_eq!(robot.world().arm_contacts(), &[]);
+    // Shoulder and elbow down past level: the forearm's end below the ground at 0.46 m.
+    robot
+        .set_joint_targets(ArmJoints::from_degrees([120.0, 30.0, -90.0]))
+        .expect("targets");
+    wait_s(&mut robot, 2.0);
+    let contacts = robot.world().arm_contacts();
+    println!("{contacts:?}");
+    assert_eq!(contacts.len(), 1, "{contacts:?}");
+    assert_eq!(contacts[0].scene, "ground");
+}
+
 #[test]
 fn holding_the_sensor_at_full_forward_reach_does_not_tip_the_robot() {
     let mut robot = backend(&scenario("flat"));

@@ -1,7 +1,8 @@
 //! Campaigns as a user runs them: `campaigns/smoke.toml` locally with two jobs and as two
 //! shards merged gives the same summary, byte for byte; resuming skips what is done; a run
 //! that fails is reported with its own exit status while the others run; a partial
-//! campaign's merge lists what is missing; the map-score campaign ranks every map.
+//! campaign's merge lists what is missing; the map-score campaign ranks every map; the
+//! planner safety campaign keeps the arm off the rubble.
 
 mod common;
 
@@ -203,5 +204,42 @@ fn the_map_score_campaign_ranks_every_map_and_tells_the_odometry_from_the_regist
             );
             assert!(odometry > mean(method), "{}: {method}", cell["cell"]);
         }
+    }
+}
+
+/// The view planner's safety campaign: 50 planned runs on ten seeded rubble piles within
+/// the arm's reach, five seeded robots of the real profile each; the twin's physics counts
+/// no touch of the arm and the scene in any (measured: none in 50, 11 or 12 views each).
+#[test]
+fn the_planner_never_lets_the_arm_touch_the_rubble_in_fifty_seeded_runs() {
+    let dir = temp_files(&[]);
+    let out = dir.path().join("planner_safety");
+    run_ok(
+        "campaigns/planner_safety.toml",
+        &out,
+        &["--jobs", "2"],
+        "50 runs, 50 done",
+    );
+    let (_, summary) = merged(&out);
+    let cells = summary["cells"].as_array().expect("cells");
+    assert_eq!(cells.len(), 10);
+    for cell in cells {
+        let figure = |name: &str, stat: &str| {
+            cell["figures"][name][stat]
+                .as_f64()
+                .unwrap_or_else(|| panic!("{name} {stat} in {}", cell["cell"]))
+        };
+        println!(
+            "{}: contacts max {}, views {}..{}, quality {:.0}..{:.0}",
+            cell["cell"],
+            figure("arm_contacts", "max"),
+            figure("planned.views", "min"),
+            figure("planned.views", "max"),
+            figure("planned.quality_sum", "min"),
+            figure("planned.quality_sum", "max"),
+        );
+        assert_eq!(figure("arm_contacts", "count"), 5.0, "{}", cell["cell"]);
+        assert_eq!(figure("arm_contacts", "max"), 0.0, "{}", cell["cell"]);
+        assert!(figure("planned.views", "min") >= 3.0, "{}", cell["cell"]);
     }
 }

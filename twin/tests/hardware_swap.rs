@@ -201,6 +201,79 @@ fn each_sensing_experiment_through_the_drivers_matches_the_direct_run() {
     }
 }
 
+/// A planned run (`plan = "auto"`) through the drivers is the same session as on the twin:
+/// the planner on the host chooses its views from the scans the SCIP driver brings, and
+/// the server's truth log brings back what its physics counted of the arm touching the
+/// scene (nothing). The views it chooses are the direct run's while the scans agree; the
+/// valley ends measured as well as directly.
+#[test]
+fn a_planned_run_through_the_drivers_chooses_its_views_as_on_the_twin() {
+    let scenario = "scenarios/valley.toml";
+    let dir = temp_files(&[]);
+    let truth = dir.path().join("truth.jsonl");
+    let truth_arg = truth.display().to_string();
+    let server = serve(scenario, &["--profile", "ideal", "--truth-log", &truth_arg]);
+    let (hw, _) = run_hw_with(
+        scenario,
+        &server,
+        dir.path(),
+        &[
+            "--profile",
+            "ideal",
+            "--set",
+            "plan=auto",
+            "--truth",
+            &truth_arg,
+        ],
+    );
+    drop(server);
+    let direct = twin([
+        "run",
+        scenario,
+        "--out",
+        &dir.path().join("sim").display().to_string(),
+        "--profile",
+        "ideal",
+        "--set",
+        "plan=auto",
+    ]);
+    assert!(direct.success, "{}", direct.stderr);
+    let sim = report(&dir.path().join("sim"));
+    let views = |report: &RunReport| {
+        report
+            .header()
+            .planned_views
+            .clone()
+            .expect("a planned run reports its views")
+    };
+    let (hw_views, sim_views) = (views(&hw), views(&sim));
+    assert_eq!(hw_views.views.len(), hw.header().scans);
+    assert_eq!(
+        hw.header().arm_contacts.as_deref(),
+        Some(&[][..]),
+        "the server's truth log counts the arm's contacts"
+    );
+    let first = |views: &crawler_twin::formats::report::PlannedViews| {
+        views
+            .views
+            .iter()
+            .take(3)
+            .map(|view| (view.x_mm, view.z_mm, view.pitch_deg))
+            .collect::<Vec<_>>()
+    };
+    assert_eq!(first(&hw_views), first(&sim_views), "the first views");
+    let quality = |views: &crawler_twin::formats::report::PlannedViews| {
+        views.views.last().map_or(0.0, |view| view.quality_sum)
+    };
+    let (a, b) = (quality(&hw_views), quality(&sim_views));
+    println!(
+        "valley planned: {} views through the drivers, quality {a:.1}; {} direct, {b:.1}",
+        hw_views.views.len(),
+        sim_views.views.len()
+    );
+    assert!((a - b).abs() <= 0.1 * b, "quality {a:.1} against {b:.1}");
+}
+
 #[test]
 fn the_drivers_reach_the_devices_over_pseudo_terminals_as_over_serial_ports() {
     let dir = temp_files(&[]);

@@ -15,15 +15,27 @@ use crawler_twin::{ProfileName, RunReport};
 
 /// Runs `scenario` with a recording; the report and the decoded recording.
 fn run_recorded(scenario: &str, out: &Path) -> (RunReport, BTreeMap<String, Entity>, bool) {
+    run_recorded_with(scenario, out, &[])
+}
+
+/// Runs `scenario` with a recording and `extra` arguments; the report and the decoded
+/// recording.
+fn run_recorded_with(
+    scenario: &str,
+    out: &Path,
+    extra: &[&str],
+) -> (RunReport, BTreeMap<String, Entity>, bool) {
     let rrd = out.join("run.rrd");
-    let outcome = twin([
+    let mut args: Vec<&std::ffi::OsStr> = vec![
         "run".as_ref(),
         scenario.as_ref(),
         "--out".as_ref(),
         out.as_os_str(),
         "--rrd".as_ref(),
         rrd.as_os_str(),
-    ]);
+    ];
+    args.extend(extra.iter().map(std::ffi::OsStr::new));
+    let outcome = twin(args);
     assert!(
         outcome.success,
         "twin run {scenario} --rrd failed:\n{}\n{}",
@@ -153,6 +165,45 @@ fn each_static_experiment_records_its_scans_links_and_reference_points() {
         let leaders = entity(&entities, "world/reference/leaders");
         assert_eq!(instances(leaders, "LineStrips3D:strips"), references.len());
     }
+}
+
+/// A planned run (`plan = "auto"`) records, at each view's scan, the coverage map as the
+/// robot has it then, the view's origin and facing with what it expected and got, and the
+/// planner's plots: as many as the report's views.
+#[test]
+fn a_planned_run_records_each_view_and_the_coverage_map_growing() {
+    let dir = temp_files(&[]);
+    let (report, entities, has_layout) =
+        run_recorded_with("scenarios/valley.toml", dir.path(), &["--set", "plan=auto"]);
+    assert_common("valley", &report, &entities, has_layout);
+    let views = report
+        .header()
+        .planned_views
+        .as_ref()
+        .expect("a planned run reports its views");
+    let count = views.views.len();
+    assert!(count > 3, "{count} views");
+    for path in [
+        "world/planner/coverage",
+        "world/planner/view",
+        "plots/planner/expected_gain",
+        "plots/planner/actual_gain",
+        "plots/planner/quality_sum",
+    ] {
+        let logged = entity(&entities, path);
+        assert_eq!(logged.rows, count, "{path} once per view");
+        assert!(logged.timelines.contains("scan"), "{path}");
+    }
+    let last = views.views.last().expect("views");
+    let voxels = instances(
+        entity(&entities, "world/planner/coverage"),
+        "Points3D:positions",
+    );
+    assert!(
+        voxels >= last.measured_voxels,
+        "the map's {voxels} measured voxels hold the region's {}",
+        last.measured_voxels
+    );
 }
 
 #[test]

@@ -34,8 +34,9 @@ pub struct SharedTwin {
 pub struct Inner {
     pub backend: SimBackend,
     pub base: BaseMcuDevice,
-    /// Where the ground truth of each scan served goes, and how many are written.
-    truth_log: Option<(std::io::BufWriter<std::fs::File>, usize)>,
+    /// Where the ground truth of each scan served goes, and how many scans and arm
+    /// contacts are written.
+    truth_log: Option<(std::io::BufWriter<std::fs::File>, usize, usize)>,
     /// How robot time maps onto the machine's monotonic clock (the server's pacing).
     pacing: Pacing,
     /// While the URG streams: the start of its next scan. The clock does not step the twin
@@ -63,11 +64,16 @@ impl Pacing {
 }
 
 impl Inner {
-    /// Writes the truth of the scans served since the last call to the truth log.
+    /// Writes the truth of the scans served, and the arm's touches of the scene, since the
+    /// last call to the truth log.
     pub fn log_new_truths(&mut self) -> std::io::Result<()> {
-        let Some((file, written)) = &mut self.truth_log else {
+        let Some((file, written, contacts_written)) = &mut self.truth_log else {
             return Ok(());
         };
+        for contact in &self.backend.world().arm_contacts()[*contacts_written..] {
+            TruthLine::ArmContact(contact.clone()).write(file)?;
+            *contacts_written += 1;
+        }
         let clock = *self.backend.lrf().clock();
         for truth in &self.backend.scan_truths()[*written..] {
             TruthLine::Scan {
@@ -103,7 +109,7 @@ impl SharedTwin {
                 .write(&mut file)
                 .and_then(|()| file.flush())
                 .map_err(Error::io("writing", path))?;
-                Some((file, 0))
+                Some((file, 0, 0))
             }
             None => None,
         };

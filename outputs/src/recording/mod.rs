@@ -9,6 +9,7 @@ mod compare;
 mod coverage;
 mod framing;
 mod open;
+mod planner;
 mod results;
 pub mod rr;
 mod scans;

@@ -6,6 +6,7 @@
 
 use crawler_robot::devices::TrackTravel;
 use crawler_robot::kinematics::{ArmJoints, RobotLinkPoses};
+use crawler_robot::planner::{CoverageMap, TakenView};
 use crawler_robot::sensing::RecordedScan;
 use crawler_robot::time::Timestamp;
 use nalgebra::{Isometry3, UnitQuaternion};
@@ -36,6 +37,8 @@ pub struct RecordingSink {
     estimated_map_from_base: Isometry3<f64>,
     last_travel: Option<TrackTravel>,
     true_path: Vec<Isometry3<f64>>,
+    /// The last scan's time, index and base_link in the map, where a planned view is drawn.
+    last_scan: Option<(Timestamp, u32, Isometry3<f64>)>,
 }
 
 impl RecordingSink {
@@ -59,6 +62,7 @@ impl RecordingSink {
             estimated_map_from_base: Isometry3::identity(),
             last_travel: None,
             true_path: Vec::new(),
+            last_scan: None,
         })
     }
 
@@ -171,6 +175,7 @@ impl RunObserver for RecordingSink {
     }
 
     fn scan(&mut self, scan: &RecordedScan) {
+        self.last_scan = Some((scan.scan.stamp, scan.index, scan.map_from_base));
         if let Some(scans) = &mut self.scans {
             scans.record(&self.recording, scan);
         }
@@ -184,6 +189,15 @@ impl RunObserver for RecordingSink {
             self.recording
                 .scalar("plots/tilt/estimated_pitch_deg", pitch.to_degrees());
         }
+    }
+
+    fn view(&mut self, view: &TakenView, map: &CoverageMap) {
+        let Some((stamp, index, map_from_base)) = self.last_scan else {
+            return;
+        };
+        self.recording.at_scan(stamp, index);
+        self.recording
+            .log_view(&self.world_from_map, &map_from_base, view, map);
     }
 
     fn pose_period(&self) -> Option<std::time::Duration> {

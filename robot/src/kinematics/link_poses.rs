@@ -61,6 +61,13 @@ impl RobotLinkPoses {
         }
     }
 
+    /// `true` when `link` moves with the arm (an arm link or one fixed to one).
+    pub fn moves_with_arm(&self, link: &str) -> bool {
+        self.links
+            .iter()
+            .any(|(name, anchor, _)| name == link && matches!(anchor, Anchor::ArmLink(_)))
+    }
+
     /// `base_from_<link>` of every link, in the description's order, at `joints`.
     pub fn base_from_links(&self, joints: ArmJoints) -> Vec<(&str, Isometry3<f64>)> {
         let arm = self.arm.link_poses(joints);

@@ -78,6 +78,9 @@ pub struct CoverageMap {
     region: Region,
     grid: Grid,
     cells: Vec<Cell>,
+    /// Per column of voxels (x, y), the lowest layer a beam has reached (freed or
+    /// measured), `u32::MAX` for none: what the arm may descend to where it cannot see.
+    lowest_seen: Vec<u32>,
     quality: MeasurementQuality,
     prior: SurfacePrior,
 }
@@ -114,6 +117,7 @@ impl CoverageMap {
                 dims,
             },
             cells: vec![Cell::default(); voxels as usize],
+            lowest_seen: vec![u32::MAX; dims[0] * dims[1]],
             quality,
             prior: SurfacePrior::default(),
         })
@@ -160,6 +164,21 @@ impl CoverageMap {
             .map(|voxel| self.cells[self.index(voxel)].state)
     }
 
+    /// Whether a beam has reached the column of voxels holding `point_m` (map frame) at or
+    /// below the point's layer: where nothing was seen, whether something stands up to
+    /// the point is unknown; where a beam reached lower, the space above what it reached
+    /// was seen through. `None` outside the region.
+    pub fn seen_at_or_below(&self, point_m: &Point3<f64>) -> Option<bool> {
+        let [i, j, k] = self.grid.voxel_of(point_m)?;
+        Some(self.lowest_seen[i + j * self.grid.dims[0]] as usize <= k)
+    }
+
+    /// Marks the column of `voxel` as reached at its layer.
+    fn mark_seen(lowest_seen: &mut [u32], dims: [usize; 3], [i, j, k]: [usize; 3]) {
+        let column = &mut lowest_seen[i + j * dims[0]];
+        *column = (*column).min(u32::try_from(k).unwrap_or(u32::MAX));
+    }
+
     /// A voxel's state and, measured, its best reading's quality.
     pub(super) fn cell(&self, voxel: [usize; 3]) -> (VoxelState, f64) {
         let cell = self.cells[self.index(voxel)];
@@ -187,6 +206,22 @@ impl CoverageMap {
             .normal_at(voxel)
             .map_or(0.0, |normal| incidence_deg(direction, &normal));
         self.quality.of(range_m, incidence)
+    }
+
+    /// Every measured voxel: its centre (map frame) and its best reading's quality.
+    pub fn measured(&self) -> Vec<(Point3<f64>, f64)> {
+        let dims = self.grid.dims;
+        let mut measured = Vec::new();
+        for k in 0..dims[2] {
+            for j in 0..dims[1] {
+                for i in 0..dims[0] {
+                    if let (VoxelState::Measured, quality) = self.cell([i, j, k]) {
+                        measured.push((self.grid.centre_of([i, j, k]), quality));
+                    }
+                }
+            }
+        }
+        measured
     }
 
     /// The voxels in each state.
@@ -244,7 +279,7 @@ impl CoverageMap {
             let end = origin + ray;
             let direction = ray / range_m;
             let end_voxel = returned.then(|| self.grid.voxel_of(&end)).flatten();
-            let (grid, cells) = (&self.grid, &mut self.cells);
+            let (grid, cells, lowest_seen) = (&self.grid, &mut self.cells, &mut self.lowest_seen);
             grid.walk(
                 &origin,
                 &direction,
@@ -257,12 +292,14 @@ impl CoverageMap {
                     if cell.state == VoxelState::Unknown {
                         cell.state = VoxelState::Free;
                     }
+                    Self::mark_seen(lowest_seen, grid.dims, voxel);
                     ControlFlow::Continue(())
                 },
             );
             if let Some(voxel) = end_voxel {
                 let at = self.index(voxel);
                 self.cells[at].state = VoxelState::Measured;
+                Self::mark_seen(&mut self.lowest_seen, self.grid.dims, voxel);
                 ends.push((voxel, direction, range_m));
             }
         }

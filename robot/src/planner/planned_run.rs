@@ -4,6 +4,8 @@
 
 use super::coverage_map::{CoverageMap, beams_of};
 use super::region::Region;
+use super::robot_body::RobotBody;
+use super::view_choice::ViewSearch;
 use super::view_loop::{TakenView, ViewBudget, ViewsEnded};
 use crate::devices::Robot;
 use crate::kinematics::{ArmJoints, PlanarPose};
@@ -24,12 +26,15 @@ pub struct PlannedRun {
 }
 
 /// How a planned run looks.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone)]
 pub struct ViewPlan<'a> {
     /// The region whose surfaces it is to measure, map frame.
     pub interest: &'a Region,
     /// The laser poses in base_link it chooses among.
     pub targets: &'a [PlanarPose],
+    /// The robot's body, which the arm keeps clear of, and its clearance from what the
+    /// scans measured.
+    pub body: &'a RobotBody,
     /// When it stops.
     pub budget: ViewBudget,
     /// The arm's settling.
@@ -39,7 +44,8 @@ pub struct ViewPlan<'a> {
 }
 
 /// Runs `plan` on `robot` through `controller`, the arm starting at `start` (its parking
-/// pose), each scan added to `map` and shown to `on_scan` as it is recorded.
+/// pose), each scan added to `map` and shown to `on_scan` as it is recorded, each view
+/// shown to `on_view` with the map after it.
 pub fn run_planned(
     controller: &SensingController<'_>,
     robot: &mut impl Robot,
@@ -47,17 +53,22 @@ pub fn run_planned(
     plan: &ViewPlan<'_>,
     start: ArmJoints,
     mut on_scan: impl FnMut(&RecordedScan),
+    on_view: impl FnMut(&TakenView, &CoverageMap),
 ) -> Result<PlannedRun, SensingError> {
     let tilt = estimate_tilt(robot, controller.base_from_imu(), &plan.tilt)?;
     let map_from_base = tilt.map_from_base();
     let mut scans: Vec<RecordedScan> = Vec::new();
     let mut last_command: Option<ArmJoints> = None;
+    let search = ViewSearch {
+        interest: plan.interest,
+        arm: controller.arm(),
+        body: plan.body,
+        map_from_base,
+        targets: plan.targets,
+    };
     let (views, ended) = map.take_views(
-        plan.interest,
-        controller.arm(),
-        &map_from_base,
+        &search,
         start,
-        plan.targets,
         &plan.budget,
         |view| -> Result<_, SensingError> {
             let at = ScanAt {
@@ -77,6 +88,7 @@ pub fn run_planned(
             scans.push(recorded);
             Ok((map_from_laser, beams))
         },
+        on_view,
     )?;
     Ok(PlannedRun {
         run: SensingRun { scans },

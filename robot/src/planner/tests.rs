@@ -8,6 +8,7 @@ use nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion, Vector3};
 use super::voxel_walk::Grid;
 use super::*;
 use crate::devices::ScanGeometry;
+use crate::kinematics::ArmJoints;
 
 /// Boxes (min, max corners) the hand-cast scans hit.
 type Scene = [([f64; 3], [f64; 3])];
@@ -69,15 +70,23 @@ fn view(map_from_laser: Isometry3<f64>) -> PlanarView {
     }
 }
 
-/// The crawler's arm, from its URDF.
-fn crawler_arm() -> crate::kinematics::ArmModel {
-    let description = crate::description::RobotDescription::from_str(
+/// The crawler's description, from its URDF.
+fn crawler() -> crate::description::RobotDescription {
+    crate::description::RobotDescription::from_str(
         include_str!("../../../urdf/crawler.urdf"),
         "crawler.urdf",
     )
-    .unwrap_or_else(|err| panic!("{err}"));
-    crate::kinematics::ArmModel::from_description(&description)
-        .unwrap_or_else(|err| panic!("{err}"))
+    .unwrap_or_else(|err| panic!("{err}"))
+}
+
+/// The crawler's arm, from its URDF.
+fn crawler_arm() -> crate::kinematics::ArmModel {
+    crate::kinematics::ArmModel::from_description(&crawler()).unwrap_or_else(|err| panic!("{err}"))
+}
+
+/// The crawler's body, its arm keeping 30 mm from measured surfaces.
+fn crawler_body() -> RobotBody {
+    RobotBody::new(&crawler(), &crawler_arm(), 0.03)
 }
 
 /// Laser poses in base_link for the planner: 140, 240 and 340 mm ahead, at each of
@@ -292,15 +301,15 @@ fn views_are_ranked_by_gain_per_second_and_the_pose_just_scanned_from_is_worth_n
     map.insert(&level, scan(step, &level));
     let targets = arm_targets(top_m, &[50.0, 150.0, 250.0, 350.0]);
     let cost = ViewCost::default();
-    let scored = map.score_views(
-        &region,
-        &arm,
-        &Isometry3::identity(),
-        start,
-        &targets,
-        &cost,
-        2,
-    );
+    let body = crawler_body();
+    let search = ViewSearch {
+        interest: &region,
+        arm: &arm,
+        body: &body,
+        map_from_base: Isometry3::identity(),
+        targets: &targets,
+    };
+    let scored = map.score_views(&search, start, &cost, 2);
     assert!(
         scored.len() > 20,
         "{} of {} reachable",
@@ -363,9 +372,8 @@ fn the_planner_looks_into_a_trench_within_a_few_views_and_stops_when_nothing_is_
     // its scans, finds views that do, and stops once the best left is worth under 1
     // measured surface a second, within a 20 s budget. It expects unseen ground to let its
     // beams pass (the surface prior's 0.5 m mean free path), so its first views may still
-    // meet the ground short of the trench (measured: views 0 and 1, then 9.7 and 25.4
-    // surfaces of the trench from views 2 and 4; 19 views in 16.7 s, stopped at 0.18 a
-    // second).
+    // meet the ground short of the trench (measured: 0 to 4 surfaces of the trench from
+    // views 0 to 3, 25.4 from view 4; 20 views, stopped at 0.12 a second).
     let arm = crawler_arm();
     let top_m = arm.body_top_height_m();
     let ground_m = -0.05;
@@ -401,18 +409,24 @@ fn the_planner_looks_into_a_trench_within_a_few_views_and_stops_when_nothing_is_
         cost: ViewCost::default(),
         step_stride: 2,
     };
+    let body = crawler_body();
+    let search = ViewSearch {
+        interest: &interest,
+        arm: &arm,
+        body: &body,
+        map_from_base: Isometry3::identity(),
+        targets: &targets,
+    };
     let (taken, ended) = map
         .take_views(
-            &interest,
-            &arm,
-            &Isometry3::identity(),
+            &search,
             first,
-            &targets,
             &budget,
             |view| -> Result<_, std::convert::Infallible> {
                 let laser = arm.base_from_laser(view.joints);
                 Ok((laser, scan(trench, &laser)))
             },
+            |_, _| {},
         )
         .unwrap_or_else(|never| match never {});
     for (index, view) in taken.iter().enumerate() {
@@ -447,4 +461,169 @@ fn the_planner_looks_into_a_trench_within_a_few_views_and_stops_when_nothing_is_
     for view in &taken {
         assert!(view.view.target.pitch_rad > 0.1, "a level view: {view:?}");
     }
+}
+
+#[test]
+fn the_arm_keeps_clear_of_its_body_and_of_what_it_measured() {
+    // The crawler's laser 50 mm over its upper surface at the shoulder: level it clears the
+    // body; pitched 30 deg down its case dips into it. A wall measured 60 mm beyond a
+    // level laser 250 mm ahead stops the arm there (inside the 30 mm clearance of the
+    // laser's case), but not 150 mm short of it; and a move that would carry the laser
+    // through the wall to a clear pose beyond is refused on its way.
+    let arm = crawler_arm();
+    let body = crawler_body();
+    let top_m = arm.body_top_height_m();
+    let empty = CoverageMap::new(
+        Region {
+            min_m: [-0.3, -0.5, -0.3],
+            max_m: [1.0, 0.5, 1.0],
+        },
+        0.02,
+        MeasurementQuality::default(),
+    )
+    .unwrap_or_else(|err| panic!("{err}"));
+    let solve = |x_m: f64, above_m: f64, pitch_deg: f64| {
+        arm.solve(crate::kinematics::PlanarPose::new(
+            x_m,
+            top_m + above_m,
+            pitch_deg.to_radians(),
+        ))
+        .unwrap_or_else(|err| panic!("{err}"))
+    };
+    let here = Isometry3::identity();
+    let level_low = solve(0.14, 0.05, 0.0);
+    assert_eq!(body.contact_at(level_low, &empty, &here), None);
+    let dipped = body.contact_at(solve(0.14, 0.05, 30.0), &empty, &here);
+    assert!(
+        matches!(&dipped, Some(ArmContact::Body { link, .. }) if link == "laser"),
+        "{dipped:?}"
+    );
+
+    // A wall across the way at x = 0.31 m, from the ground to high above the arm.
+    let mut map = empty.clone();
+    let wall: &Scene = &[([0.31, -1.0, -0.3], [0.5, 1.0, 1.0])];
+    for height_m in [0.05, 0.15, 0.25] {
+        let laser = arm.base_from_laser(solve(0.14, height_m, 0.0));
+        map.insert(&laser, scan(wall, &laser));
+    }
+    let near = solve(0.25, 0.15, 0.0);
+    let short = solve(0.14, 0.15, 0.0);
+    let near_contact = body.contact_at(near, &map, &here);
+    println!("near the wall: {near_contact:?}");
+    assert!(
+        matches!(near_contact, Some(ArmContact::Measured { .. })),
+        "{near_contact:?}"
+    );
+    assert_eq!(body.contact_at(short, &map, &here), None);
+    assert!(
+        body.contact_on_move(&arm, level_low, short, &map, &here)
+            .is_none()
+    );
+    assert!(
+        body.contact_on_move(&arm, short, near, &map, &here)
+            .is_some()
+    );
+}
+
+#[test]
+fn the_planner_first_looks_back_under_an_edge_at_the_face_no_other_view_can_see() {
+    // The robot stands 0.3 m short of a drop of 0.4 m; the region of interest is the drop's
+    // face, which faces away from the robot. Its scans so far (level, and pitched 60 deg
+    // down) measured the ground up to the edge. By hand: the face is seen only from beyond
+    // the edge looking back under the sensor (pitch over 90 deg); a level view passes over
+    // it, a view down or ahead meets the ground short of the edge or the floor beyond it.
+    // Among 112 poses, 48 of them looking back, the planner's first view of the region is
+    // one of those beyond the edge looking back, and it measures the face. Before it the
+    // arm may not go there: no beam has seen the space beyond the edge below the level
+    // scan, so the planner first takes views that see it (clearing views, measured: two,
+    // which see nothing of the face).
+    let arm = crawler_arm();
+    let body = crawler_body();
+    let top_m = arm.body_top_height_m();
+    let edge_x_m = 0.3;
+    let drop: &Scene = &[
+        ([-1.0, -2.0, -0.5], [edge_x_m, 2.0, 0.0]),
+        ([-1.0, -2.0, -0.8], [3.0, 2.0, -0.4]),
+    ];
+    let surroundings = Region {
+        min_m: [-0.2, -0.8, -0.5],
+        max_m: [1.4, 0.8, top_m + 0.6],
+    };
+    let face = Region {
+        min_m: [edge_x_m - 0.04, -0.4, -0.38],
+        max_m: [edge_x_m + 0.02, 0.4, -0.02],
+    };
+    let mut map = CoverageMap::new(surroundings, 0.02, MeasurementQuality::default())
+        .unwrap_or_else(|err| panic!("{err}"));
+    let pose = |x_m: f64, above_m: f64, pitch_deg: f64| {
+        crate::kinematics::PlanarPose::new(x_m, top_m + above_m, f64::to_radians(pitch_deg))
+    };
+    let mut at = ArmJoints::default();
+    for first in [pose(0.14, 0.05, 0.0), pose(0.14, 0.05, 60.0)] {
+        at = arm.solve(first).unwrap_or_else(|err| panic!("{err}"));
+        let laser = arm.base_from_laser(at);
+        map.insert(&laser, scan(drop, &laser));
+    }
+    assert_eq!(map.counts_in(&face).measured, 0, "the face is unseen");
+    let mut targets = Vec::new();
+    for x_m in [0.14, 0.24, 0.34, 0.44] {
+        for above_m in [0.05, 0.15, 0.25, 0.35] {
+            for pitch_deg in [0.0, 30.0, 60.0, 90.0, 105.0, 120.0, 135.0] {
+                targets.push(pose(x_m, above_m, pitch_deg));
+            }
+        }
+    }
+    let search = ViewSearch {
+        interest: &face,
+        arm: &arm,
+        body: &body,
+        map_from_base: Isometry3::identity(),
+        targets: &targets,
+    };
+    let budget = ViewBudget {
+        budget: std::time::Duration::from_secs(3),
+        min_gain_per_s: 1.0,
+        cost: ViewCost::default(),
+        step_stride: 2,
+    };
+    let (taken, ended) = map
+        .take_views(
+            &search,
+            at,
+            &budget,
+            |view| -> Result<_, std::convert::Infallible> {
+                let laser = arm.base_from_laser(view.joints);
+                Ok((laser, scan(drop, &laser)))
+            },
+            |_, _| {},
+        )
+        .unwrap_or_else(|never| match never {});
+    for view in &taken {
+        println!(
+            "x {:.2} m, {:.0} mm above, pitch {:.0} deg: expected {:.1}, got {:.1}{}",
+            view.view.target.x_m,
+            (view.view.target.z_m - top_m) * 1e3,
+            view.view.target.pitch_rad.to_degrees(),
+            view.view.gain.total(),
+            view.actual_gain,
+            if view.clearing { " (clearing)" } else { "" }
+        );
+    }
+    println!("ended: {ended}; face {:?}", map.counts_in(&face));
+    let clearing = taken.iter().take_while(|view| view.clearing).count();
+    assert!(clearing <= 3, "{clearing} clearing views first");
+    for view in &taken[..clearing] {
+        assert!(
+            view.actual_gain.abs() < 1e-9,
+            "a clearing view measured the face: {view:?}"
+        );
+    }
+    let first = taken.get(clearing).expect("a view of the region");
+    assert!(!first.clearing);
+    assert!(
+        first.view.target.x_m > edge_x_m && first.view.target.pitch_rad > 90f64.to_radians(),
+        "first view of the region {:?}",
+        first.view.target
+    );
+    assert!(first.actual_gain > 10.0, "{first:?}");
 }

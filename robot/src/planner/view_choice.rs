@@ -7,9 +7,11 @@ use nalgebra::Isometry3;
 
 use super::coverage_map::CoverageMap;
 use super::region::Region;
+use super::robot_body::RobotBody;
 use super::view_gain::{PlanarView, ViewGain};
 use crate::devices::ScanGeometry;
 use crate::kinematics::{ArmJoints, ArmModel, PlanarPose};
+use crate::sensing::{ArmFeedback, SettleConfig};
 
 /// What taking a view costs besides the arm's move at its servos' rated speed.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -32,6 +34,20 @@ impl Default for ViewCost {
 }
 
 impl ViewCost {
+    /// What a view costs under the sensing controller's `settle` with the arm's
+    /// `feedback`: without feedback the fixed wait after a move's nominal time; with it
+    /// the hold the angles must keep, and a poll either side of it.
+    pub fn for_controller(settle: &SettleConfig, feedback: ArmFeedback) -> Self {
+        let settle_s = match feedback {
+            ArmFeedback::Commanded => settle.open_loop_wait_s,
+            ArmFeedback::Measured => settle.hold_s + 2.0 * settle.poll_s,
+        };
+        Self {
+            settle_s,
+            ..Self::default()
+        }
+    }
+
     /// The time to move the arm from `from` to `to` (its slowest joint at its rated
     /// speed), settle and scan.
     pub fn of(&self, arm: &ArmModel, from: ArmJoints, to: ArmJoints) -> Duration {
@@ -43,6 +59,22 @@ impl ViewCost {
             .fold(0.0, f64::max);
         Duration::from_secs_f64(move_s + self.settle_s + self.scan_s)
     }
+}
+
+/// Where the planner looks for views: the region to measure, the robot's arm and body,
+/// where the robot stands, and the laser poses it may choose among.
+#[derive(Debug, Clone, Copy)]
+pub struct ViewSearch<'a> {
+    /// The region whose surfaces are to be measured, map frame.
+    pub interest: &'a Region,
+    /// The arm's kinematics and reach.
+    pub arm: &'a ArmModel,
+    /// The body the arm keeps clear of, with the arm's clearance from measured surfaces.
+    pub body: &'a RobotBody,
+    /// base_link in the map.
+    pub map_from_base: Isometry3<f64>,
+    /// Laser poses in base_link.
+    pub targets: &'a [PlanarPose],
 }
 
 /// A view the arm can take, scored.
@@ -66,34 +98,32 @@ impl ScoredView {
 }
 
 impl CoverageMap {
-    /// Every reachable one of `targets` scored for the robot at `map_from_base` with its arm
-    /// at `from`, by its gain in the region of `interest`, best first (by gain per second;
-    /// ties keep the targets' order).
-    #[allow(clippy::too_many_arguments)]
+    /// Every reachable one of the search's targets scored for the arm at `from`, by its gain
+    /// in the region of interest, best first (by gain per second; ties keep the targets'
+    /// order). Whether the arm can get there safely is not checked here (see
+    /// [`RobotBody::contact_on_move`]): only the views worth taking are.
     pub fn score_views(
         &self,
-        interest: &Region,
-        arm: &ArmModel,
-        map_from_base: &Isometry3<f64>,
+        search: &ViewSearch<'_>,
         from: ArmJoints,
-        targets: &[PlanarPose],
         cost: &ViewCost,
         step_stride: u16,
     ) -> Vec<ScoredView> {
-        let mut scored: Vec<ScoredView> = targets
+        let mut scored: Vec<ScoredView> = search
+            .targets
             .iter()
             .filter_map(|&target| {
-                let joints = arm.solve(target).ok()?;
+                let joints = search.arm.solve(target).ok()?;
                 let view = PlanarView {
-                    map_from_laser: map_from_base * arm.base_from_laser(joints),
+                    map_from_laser: search.map_from_base * search.arm.base_from_laser(joints),
                     geometry: ScanGeometry::URG_04LX,
                     step_stride,
                 };
                 Some(ScoredView {
                     target,
                     joints,
-                    gain: self.gain_of(&view, interest),
-                    cost: cost.of(arm, from, joints),
+                    gain: self.gain_of(&view, search.interest),
+                    cost: cost.of(search.arm, from, joints),
                 })
             })
             .collect();

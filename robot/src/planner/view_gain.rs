@@ -79,6 +79,58 @@ impl CoverageMap {
         }
     }
 
+    /// How much of the unseen space that blocks the arm `view` would see: of the points
+    /// `blocking` (map frame: where the arm's moves to better views would reach lower than
+    /// any beam has seen), the columns whose cast beams would reach down to the point's
+    /// layer, each counted once, weighted by the chance its beam gets there past unseen
+    /// surfaces (the prior's).
+    pub fn unseen_reach(&self, view: &PlanarView, blocking: &[Point3<f64>]) -> f64 {
+        let mut lowest: std::collections::HashMap<[usize; 2], usize> =
+            std::collections::HashMap::new();
+        for point in blocking {
+            if let Some([i, j, k]) = self.grid().voxel_of(point) {
+                let layer = lowest.entry([i, j]).or_insert(k);
+                *layer = (*layer).min(k);
+            }
+        }
+        if lowest.is_empty() {
+            return 0.0;
+        }
+        let geometry = view.geometry;
+        let stride = view.step_stride.max(1);
+        let origin = view.map_from_laser * Point3::origin();
+        let max_range_m = self
+            .quality_model()
+            .max_range_m
+            .min(f64::from(geometry.max_range_mm) * 1e-3);
+        let surface_chance = self.surface_prior().chance_in(self.voxel_m());
+        let mut reached: std::collections::HashMap<[usize; 2], f64> =
+            std::collections::HashMap::new();
+        for step in (geometry.first_step..=geometry.last_step).step_by(usize::from(stride)) {
+            let angle_rad = geometry.angle_rad(step);
+            let direction =
+                view.map_from_laser.rotation * Vector3::new(angle_rad.cos(), angle_rad.sin(), 0.0);
+            let mut reaches = 1.0;
+            self.grid()
+                .walk(&origin, &direction, max_range_m, |voxel, _| {
+                    let [i, j, k] = voxel;
+                    if lowest.get(&[i, j]).is_some_and(|&layer| k <= layer) {
+                        let chance = reached.entry([i, j]).or_insert(0.0);
+                        *chance = chance.max(reaches);
+                    }
+                    match self.cell(voxel).0 {
+                        VoxelState::Measured => ControlFlow::Break(()),
+                        VoxelState::Unknown => {
+                            reaches *= 1.0 - surface_chance;
+                            ControlFlow::Continue(())
+                        }
+                        VoxelState::Free => ControlFlow::Continue(()),
+                    }
+                });
+        }
+        reached.values().sum()
+    }
+
     /// One beam's gain (see [`CoverageMap::gain_of`]): through unknown voxels it goes on
     /// only while no surface stops it, each holding one with the prior's chance; a surface
     /// met there would be measured at the quality its range and the prior's orientations

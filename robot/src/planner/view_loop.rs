@@ -5,10 +5,15 @@ use std::time::Duration;
 
 use nalgebra::Isometry3;
 
-use super::coverage_map::{Beam, CoverageMap};
-use super::region::Region;
-use super::view_choice::{ScoredView, ViewCost};
-use crate::kinematics::{ArmJoints, ArmModel, PlanarPose};
+use super::coverage_map::{Beam, CoverageCounts, CoverageMap};
+use super::robot_body::ArmContact;
+use super::view_choice::{ScoredView, ViewCost, ViewSearch};
+use super::view_gain::PlanarView;
+use crate::devices::ScanGeometry;
+use crate::kinematics::ArmJoints;
+
+/// Least blocking columns per second a clearing view must be expected to see.
+const MIN_CLEARING_PER_S: f64 = 0.5;
 
 /// When the planner stops.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -31,6 +36,14 @@ pub struct TakenView {
     /// The measured quality it added in the region of interest (new measured voxels' and
     /// better readings of old ones), measured surfaces.
     pub actual_gain: f64,
+    /// The better views passed over because the arm could not get there safely.
+    pub unsafe_skipped: usize,
+    /// Taken to see space the arm works in that no beam had seen down to, because every
+    /// view worth measuring lay where the arm could not yet go (its gain is still what it
+    /// measured in the region).
+    pub clearing: bool,
+    /// The region of interest after it, as the map has it.
+    pub counts: CoverageCounts,
 }
 
 /// Why the planner stopped.
@@ -43,62 +56,146 @@ pub enum ViewsEnded {
     },
     /// The next view would have passed the budget.
     BudgetSpent,
-    /// No target is reachable.
+    /// No target is reachable, or none safely.
     NothingReachable,
 }
 
+impl std::fmt::Display for ViewsEnded {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Self::GainTooLow { best_gain_per_s } => write!(
+                f,
+                "the best view left offered {best_gain_per_s:.2} measured surfaces/s, under \
+                 the threshold"
+            ),
+            Self::BudgetSpent => f.write_str("the next view would have passed the time budget"),
+            Self::NothingReachable => f.write_str("no view left that the arm reaches safely"),
+        }
+    }
+}
+
 impl CoverageMap {
-    /// Takes views of `interest` for the robot at `map_from_base`, its arm at `from`: each
-    /// time the best of `targets` by expected gain per second, while it offers at least the
-    /// budget's threshold and fits the time left; `take` moves the arm there, scans and
-    /// gives the scan's beams with its laser frame in the map, which the map takes in.
-    #[allow(clippy::too_many_arguments)]
+    /// Takes views of the search's region: each time the best target not yet taken, by
+    /// expected gain per second, that the arm reaches from where it is without touching its body or coming
+    /// nearer than the clearance to a measured surface, while it offers at least the
+    /// budget's threshold and fits the time left. `take` moves the arm there, scans and
+    /// gives the scan's beams with its laser frame in the map, which the map takes in;
+    /// `taken` sees each view with the map after it.
     pub fn take_views<E>(
         &mut self,
-        interest: &Region,
-        arm: &ArmModel,
-        map_from_base: &Isometry3<f64>,
+        search: &ViewSearch<'_>,
         from: ArmJoints,
-        targets: &[PlanarPose],
         budget: &ViewBudget,
         mut take: impl FnMut(&ScoredView) -> Result<(Isometry3<f64>, Vec<Beam>), E>,
+        mut taken: impl FnMut(&TakenView, &CoverageMap),
     ) -> Result<(Vec<TakenView>, ViewsEnded), E> {
-        let mut taken = Vec::new();
+        let mut views = Vec::new();
         let mut spent = Duration::ZERO;
         let mut at = from;
+        // A pose once scanned from is not taken again: its scan would repeat the last one
+        // (to within the sensor's noise, which the map does not average).
+        let mut remaining = search.targets.to_vec();
         loop {
-            let scored = self.score_views(
-                interest,
-                arm,
-                map_from_base,
-                at,
-                targets,
-                &budget.cost,
-                budget.step_stride,
-            );
-            let Some(best) = scored.first().copied() else {
-                return Ok((taken, ViewsEnded::NothingReachable));
+            let left = ViewSearch {
+                targets: &remaining,
+                ..*search
             };
-            if best.rate() < budget.min_gain_per_s {
-                return Ok((
-                    taken,
-                    ViewsEnded::GainTooLow {
-                        best_gain_per_s: best.rate(),
+            let scored = self.score_views(&left, at, &budget.cost, budget.step_stride);
+            let mut unsafe_skipped = 0;
+            let mut blocking = Vec::new();
+            let mut best = None;
+            for view in &scored {
+                if view.rate() < budget.min_gain_per_s {
+                    break;
+                }
+                match self.move_contact(search, at, view.joints) {
+                    Some(ArmContact::Unseen { point_m, .. }) => {
+                        unsafe_skipped += 1;
+                        blocking.push(point_m);
+                    }
+                    Some(_) => unsafe_skipped += 1,
+                    None => {
+                        best = Some((*view, false));
+                        break;
+                    }
+                }
+            }
+            if best.is_none() && !blocking.is_empty() {
+                best = self
+                    .clearing_view(search, at, &scored, &blocking, budget.step_stride)
+                    .map(|view| (view, true));
+            }
+            let Some((best, clearing)) = best else {
+                let ended = match scored.get(unsafe_skipped) {
+                    Some(view) => ViewsEnded::GainTooLow {
+                        best_gain_per_s: view.rate(),
                     },
-                ));
-            }
+                    None => ViewsEnded::NothingReachable,
+                };
+                return Ok((views, ended));
+            };
             if spent + best.cost > budget.budget {
-                return Ok((taken, ViewsEnded::BudgetSpent));
+                return Ok((views, ViewsEnded::BudgetSpent));
             }
-            let before = self.counts_in(interest).quality_sum;
+            let before = self.counts_in(search.interest).quality_sum;
             let (map_from_laser, beams) = take(&best)?;
             self.insert(&map_from_laser, beams);
             spent += best.cost;
             at = best.joints;
-            taken.push(TakenView {
+            remaining.retain(|target| *target != best.target);
+            let counts = self.counts_in(search.interest);
+            let view = TakenView {
                 view: best,
-                actual_gain: self.counts_in(interest).quality_sum - before,
-            });
+                actual_gain: counts.quality_sum - before,
+                unsafe_skipped,
+                clearing,
+                counts,
+            };
+            taken(&view, self);
+            views.push(view);
         }
+    }
+
+    /// The view that sees most of the unseen space `blocking` the arm's moves to better
+    /// views, per second, among `scored` that the arm reaches safely from `from`; `None`
+    /// if none is expected to see any.
+    fn clearing_view(
+        &self,
+        search: &ViewSearch<'_>,
+        from: ArmJoints,
+        scored: &[ScoredView],
+        blocking: &[nalgebra::Point3<f64>],
+        step_stride: u16,
+    ) -> Option<ScoredView> {
+        let mut clearing: Vec<(f64, ScoredView)> = scored
+            .iter()
+            .map(|view| {
+                let planar = PlanarView {
+                    map_from_laser: search.map_from_base * search.arm.base_from_laser(view.joints),
+                    geometry: ScanGeometry::URG_04LX,
+                    step_stride,
+                };
+                let columns = self.unseen_reach(&planar, blocking);
+                (columns / view.cost.as_secs_f64().max(1e-9), *view)
+            })
+            .filter(|(rate, _)| *rate > MIN_CLEARING_PER_S)
+            .collect();
+        clearing.sort_by(|a, b| b.0.total_cmp(&a.0));
+        clearing
+            .into_iter()
+            .map(|(_, view)| view)
+            .find(|view| self.move_contact(search, from, view.joints).is_none())
+    }
+
+    /// What the arm would touch moving from `from` to `to`, as the map knows the scene.
+    fn move_contact(
+        &self,
+        search: &ViewSearch<'_>,
+        from: ArmJoints,
+        to: ArmJoints,
+    ) -> Option<ArmContact> {
+        search
+            .body
+            .contact_on_move(search.arm, from, to, self, &search.map_from_base)
     }
 }

@@ -40,6 +40,11 @@ impl<'a> SensingController<'a> {
         self
     }
 
+    /// Where the joint angles of eq. (1) come from.
+    pub fn feedback(&self) -> ArmFeedback {
+        self.feedback
+    }
+
     /// The arm it moves.
     pub fn arm(&self) -> &'a ArmModel {
         self.arm

@@ -21,7 +21,7 @@ pub use drive_reach::{DriveReach, OutOfReach};
 pub use error::SensingError;
 pub use feedback::{ArmFeedback, wait_open_loop};
 pub use moving::{MovingRun, run_moving};
-pub use plan::{AngleRange, SensingPlan, SettleConfig, Sweep, TiltConfig};
+pub use plan::{SensingPlan, SettleConfig, StepRange, Sweep, TiltConfig};
 pub use points::{ScanPointStats, laser_points, scan_points};
 pub use record::{RecordedScan, ScanTarget, SensingRun};
 pub use scan_motion::ScanMotion;

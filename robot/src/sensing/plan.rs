@@ -5,46 +5,47 @@ use serde::{Deserialize, Serialize};
 
 use crate::ConfigError;
 
-/// Most angles one range may give.
-const MAX_ANGLES: usize = 10_000;
+/// Most values one range may give.
+const MAX_VALUES: usize = 10_000;
 
-/// An inclusive range of angles, deg: `from`, `from + step`, ... up to `to` (the last
-/// value is `to` itself when the span is a whole number of steps).
+/// An inclusive range of values (angles in deg, lengths in mm, as the field's name says):
+/// `from`, `from + step`, ... up to `to` (the last value is `to` itself when the span is a
+/// whole number of steps).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
-pub struct AngleRange {
-    /// First angle, deg.
+pub struct StepRange {
+    /// First value.
     pub from: f64,
-    /// Last angle, deg.
+    /// Last value.
     pub to: f64,
-    /// Spacing, deg; positive (the direction follows `from` -> `to`).
+    /// Spacing; positive (the direction follows `from` -> `to`).
     pub step: f64,
 }
 
-impl AngleRange {
-    /// The angles, rad; an error naming the field of the range (`from`, `to`, `step`)
-    /// that makes it unusable.
-    pub fn angles_rad(&self) -> Result<Vec<f64>, ConfigError> {
-        for (field, angle_deg) in [("from", self.from), ("to", self.to)] {
-            if !angle_deg.is_finite() {
-                return Err(ConfigError::new(field, angle_deg, "a finite angle, deg"));
+impl StepRange {
+    /// The values, in the range's own unit; an error naming the field of the range (`from`,
+    /// `to`, `step`) that makes it unusable.
+    pub fn values(&self) -> Result<Vec<f64>, ConfigError> {
+        for (field, value) in [("from", self.from), ("to", self.to)] {
+            if !value.is_finite() {
+                return Err(ConfigError::new(field, value, "a finite value"));
             }
         }
         if !(self.step.is_finite() && self.step > 0.0) {
             return Err(ConfigError::new(
                 "step",
                 self.step,
-                "a finite positive spacing, deg",
+                "a finite positive spacing",
             ));
         }
         let span = self.to - self.from;
         let count = (span.abs() / self.step + 1e-9).floor() as usize + 1;
-        if count > MAX_ANGLES {
+        if count > MAX_VALUES {
             return Err(ConfigError::new(
                 "step",
                 self.step,
                 format!(
-                    "a spacing giving at most {MAX_ANGLES} angles from {} to {} deg (it gives \
+                    "a spacing giving at most {MAX_VALUES} values from {} to {} (it gives \
                      {count})",
                     self.from, self.to
                 ),
@@ -52,8 +53,13 @@ impl AngleRange {
         }
         let direction = span.signum();
         Ok((0..count)
-            .map(|index| (self.from + direction * self.step * index as f64).to_radians())
+            .map(|index| self.from + direction * self.step * index as f64)
             .collect())
+    }
+
+    /// The values of a range in degrees, rad.
+    pub fn angles_rad(&self) -> Result<Vec<f64>, ConfigError> {
+        Ok(self.values()?.into_iter().map(f64::to_radians).collect())
     }
 }
 
@@ -79,7 +85,7 @@ pub enum Sweep {
         /// Sensor z in base_link, m.
         z_m: f64,
         /// Sensor pitch in base_link (positive nose-down), deg.
-        pitch_deg: AngleRange,
+        pitch_deg: StepRange,
     },
 }
 
@@ -252,7 +258,7 @@ mod tests {
             sweeps: vec![Sweep::Tilt {
                 x_m: 0.3,
                 z_m: 0.5,
-                pitch_deg: AngleRange {
+                pitch_deg: StepRange {
                     from: 0.0,
                     to: 90.0,
                     step: 0.0,
@@ -268,7 +274,7 @@ mod tests {
 
     #[test]
     fn the_papers_tilt_ranges_have_the_papers_counts() {
-        let valley = AngleRange {
+        let valley = StepRange {
             from: 0.0,
             to: 90.0,
             step: 1.8,
@@ -281,7 +287,7 @@ mod tests {
             "{}",
             valley[50].to_degrees()
         );
-        let cave = AngleRange {
+        let cave = StepRange {
             from: 0.0,
             to: 70.0,
             step: 1.8,
@@ -289,7 +295,7 @@ mod tests {
         .angles_rad()
         .expect("valid");
         assert_eq!(cave.len(), 39, "0..70 in 1.8 deg steps ends at 68.4");
-        let down = AngleRange {
+        let down = StepRange {
             from: 215.0,
             to: 145.0,
             step: 1.8,
@@ -299,7 +305,7 @@ mod tests {
         assert_eq!(down.len(), 39);
         assert!(down[1] < down[0]);
         assert!(
-            AngleRange {
+            StepRange {
                 from: 0.0,
                 to: 1.0,
                 step: 0.0

@@ -28,6 +28,7 @@ mod surface;
 use std::path::{Path, PathBuf};
 
 use crawler_robot::ConfigError;
+use crawler_robot::planner::{PlanKind, PlannerConfig};
 use serde::Deserialize;
 
 pub use accelerometer_config::AccelerometerConfig;
@@ -74,10 +75,19 @@ pub struct Scenario {
     /// error source's switch and values.
     #[serde(default)]
     pub profile: crate::profile::ErrorProfile,
+    /// Which plan a standing run carries out: `paper` (default), the sweeps of
+    /// `[[sensing.sweep]]`; `auto`, views the robot chooses from its own scans as
+    /// `[planner]` says (with `[sensing]`'s settling and tilt estimate).
+    #[serde(default)]
+    pub plan: PlanKind,
     /// The experiment: the sweeps the controller carries out. Empty for a scene that is
     /// only driven or checked.
     #[serde(default)]
     pub sensing: SensingPlan,
+    /// The view planner's region, budget and choices, for `plan = "auto"` (and for the
+    /// planned arm of `twin compare`).
+    #[serde(default)]
+    pub planner: Option<PlannerConfig>,
     /// Reference points the cloud is measured at, as the paper's Tables I and II.
     #[serde(default)]
     pub reference: Vec<ReferenceSpec>,
@@ -159,6 +169,25 @@ impl Scenario {
         self.sensors.validate().map_err(invalid)?;
         self.profile.validate().map_err(invalid)?;
         self.sensing.validate().map_err(invalid)?;
+        if let Some(planner) = &self.planner {
+            planner.validate().map_err(invalid)?;
+        }
+        if self.plan == PlanKind::Auto {
+            if self.planner.is_none() {
+                return Err(invalid(ConfigError::new(
+                    "plan",
+                    "\"auto\"",
+                    "\"paper\", or a [planner] table with the region and budget_s",
+                )));
+            }
+            if self.mapping.is_some() {
+                return Err(invalid(ConfigError::new(
+                    "plan",
+                    "\"auto\"",
+                    "\"paper\" with [mapping] (a planned run stands; the drive is a paper plan)",
+                )));
+            }
+        }
         Ok(())
     }
 

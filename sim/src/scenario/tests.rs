@@ -206,3 +206,42 @@ fn a_compare_table_is_checked_against_the_scene() {
     ));
     assert!(step.contains("compare.standoff.step_mm"), "{step}");
 }
+
+#[test]
+fn a_planned_scenario_needs_its_planner_table_and_each_value_is_named() {
+    let auto = r#"
+name = "planned"
+plan = "auto"
+
+[robot]
+urdf = "../urdf/crawler.urdf"
+"#;
+    let err = error_of(auto);
+    assert!(
+        err.contains("field plan") && err.contains("[planner]"),
+        "{err}"
+    );
+    let planner = "\n[planner]\nregion = { min_m = [0.2, -0.5, -0.6], max_m = [0.6, 0.5, 0.0] }\n";
+    let planned = Scenario::from_toml_str(
+        &format!("{auto}{planner}budget_s = 9.8\n"),
+        &inline_source(),
+    )
+    .unwrap_or_else(|err| panic!("{err}"));
+    assert_eq!(planned.plan, PlanKind::Auto);
+    let config = planned.planner.expect("the planner");
+    assert_eq!(
+        config.targets,
+        crawler_robot::planner::TargetGrid::default()
+    );
+    assert_eq!(config.voxel_m, 0.02);
+    let err = error_of(&format!("{auto}{planner}budget_s = -1\n"));
+    assert!(err.contains("planner.budget_s"), "{err}");
+    let err = error_of(&format!(
+        "{auto}{planner}budget_s = 5\ntargets = {{ pitch_deg = {{ from = 0, to = 90, step = 0 }} }}\n"
+    ));
+    assert!(err.contains("planner.targets.pitch_deg.step"), "{err}");
+    let err = error_of(&format!(
+        "{auto}\n[planner]\nregion = {{ min_m = [0.6, -0.5, -0.6], max_m = [0.2, 0.5, 0.0] }}\nbudget_s = 5\n"
+    ));
+    assert!(err.contains("planner.region.min_m[0]"), "{err}");
+}

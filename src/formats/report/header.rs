@@ -34,4 +34,11 @@ pub struct RunHeader {
     pub scans: usize,
     /// Points in `cloud.ply`.
     pub points: usize,
+    /// Each touch of the arm and the scene, from the twin's physics; absent where nothing
+    /// counts them (the drivers without a truth log).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub arm_contacts: Option<Vec<crawler_sim::ArmContact>>,
+    /// The views the planner chose, for a planned run (`plan = "auto"`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub planned_views: Option<super::PlannedViews>,
 }

@@ -3,6 +3,7 @@
 
 mod header;
 mod mapping;
+mod planned;
 mod references;
 mod run_report;
 mod sensing;
@@ -11,6 +12,7 @@ mod table;
 
 pub use header::RunHeader;
 pub use mapping::{FaceError, MappingReport, MethodMetrics, ScanDiagnostics, TruthFigures};
+pub use planned::{PlannedView, PlannedViews};
 pub use references::{
     CloudPointResult, Excluded, FaceReading, Reading, ReferenceKind, ReferenceResult,
 };

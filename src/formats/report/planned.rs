@@ -1,0 +1,67 @@
+//! The views a planned run (`plan = "auto"`) chose, each with what the planner expected of
+//! it and what its scan added, as the robot's own coverage map measures them.
+
+use crawler_robot::planner::{Region, TakenView, ViewsEnded};
+use serde::{Deserialize, Serialize};
+
+/// A planned run's views and why it stopped.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct PlannedViews {
+    /// The region of interest, map frame, m.
+    pub region: Region,
+    /// Why the planner stopped.
+    pub ended: String,
+    /// Each view in order; view `i` is scan `i`.
+    pub views: Vec<PlannedView>,
+}
+
+/// One view as chosen and as taken.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct PlannedView {
+    /// The scan origin's x in base_link, mm.
+    pub x_mm: f64,
+    /// The scan origin's z in base_link, mm.
+    pub z_mm: f64,
+    /// The laser's pitch in base_link, nose down, deg.
+    pub pitch_deg: f64,
+    /// What the planner expected it to add, measured surfaces.
+    pub expected_gain: f64,
+    /// What its scan added, measured surfaces.
+    pub actual_gain: f64,
+    /// What it was expected to cost (move, settle, scan), s.
+    pub cost_s: f64,
+    /// Better views passed over because the arm could not get there safely.
+    pub unsafe_skipped: usize,
+    /// Taken to see space the arm must pass through, not for the region.
+    #[serde(default)]
+    pub clearing: bool,
+    /// The region's measured voxels after it.
+    pub measured_voxels: usize,
+    /// Their summed quality after it, measured surfaces.
+    pub quality_sum: f64,
+}
+
+impl PlannedViews {
+    /// The report of `views` of `region`, ended by `ended`.
+    pub fn new(region: Region, views: &[TakenView], ended: &ViewsEnded) -> Self {
+        Self {
+            region,
+            ended: ended.to_string(),
+            views: views
+                .iter()
+                .map(|taken| PlannedView {
+                    x_mm: taken.view.target.x_m * 1e3,
+                    z_mm: taken.view.target.z_m * 1e3,
+                    pitch_deg: taken.view.target.pitch_rad.to_degrees(),
+                    expected_gain: taken.view.gain.total(),
+                    actual_gain: taken.actual_gain,
+                    cost_s: taken.view.cost.as_secs_f64(),
+                    unsafe_skipped: taken.unsafe_skipped,
+                    clearing: taken.clearing,
+                    measured_voxels: taken.counts.measured,
+                    quality_sum: taken.counts.quality_sum,
+                })
+                .collect(),
+        }
+    }
+}
