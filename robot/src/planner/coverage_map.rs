@@ -57,6 +57,8 @@ struct Cell {
     /// so that a reading and the next are judged alike.
     range_m: f32,
     direction: [f32; 3],
+    /// A measured voxel touches it (of the 26 around it).
+    beside_surface: bool,
 }
 
 /// How many voxels of the map are in each state, and the measured ones' mean quality.
@@ -177,6 +179,11 @@ impl CoverageMap {
     fn mark_seen(lowest_seen: &mut [u32], dims: [usize; 3], [i, j, k]: [usize; 3]) {
         let column = &mut lowest_seen[i + j * dims[0]];
         *column = (*column).min(u32::try_from(k).unwrap_or(u32::MAX));
+    }
+
+    /// Whether a measured voxel touches `voxel`.
+    pub(super) fn beside_surface(&self, voxel: [usize; 3]) -> bool {
+        self.cells[self.index(voxel)].beside_surface
     }
 
     /// A voxel's state and, measured, its best reading's quality.
@@ -301,6 +308,12 @@ impl CoverageMap {
                 self.cells[at].state = VoxelState::Measured;
                 Self::mark_seen(&mut self.lowest_seen, self.grid.dims, voxel);
                 ends.push((voxel, direction, range_m));
+            }
+        }
+        for (voxel, _, _) in &ends {
+            for near in self.grid.neighbours(*voxel, 1) {
+                let at = self.grid.index(near);
+                self.cells[at].beside_surface = true;
             }
         }
         for (voxel, direction, range_m) in ends {

@@ -81,12 +81,14 @@ pub fn run_planned(
                 },
                 joints: view.joints,
             };
+            let started = robot.now();
             let recorded = controller.scan_at(robot, at, &tilt, &plan.settle, &mut last_command)?;
+            let took = robot.now() - started;
             on_scan(&recorded);
             let map_from_laser = recorded.map_from_base * recorded.base_from_laser;
             let beams = beams_of(&recorded);
             scans.push(recorded);
-            Ok((map_from_laser, beams))
+            Ok((map_from_laser, beams, took))
         },
         on_view,
     )?;

@@ -27,14 +27,15 @@ pub enum PlanKind {
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct TargetGrid {
-    /// The scan origin's x in base_link, mm. Default 140..440 in 100 mm steps (the
+    /// The scan origin's x in base_link, mm. Default 140..440 in 75 mm steps (the
     /// shoulder is at 140 mm).
     pub x_mm: StepRange,
     /// The scan origin's height above the body's upper surface, mm. Default 50..350 in
-    /// 100 mm steps.
+    /// 75 mm steps.
     pub above_top_mm: StepRange,
-    /// The laser's pitch in base_link, positive nose down, deg. Default 0..90 in 15 deg
-    /// steps.
+    /// The laser's pitch in base_link, positive nose down, deg. Default 0..90 in 7.5 deg
+    /// steps (measured on the valley: with 15 deg steps the strips between neighbouring
+    /// views stay unseen, docs/planner.md).
     pub pitch_deg: StepRange,
 }
 
@@ -42,9 +43,9 @@ impl Default for TargetGrid {
     fn default() -> Self {
         let range = |from, to, step| StepRange { from, to, step };
         Self {
-            x_mm: range(140.0, 440.0, 100.0),
-            above_top_mm: range(50.0, 350.0, 100.0),
-            pitch_deg: range(0.0, 90.0, 15.0),
+            x_mm: range(140.0, 440.0, 75.0),
+            above_top_mm: range(50.0, 350.0, 75.0),
+            pitch_deg: range(0.0, 90.0, 7.5),
         }
     }
 }
@@ -87,7 +88,7 @@ fn default_voxel_m() -> f64 {
     0.02
 }
 fn default_step_stride() -> u16 {
-    4
+    8
 }
 fn default_clearance_m() -> f64 {
     0.03
@@ -116,7 +117,8 @@ pub struct PlannerConfig {
     /// The laser poses the planner chooses among.
     #[serde(default)]
     pub targets: TargetGrid,
-    /// Every this many steps of a scan is cast when views are scored. Default 4.
+    /// Every this many steps of a scan is cast when views are scored. Default 8 (one beam
+    /// in 2.8 deg: at 0.5 m, one every 25 mm, about a voxel).
     #[serde(default = "default_step_stride")]
     pub step_stride: u16,
     /// How near any arm link may come to a measured surface, m. Default 0.03 (over the

@@ -20,6 +20,11 @@ pub struct SurfacePrior {
     /// The fraction of unseen surfaces that lie level (floors, treads, tops); the rest
     /// stand vertical (walls, risers, faces) at any azimuth. Default 0.5.
     pub level_fraction: f64,
+    /// The chance that an unseen voxel beside a measured one holds a surface: surfaces run
+    /// on past where a scan ended them (the near block's top past the strip a scan saw of
+    /// it). Default 0.2 (a planner setting, not a measured figure: on the valley 0.5 made
+    /// the first views too wary of the near block's edge, docs/planner.md).
+    pub continuity_chance: f64,
 }
 
 impl Default for SurfacePrior {
@@ -27,6 +32,7 @@ impl Default for SurfacePrior {
         Self {
             mean_free_path_m: 0.5,
             level_fraction: 0.5,
+            continuity_chance: 0.2,
         }
     }
 }
@@ -35,6 +41,16 @@ impl SurfacePrior {
     /// The chance that a beam meets a surface within one voxel of `voxel_m`.
     pub fn chance_in(&self, voxel_m: f64) -> f64 {
         1.0 - (-voxel_m / self.mean_free_path_m.max(1e-9)).exp()
+    }
+
+    /// The chance that an unseen voxel of `voxel_m` holds a surface, `beside_surface` when
+    /// a measured voxel touches it.
+    pub fn chance_of(&self, voxel_m: f64, beside_surface: bool) -> f64 {
+        if beside_surface {
+            self.continuity_chance.max(self.chance_in(voxel_m))
+        } else {
+            self.chance_in(voxel_m)
+        }
     }
 
     /// The expected quality of a reading along the unit `direction` (map frame) meeting an

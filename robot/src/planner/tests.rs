@@ -372,8 +372,8 @@ fn the_planner_looks_into_a_trench_within_a_few_views_and_stops_when_nothing_is_
     // its scans, finds views that do, and stops once the best left is worth under 1
     // measured surface a second, within a 20 s budget. It expects unseen ground to let its
     // beams pass (the surface prior's 0.5 m mean free path), so its first views may still
-    // meet the ground short of the trench (measured: 0 to 4 surfaces of the trench from
-    // views 0 to 3, 25.4 from view 4; 20 views, stopped at 0.12 a second).
+    // meet the ground short of the trench (measured: 3.1 surfaces of the trench from view
+    // 0, none from view 1, 25.4 from view 2; 19 views, stopped at 0.07 a second).
     let arm = crawler_arm();
     let top_m = arm.body_top_height_m();
     let ground_m = -0.05;
@@ -424,7 +424,7 @@ fn the_planner_looks_into_a_trench_within_a_few_views_and_stops_when_nothing_is_
             &budget,
             |view| -> Result<_, std::convert::Infallible> {
                 let laser = arm.base_from_laser(view.joints);
-                Ok((laser, scan(trench, &laser)))
+                Ok((laser, scan(trench, &laser), view.cost))
             },
             |_, _| {},
         )
@@ -593,7 +593,7 @@ fn the_planner_first_looks_back_under_an_edge_at_the_face_no_other_view_can_see(
             &budget,
             |view| -> Result<_, std::convert::Infallible> {
                 let laser = arm.base_from_laser(view.joints);
-                Ok((laser, scan(drop, &laser)))
+                Ok((laser, scan(drop, &laser), view.cost))
             },
             |_, _| {},
         )

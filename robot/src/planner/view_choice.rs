@@ -11,7 +11,7 @@ use super::robot_body::RobotBody;
 use super::view_gain::{PlanarView, ViewGain};
 use crate::devices::ScanGeometry;
 use crate::kinematics::{ArmJoints, ArmModel, PlanarPose};
-use crate::sensing::{ArmFeedback, SettleConfig};
+use crate::sensing::{ArmFeedback, SettleConfig, approach_from_below};
 
 /// What taking a view costs besides the arm's move at its servos' rated speed.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -21,6 +21,10 @@ pub struct ViewCost {
     pub settle_s: f64,
     /// The scan: up to a turn of the mirror to the sweep's start, and the sweep, s.
     pub scan_s: f64,
+    /// Without feedback, how far below its target a joint that would come down to it
+    /// goes first, rad ([`SettleConfig::approach_overshoot_deg`]): such a move is two
+    /// moves, each with its settle. `None` with feedback.
+    pub approach_overshoot_rad: Option<f64>,
 }
 
 impl Default for ViewCost {
@@ -29,6 +33,7 @@ impl Default for ViewCost {
         Self {
             settle_s: 0.5,
             scan_s: 2.0 * period_s,
+            approach_overshoot_rad: None,
         }
     }
 }
@@ -38,26 +43,40 @@ impl ViewCost {
     /// `feedback`: without feedback the fixed wait after a move's nominal time; with it
     /// the hold the angles must keep, and a poll either side of it.
     pub fn for_controller(settle: &SettleConfig, feedback: ArmFeedback) -> Self {
-        let settle_s = match feedback {
-            ArmFeedback::Commanded => settle.open_loop_wait_s,
-            ArmFeedback::Measured => settle.hold_s + 2.0 * settle.poll_s,
+        let (settle_s, approach_overshoot_rad) = match feedback {
+            ArmFeedback::Commanded => (
+                settle.open_loop_wait_s,
+                Some(settle.approach_overshoot_deg.to_radians()),
+            ),
+            ArmFeedback::Measured => (settle.hold_s + 2.0 * settle.poll_s, None),
         };
         Self {
             settle_s,
+            approach_overshoot_rad,
             ..Self::default()
         }
     }
 
     /// The time to move the arm from `from` to `to` (its slowest joint at its rated
-    /// speed), settle and scan.
+    /// speed, by way of the approach from below without feedback), settle and scan.
     pub fn of(&self, arm: &ArmModel, from: ArmJoints, to: ArmJoints) -> Duration {
         let limits = arm.joint_limits();
-        let move_s = (0..3)
-            .map(|i| {
-                (to.to_array()[i] - from.to_array()[i]).abs() / limits[i].velocity_radps.max(1e-6)
-            })
-            .fold(0.0, f64::max);
-        Duration::from_secs_f64(move_s + self.settle_s + self.scan_s)
+        let move_s = |from: ArmJoints, to: ArmJoints| {
+            (0..3)
+                .map(|i| {
+                    (to.to_array()[i] - from.to_array()[i]).abs()
+                        / limits[i].velocity_radps.max(1e-6)
+                })
+                .fold(0.0, f64::max)
+        };
+        let via = self
+            .approach_overshoot_rad
+            .and_then(|overshoot| approach_from_below(Some(from), to, &limits, overshoot));
+        let moves_s = match via {
+            Some(via) => move_s(from, via) + self.settle_s + move_s(via, to),
+            None => move_s(from, to),
+        };
+        Duration::from_secs_f64(moves_s + self.settle_s + self.scan_s)
     }
 }
 

@@ -103,7 +103,7 @@ impl CoverageMap {
             .quality_model()
             .max_range_m
             .min(f64::from(geometry.max_range_mm) * 1e-3);
-        let surface_chance = self.surface_prior().chance_in(self.voxel_m());
+        let prior = *self.surface_prior();
         let mut reached: std::collections::HashMap<[usize; 2], f64> =
             std::collections::HashMap::new();
         for step in (geometry.first_step..=geometry.last_step).step_by(usize::from(stride)) {
@@ -121,7 +121,8 @@ impl CoverageMap {
                     match self.cell(voxel).0 {
                         VoxelState::Measured => ControlFlow::Break(()),
                         VoxelState::Unknown => {
-                            reaches *= 1.0 - surface_chance;
+                            reaches *=
+                                1.0 - prior.chance_of(self.voxel_m(), self.beside_surface(voxel));
                             ControlFlow::Continue(())
                         }
                         VoxelState::Free => ControlFlow::Continue(()),
@@ -145,7 +146,6 @@ impl CoverageMap {
     ) -> ViewGain {
         let quality = *self.quality_model();
         let prior = *self.surface_prior();
-        let surface_chance = prior.chance_in(self.voxel_m());
         let mut gain = ViewGain::default();
         let mut reaches = 1.0;
         let mut entered_m = 0.0;
@@ -157,6 +157,7 @@ impl CoverageMap {
                     return ControlFlow::Continue(());
                 }
                 let counts = interest.contains(&self.grid().centre_of(voxel));
+                let surface_chance = prior.chance_of(self.voxel_m(), self.beside_surface(voxel));
                 match self.cell(voxel) {
                     (VoxelState::Unknown, _) if !counts => {
                         reaches *= 1.0 - surface_chance;

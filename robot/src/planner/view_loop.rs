@@ -79,14 +79,15 @@ impl CoverageMap {
     /// expected gain per second, that the arm reaches from where it is without touching its body or coming
     /// nearer than the clearance to a measured surface, while it offers at least the
     /// budget's threshold and fits the time left. `take` moves the arm there, scans and
-    /// gives the scan's beams with its laser frame in the map, which the map takes in;
-    /// `taken` sees each view with the map after it.
+    /// gives the scan's beams with its laser frame in the map, which the map takes in, and
+    /// the time the view took (the budget counts what views took, not what they were
+    /// expected to); `taken` sees each view with the map after it.
     pub fn take_views<E>(
         &mut self,
         search: &ViewSearch<'_>,
         from: ArmJoints,
         budget: &ViewBudget,
-        mut take: impl FnMut(&ScoredView) -> Result<(Isometry3<f64>, Vec<Beam>), E>,
+        mut take: impl FnMut(&ScoredView) -> Result<(Isometry3<f64>, Vec<Beam>, Duration), E>,
         mut taken: impl FnMut(&TakenView, &CoverageMap),
     ) -> Result<(Vec<TakenView>, ViewsEnded), E> {
         let mut views = Vec::new();
@@ -138,9 +139,9 @@ impl CoverageMap {
                 return Ok((views, ViewsEnded::BudgetSpent));
             }
             let before = self.counts_in(search.interest).quality_sum;
-            let (map_from_laser, beams) = take(&best)?;
+            let (map_from_laser, beams, took) = take(&best)?;
             self.insert(&map_from_laser, beams);
-            spent += best.cost;
+            spent += took;
             at = best.joints;
             remaining.retain(|target| *target != best.target);
             let counts = self.counts_in(search.interest);

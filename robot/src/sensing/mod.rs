@@ -19,7 +19,7 @@ pub use controller::{ScanAt, SensingController};
 pub use drive_plan::DrivePlan;
 pub use drive_reach::{DriveReach, OutOfReach};
 pub use error::SensingError;
-pub use feedback::{ArmFeedback, wait_open_loop};
+pub use feedback::{ArmFeedback, approach_from_below, wait_open_loop};
 pub use moving::{MovingRun, run_moving};
 pub use plan::{SensingPlan, SettleConfig, StepRange, Sweep, TiltConfig};
 pub use points::{ScanPointStats, laser_points, scan_points};
