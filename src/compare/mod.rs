@@ -15,6 +15,7 @@
 //! `evaluate_sensing` measures every rig as it measures a run.
 
 mod observer;
+mod planned;
 mod report;
 mod rig;
 mod scans;
@@ -34,7 +35,7 @@ use crate::evaluation::{
 };
 use crate::experiment::Experiment;
 use crate::formats::{NoiseLabel, RunHeader};
-use scans::{take_scans, world_points};
+use scans::{coverage_by_time, world_points};
 
 /// A rig sees the standoff face at a stand when it covers at least this fraction of it.
 pub const SEEN_FRACTION: f64 = 0.01;
@@ -78,13 +79,25 @@ pub fn compare(
         let backing_m = step as f64 * spec.standoff.step_mm * 1e-3;
         let stand = stand_at(loaded, &spec.standoff.border, backing_m)?;
         for (index, (rig, model)) in loaded_rigs.iter().enumerate() {
-            let (plan, unreachable) = model.plan(loaded, &stand.tilt())?;
-            let noise_seed = experiment
-                .seed()
-                .wrapping_mul(1_000_003)
-                .wrapping_add((step * Rig::ALL.len() + index) as u64);
-            let mut taken = take_scans(scenario, &stand, &plan, noise_seed, experiment.noise());
-            taken.blocked += unreachable;
+            // The planner plans afresh at each stand: it is judged where the scenario puts
+            // the robot, and takes no part in the standoff search.
+            if *rig == Rig::Planned && step > 0 {
+                continue;
+            }
+            let noise_seed = match rig {
+                Rig::Planned => experiment.seed().wrapping_mul(1_000_003).wrapping_sub(1),
+                _ => experiment
+                    .seed()
+                    .wrapping_mul(1_000_003)
+                    .wrapping_add((step * Rig::ALL.len() + index) as u64),
+            };
+            let taken = model.take(
+                loaded,
+                &stand,
+                &spec.region_m,
+                noise_seed,
+                experiment.noise(),
+            )?;
             let points = world_points(&taken.lines, &stand.world_from_base)?;
             let on_faces = points_on_faces(&grids, &points);
             let covered = covered_fraction(&grids[target], &PointHash::new(&on_faces[target]));
@@ -132,14 +145,12 @@ pub fn compare(
                     grids: &grids,
                     on_faces: &on_faces,
                 });
-                results.push(RigResult::new(
-                    *rig,
-                    &taken,
-                    &stand,
-                    coverage,
-                    &evaluation.report,
-                    trace,
-                ));
+                let mut result =
+                    RigResult::new(*rig, &taken, &stand, coverage, &evaluation.report, trace);
+                result.coverage_by_time =
+                    coverage_by_time(&grids, &taken.lines, &stand.world_from_base)?;
+                result.standoff_searched = *rig != Rig::Planned;
+                results.push(result);
             } else if let Some(result) = results.get_mut(index) {
                 result.standoff_trace.push(trace);
             }

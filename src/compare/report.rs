@@ -101,6 +101,24 @@ pub struct RigResult {
     pub standoff_at_search_limit: bool,
     /// Every stand of the search, nearest first.
     pub standoff_trace: Vec<StandoffStep>,
+    /// Whether it took part in the standoff search (the planned arm does not: it plans
+    /// afresh at each stand).
+    pub standoff_searched: bool,
+    /// The region's coverage as its scans went: after each, its end (s of the rig's time)
+    /// and the fraction of the exposed grid covered.
+    pub coverage_by_time: Vec<[f64; 2]>,
+}
+
+impl RigResult {
+    /// The region's coverage after `time_s` of the rig's time (what its scans ended by
+    /// then covered).
+    pub fn covered_by(&self, time_s: f64) -> f64 {
+        self.coverage_by_time
+            .iter()
+            .take_while(|[end_s, _]| *end_s <= time_s + 1e-9)
+            .last()
+            .map_or(0.0, |[_, covered]| *covered)
+    }
 }
 
 impl RigResult {
@@ -147,6 +165,8 @@ impl RigResult {
             standoff_mm: None,
             standoff_at_search_limit: false,
             standoff_trace: vec![first],
+            standoff_searched: true,
+            coverage_by_time: Vec::new(),
         }
     }
 
@@ -264,6 +284,7 @@ impl Comparison {
                 .find(|f| f.face == self.standoff_face)
                 .map_or(0.0, |f| f.covered);
             let standoff = match (rig.standoff_mm, rig.standoff_at_search_limit) {
+                _ if !rig.standoff_searched => "-".to_owned(),
                 (Some(mm), false) => format!("{mm:.0}"),
                 (Some(mm), true) => format!(">={mm:.0}"),
                 (None, _) => "never".to_owned(),
@@ -282,6 +303,23 @@ impl Comparison {
                 rig.references_cell(),
                 standoff
             );
+        }
+        if let Some(planned) = self.rigs.iter().find(|rig| rig.rig == Rig::Planned) {
+            let _ = writeln!(
+                out,
+                "\nat equal time: the region covered by each rig's time, and by the planned \
+                 arm at it, %:"
+            );
+            for rig in self.rigs.iter().filter(|rig| rig.rig != Rig::Planned) {
+                let _ = writeln!(
+                    out,
+                    "{:<8} {:>6.1} s {:>7.1}%   planned {:>7.1}%",
+                    rig.rig.name(),
+                    rig.scan_time_s,
+                    rig.coverage.scene.covered * 100.0,
+                    planned.covered_by(rig.scan_time_s) * 100.0
+                );
+            }
         }
         if self.rigs.iter().any(|rig| rig.stairs.is_some()) {
             let _ = writeln!(out, "\nstairs measured:");

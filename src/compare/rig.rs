@@ -10,8 +10,13 @@ use crawler_robot::sensing::{ScanTarget, SensingController, TiltEstimate};
 use nalgebra::{Isometry3, UnitQuaternion};
 use serde::Serialize;
 
+use super::planned::take_planned;
+use super::scans::{TakenScans, take_scans};
+use super::stand::Stand;
 use crate::error::{Error, Result};
 use crate::session::Loaded;
+use crawler_robot::planner::PlannerConfig;
+use crawler_sim::NoiseMode;
 
 /// The URG-04LX's scan period, s (100 ms a sweep): a stop-scan-go rig waits one per scan.
 pub const SCAN_PERIOD_S: f64 = 0.1;
@@ -28,11 +33,24 @@ pub enum Rig {
     Rolling,
     /// Fixed tilted sensors.
     Fixed,
+    /// The arm moved by the view planner (`[planner]`, docs/planner.md): its views chosen
+    /// from its own scans as it goes, stop-scan-go as every rig.
+    Planned,
 }
 
 impl Rig {
-    /// Every rig, in the order they are reported.
+    /// The paper's arm and the conventional rigs, in the order they are reported.
     pub const ALL: [Rig; 4] = [Rig::Arm, Rig::Nodding, Rig::Rolling, Rig::Fixed];
+
+    /// The rigs `twin compare` sets side by side when none are named: [`Rig::ALL`], and
+    /// the planned arm when the scenario has a `[planner]`.
+    pub fn defaults_for(scenario: &crawler_sim::scenario::Scenario) -> Vec<Rig> {
+        let mut rigs = Self::ALL.to_vec();
+        if scenario.planner.is_some() {
+            rigs.push(Self::Planned);
+        }
+        rigs
+    }
 
     /// The rig's name on the command line and in reports.
     pub fn name(self) -> &'static str {
@@ -41,6 +59,7 @@ impl Rig {
             Self::Nodding => "nodding",
             Self::Rolling => "rolling",
             Self::Fixed => "fixed",
+            Self::Planned => "planned",
         }
     }
 
@@ -48,11 +67,15 @@ impl Rig {
     pub fn from_name(name: &str) -> Result<Self> {
         Self::ALL
             .into_iter()
+            .chain([Self::Planned])
             .find(|rig| rig.name() == name.trim())
             .ok_or_else(|| {
                 Error::setting(
                     "--rigs",
-                    format!("'{name}' is not a rig; the rigs are arm, nodding, rolling, fixed"),
+                    format!(
+                        "'{name}' is not a rig; the rigs are arm, nodding, rolling, fixed, \
+                         planned"
+                    ),
                 )
             })
     }
@@ -70,6 +93,7 @@ impl Rig {
                  covers every direction in 180 deg), 128 planes as the nodding rig"
             }
             Self::Fixed => "three fixed URG-04LX pitched 0, 30 and 60 deg down (a stated choice)",
+            Self::Planned => "the arm moved by the view planner, the scenario's [planner]",
         }
     }
 
@@ -78,15 +102,16 @@ impl Rig {
     fn planes(self) -> usize {
         match self {
             Self::Nodding | Self::Rolling => 128,
-            Self::Arm | Self::Fixed => 1,
+            Self::Arm | Self::Fixed | Self::Planned => 1,
         }
     }
 
     /// The rig's description, beside the scenario's robot description (`rigs/<name>.urdf`
-    /// in its folder); `None` for the arm.
+    /// in its folder); `None` for the arm, planned or not.
     fn description_path(self, robot_urdf: &Path) -> Option<std::path::PathBuf> {
         let folder = robot_urdf.parent().unwrap_or(Path::new("."));
-        (self != Self::Arm).then(|| folder.join("rigs").join(format!("{}.urdf", self.name())))
+        (!matches!(self, Self::Arm | Self::Planned))
+            .then(|| folder.join("rigs").join(format!("{}.urdf", self.name())))
     }
 }
 
@@ -114,16 +139,53 @@ pub enum LoadedRig {
     Arm,
     /// A conventional rig read from its description.
     Model(Rig, RigModel),
+    /// The arm moved by the view planner as the scenario's `[planner]` says.
+    Planned(Box<PlannerConfig>),
 }
 
 impl LoadedRig {
-    /// Loads `rig` for the scenario `loaded`.
+    /// Loads `rig` for the scenario `loaded`; the planned arm needs its `[planner]`.
     pub fn load(rig: Rig, loaded: &Loaded) -> Result<Self> {
+        if rig == Rig::Planned {
+            let config = loaded.scenario.planner.clone().ok_or_else(|| {
+                Error::setting(
+                    "--rigs planned",
+                    format!(
+                        "scenario '{}' has no [planner] table: add one with the region and \
+                         budget_s (see scenarios/valley.toml)",
+                        loaded.scenario.name
+                    ),
+                )
+            })?;
+            return Ok(Self::Planned(Box::new(config)));
+        }
         match rig.description_path(&loaded.scenario.urdf_path()) {
             None => Ok(Self::Arm),
             Some(path) => {
                 let description = RobotDescription::read_file(&path)?;
                 Ok(Self::Model(rig, RigModel::from_description(&description)?))
+            }
+        }
+    }
+
+    /// What the rig takes at `stand`: its planned scans through the URG-04LX emulation
+    /// (those out of reach counted as blocked), or the planner's views of the `judged`
+    /// region (world) as it chooses them; `seed` seeds the sensor noise.
+    pub fn take(
+        &self,
+        loaded: &Loaded,
+        stand: &Stand,
+        judged: &crawler_sim::scenario::Region,
+        seed: u64,
+        noise: NoiseMode,
+    ) -> Result<TakenScans> {
+        match self {
+            Self::Planned(config) => take_planned(loaded, stand, config, judged, seed, noise),
+            Self::Arm | Self::Model(..) => {
+                let (plan, unreachable) = self.plan(loaded, &stand.tilt())?;
+                let mut taken = take_scans(&loaded.scenario, stand, &plan, seed, noise);
+                taken.blocked += unreachable;
+                Ok(taken)
             }
         }
     }
@@ -135,6 +197,10 @@ impl LoadedRig {
         match self {
             Self::Arm => plan_arm(loaded, tilt),
             Self::Model(rig, model) => plan_model(*rig, model).map(|scans| (scans, 0)),
+            Self::Planned(_) => Err(Error::setting(
+                "--rigs planned",
+                "the planned arm chooses its scans as it goes; it has no plan ahead",
+            )),
         }
     }
 }

@@ -1,6 +1,7 @@
 //! A rig's scans at a stand: each planned pose checked clear of the scene, scanned by the
 //! emulated URG-04LX holding still, and recorded as a run's scan lines with their truth.
 
+use crawler_robot::devices::ScanGeometry;
 use crawler_robot::sensing::scan_points;
 use crawler_sim::LrfEmulator;
 use crawler_sim::NoiseMode;
@@ -10,6 +11,7 @@ use nalgebra::{Isometry3, Point3};
 use super::rig::{PlannedScan, SCAN_PERIOD_S};
 use super::stand::Stand;
 use crate::error::Result;
+use crate::evaluation::{FaceGrid, PointHash, points_on_faces};
 use crate::formats::{ScanLine, StoredPose, StoredTruth};
 use crate::truth::MapTruth;
 
@@ -36,7 +38,6 @@ pub fn take_scans(
 ) -> TakenScans {
     let mut emulator = LrfEmulator::new(&stand.scene_with_body, &scenario.sensors.lrf, seed, noise);
     let geometry = emulator.geometry();
-    let tilt = stand.tilt();
     let mut lines = Vec::with_capacity(plan.len());
     let mut blocked = 0;
     let mut time_s = 0.0;
@@ -54,27 +55,14 @@ pub fn take_scans(
         }
         let world_from_laser = stand.world_from_base * planned.base_from_laser;
         let ranges_mm = emulator.scan_still_at(&world_from_laser);
-        lines.push(ScanLine {
-            index: u32::try_from(lines.len()).unwrap_or(u32::MAX),
-            sweep: planned.sweep,
-            target: planned.target,
-            stamp_ns: (time_s * 1e9).round() as u64,
-            device_stamp_ms: None,
-            first_step: geometry.first_step,
-            last_step: geometry.last_step,
+        lines.push(still_line(
+            lines.len(),
+            planned,
             ranges_mm,
-            joints_rad: planned.joints.to_array(),
-            tilt,
-            base_from_laser: StoredPose::from_isometry(&planned.base_from_laser),
-            map_from_base: StoredPose::from_isometry(&tilt.map_from_base()),
-            range_offset_m: 0.0,
-            // scan_still_at: the rig stands still during the sweep.
-            motion: Default::default(),
-            truth: Some(StoredTruth {
-                world_from_base: StoredPose::from_isometry(&stand.world_from_base),
-                world_from_laser: StoredPose::from_isometry(&world_from_laser),
-            }),
-        });
+            time_s,
+            stand,
+            &geometry,
+        ));
         time_s += SCAN_PERIOD_S;
     }
     TakenScans {
@@ -82,6 +70,74 @@ pub fn take_scans(
         blocked,
         time_s,
     }
+}
+
+/// The scan `planned` took holding still at `time_s` (s of the rig's time), `ranges_mm`,
+/// as the `index`-th of a run's scan lines, with its truth at `stand`.
+pub fn still_line(
+    index: usize,
+    planned: &PlannedScan,
+    ranges_mm: Vec<u16>,
+    time_s: f64,
+    stand: &Stand,
+    geometry: &ScanGeometry,
+) -> ScanLine {
+    let tilt = stand.tilt();
+    let world_from_laser = stand.world_from_base * planned.base_from_laser;
+    ScanLine {
+        index: u32::try_from(index).unwrap_or(u32::MAX),
+        sweep: planned.sweep,
+        target: planned.target,
+        stamp_ns: (time_s * 1e9).round() as u64,
+        device_stamp_ms: None,
+        first_step: geometry.first_step,
+        last_step: geometry.last_step,
+        ranges_mm,
+        joints_rad: planned.joints.to_array(),
+        tilt,
+        base_from_laser: StoredPose::from_isometry(&planned.base_from_laser),
+        map_from_base: StoredPose::from_isometry(&tilt.map_from_base()),
+        range_offset_m: 0.0,
+        // scan_still_at: the rig stands still during the sweep.
+        motion: Default::default(),
+        truth: Some(StoredTruth {
+            world_from_base: StoredPose::from_isometry(&stand.world_from_base),
+            world_from_laser: StoredPose::from_isometry(&world_from_laser),
+        }),
+    }
+}
+
+/// The region's coverage as `lines` (at `world_from_base`) grow, on `grids`: after each
+/// scan, its end (its stamp and a scan period, s of the rig's time) and the fraction of
+/// the exposed grid points a measured point has come within reach of.
+pub fn coverage_by_time(
+    grids: &[FaceGrid],
+    lines: &[ScanLine],
+    world_from_base: &Isometry3<f64>,
+) -> Result<Vec<[f64; 2]>> {
+    let total: usize = grids.iter().map(|grid| grid.points.len()).sum();
+    let mut covered: Vec<Vec<bool>> = grids.iter().map(|g| vec![false; g.points.len()]).collect();
+    let mut count = 0usize;
+    let mut curve = Vec::with_capacity(lines.len());
+    for line in lines {
+        let points = world_points(std::slice::from_ref(line), world_from_base)?;
+        let on_faces = points_on_faces(grids, &points);
+        for ((grid, seen), on_face) in grids.iter().zip(&mut covered).zip(&on_faces) {
+            if on_face.is_empty() {
+                continue;
+            }
+            let hash = PointHash::new(on_face);
+            for ((point, _), seen) in grid.points.iter().zip(seen.iter_mut()) {
+                if !*seen && hash.any_near(point) {
+                    *seen = true;
+                    count += 1;
+                }
+            }
+        }
+        let end_s = line.stamp_ns as f64 * 1e-9 + SCAN_PERIOD_S;
+        curve.push([end_s, count as f64 / total.max(1) as f64]);
+    }
+    Ok(curve)
 }
 
 /// Every valid beam of `lines` by eq. (1), in the world: the map frame is base_link at

@@ -165,12 +165,9 @@ enum Command {
     Compare {
         #[command(flatten)]
         experiment: ExperimentArgs,
-        /// The rigs, comma-separated, from arm, nodding, rolling, fixed.
-        #[arg(
-            long,
-            value_delimiter = ',',
-            default_value = "arm,nodding,rolling,fixed"
-        )]
+        /// The rigs, comma-separated, from arm, nodding, rolling, fixed, planned [default:
+        /// arm, nodding, rolling, fixed, and planned when the scenario has a [planner]].
+        #[arg(long, value_delimiter = ',')]
         rigs: Vec<String>,
         /// Output folder for compare.json [default: out/<scenario name>/].
         #[arg(long)]
@@ -661,10 +658,13 @@ fn compare(
         );
     }
     let experiment = experiment.load()?;
-    let rigs = rigs
-        .iter()
-        .map(|name| crawler_twin::compare::Rig::from_name(name))
-        .collect::<crawler_twin::Result<Vec<_>>>()?;
+    let rigs = if rigs.is_empty() {
+        crawler_twin::compare::Rig::defaults_for(&experiment.loaded().scenario)
+    } else {
+        rigs.iter()
+            .map(|name| crawler_twin::compare::Rig::from_name(name))
+            .collect::<crawler_twin::Result<Vec<_>>>()?
+    };
     let mut recording = CompareRecording::open(record, &experiment.loaded().scenario)?;
     let comparison = crawler_twin::compare::compare(&experiment, &rigs, &mut recording)?;
     out!("{}", comparison.table());

@@ -195,3 +195,66 @@ fn the_nodding_rig_loses_the_valley_floor_where_its_sight_line_over_the_border_s
         "arm {arm:.0} mm, nodding {standoff:.0} mm"
     );
 }
+
+/// The planned arm as a rig: on the valley it chooses its views of the judged region as it
+/// goes, within its budget of the rig's time; its coverage grows with its scans to what
+/// the comparison reports, and it takes no part in the standoff search. A scenario
+/// without a `[planner]` cannot have it.
+#[test]
+fn the_planned_arm_is_a_rig_whose_coverage_is_followed_in_time() {
+    let valley = Experiment::load(root().join("scenarios/valley.toml"))
+        .map(|experiment| experiment.with_noise(NoiseMode::None))
+        .unwrap_or_else(|err| panic!("{err}"));
+    let comparison = run(&valley, &[Rig::Arm, Rig::Planned]);
+    let (arm, planned) = (&comparison.rigs[0], &comparison.rigs[1]);
+    println!("{}", comparison.table());
+    assert_eq!(planned.rig, Rig::Planned);
+    assert!(!planned.standoff_searched && arm.standoff_searched);
+    assert_eq!(planned.standoff_trace.len(), 1);
+    assert!(planned.scans > 10, "{} scans", planned.scans);
+    let budget_s = valley
+        .scenario()
+        .planner
+        .as_ref()
+        .expect("[planner]")
+        .budget_s;
+    assert!(planned.scan_time_s <= budget_s, "{} s", planned.scan_time_s);
+    for rig in [arm, planned] {
+        assert_eq!(rig.coverage_by_time.len(), rig.scans);
+        for pair in rig.coverage_by_time.windows(2) {
+            assert!(
+                pair[0][0] < pair[1][0] && pair[0][1] <= pair[1][1],
+                "{pair:?}"
+            );
+        }
+        let last = rig.coverage_by_time.last().expect("scans")[1];
+        assert!(
+            (last - rig.coverage.scene.covered).abs() < 1e-9,
+            "{:?}: {last} against {}",
+            rig.rig,
+            rig.coverage.scene.covered
+        );
+        assert!((rig.covered_by(rig.scan_time_s) - last).abs() < 1e-9);
+    }
+    assert!(comparison.table().contains("at equal time"));
+    // Its region of interest is the judged one: it covers the valley floor better than
+    // the paper's sweep does.
+    let floor = |rig: &crawler_twin::compare::RigResult| {
+        rig.coverage
+            .faces
+            .iter()
+            .find(|face| face.face == "ground")
+            .map_or(0.0, |face| face.covered)
+    };
+    assert!(
+        floor(planned) > floor(arm),
+        "{} against {}",
+        floor(planned),
+        floor(arm)
+    );
+
+    let facing_e = Experiment::load(root().join("scenarios/valley_facing_e.toml"))
+        .unwrap_or_else(|err| panic!("{err}"));
+    let err = compare(&facing_e, &[Rig::Planned], &mut ()).expect_err("no [planner]");
+    assert!(err.to_string().contains("[planner]"), "{err}");
+}
