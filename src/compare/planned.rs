@@ -101,13 +101,7 @@ pub fn take_planned(
                 move_s,
             };
             let map_from_laser = search.map_from_base * planned.base_from_laser;
-            let clear = planned.links.iter().all(|(link, base_from_link)| {
-                stand
-                    .world
-                    .link_scene_contact(link, &(stand.world_from_base * base_from_link))
-                    .is_none()
-            });
-            if !clear {
+            if !stand.clear_of_scene(&planned.links) {
                 blocked += 1;
                 return Ok((map_from_laser, Vec::new(), Duration::from_secs_f64(move_s)));
             }

@@ -43,13 +43,7 @@ pub fn take_scans(
     let mut time_s = 0.0;
     for planned in plan {
         time_s += planned.move_s;
-        let clear = planned.links.iter().all(|(link, base_from_link)| {
-            stand
-                .world
-                .link_scene_contact(link, &(stand.world_from_base * base_from_link))
-                .is_none()
-        });
-        if !clear {
+        if !stand.clear_of_scene(&planned.links) {
             blocked += 1;
             continue;
         }

@@ -31,6 +31,16 @@ pub struct Stand {
 }
 
 impl Stand {
+    /// Whether every one of `links` (each a robot link and its pose in base_link) is clear
+    /// of the scene here.
+    pub fn clear_of_scene(&self, links: &[(String, Isometry3<f64>)]) -> bool {
+        links.iter().all(|(link, base_from_link)| {
+            self.world
+                .link_scene_contact(link, &(self.world_from_base * base_from_link))
+                .is_none()
+        })
+    }
+
     /// The body tilt, exact (the compare measures the rigs' geometry, not the tilt
     /// estimate).
     pub fn tilt(&self) -> TiltEstimate {

@@ -266,8 +266,8 @@ fn inside(
     point: &Point3<f64>,
     margin_m: f64,
 ) -> bool {
-    let local = base_from_box.inverse_transform_point(point);
-    (0..3).all(|axis| local[axis].abs() <= half_m[axis] + margin_m)
+    let height = -(half_m.z + margin_m)..=half_m.z + margin_m;
+    within(base_from_box, half_m, point, margin_m, height)
 }
 
 /// `true` when `point` (base_link) lies over the box of half extents `half_m` at
@@ -278,8 +278,27 @@ fn over(
     point: &Point3<f64>,
     margin_m: f64,
 ) -> bool {
+    within(
+        base_from_box,
+        half_m,
+        point,
+        margin_m,
+        -half_m.z..=f64::INFINITY,
+    )
+}
+
+/// `true` when `point` (base_link), in the frame of the box of half extents `half_m` at
+/// `base_from_box`, lies within `margin_m` of its sides (x, y) and at a height (z) in
+/// `height_m`.
+fn within(
+    base_from_box: &Isometry3<f64>,
+    half_m: &Vector3<f64>,
+    point: &Point3<f64>,
+    margin_m: f64,
+    height_m: std::ops::RangeInclusive<f64>,
+) -> bool {
     let local = base_from_box.inverse_transform_point(point);
-    (0..2).all(|axis| local[axis].abs() <= half_m[axis] + margin_m) && local.z >= -half_m.z
+    (0..2).all(|axis| local[axis].abs() <= half_m[axis] + margin_m) && height_m.contains(&local.z)
 }
 
 /// Points filling the box of half extents `half_m` (its own frame) no further apart than

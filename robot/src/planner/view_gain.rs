@@ -25,6 +25,20 @@ pub struct PlanarView {
     pub step_stride: u16,
 }
 
+impl PlanarView {
+    /// The scan's origin (map frame) and each cast beam's unit direction.
+    fn beams(&self) -> (Point3<f64>, impl Iterator<Item = Vector3<f64>> + '_) {
+        let geometry = self.geometry;
+        let steps = (geometry.first_step..=geometry.last_step)
+            .step_by(usize::from(self.step_stride.max(1)))
+            .map(move |step| {
+                let angle_rad = geometry.angle_rad(step);
+                self.map_from_laser.rotation * Vector3::new(angle_rad.cos(), angle_rad.sin(), 0.0)
+            });
+        (self.map_from_laser * Point3::origin(), steps)
+    }
+}
+
 /// A view's expected gain.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct ViewGain {
@@ -53,19 +67,12 @@ impl CoverageMap {
     /// first measured voxel; it counts what it would measure inside `interest` only, and is
     /// stopped by what lies anywhere in the map.
     pub fn gain_of(&self, view: &PlanarView, interest: &Region) -> ViewGain {
-        let geometry = view.geometry;
         let stride = view.step_stride.max(1);
-        let origin = view.map_from_laser * Point3::origin();
-        let max_range_m = self
-            .quality_model()
-            .max_range_m
-            .min(f64::from(geometry.max_range_mm) * 1e-3);
-        let min_range_m = f64::from(geometry.min_range_mm) * 1e-3;
+        let max_range_m = self.cast_range_m(&view.geometry);
+        let min_range_m = f64::from(view.geometry.min_range_mm) * 1e-3;
         let mut gain = ViewGain::default();
-        for step in (geometry.first_step..=geometry.last_step).step_by(usize::from(stride)) {
-            let angle_rad = geometry.angle_rad(step);
-            let direction =
-                view.map_from_laser.rotation * Vector3::new(angle_rad.cos(), angle_rad.sin(), 0.0);
+        let (origin, directions) = view.beams();
+        for direction in directions {
             let beam = self.beam_gain(&origin, &direction, min_range_m, max_range_m, interest);
             gain.unknown_voxels += beam.unknown_voxels;
             gain.unknown_quality += beam.unknown_quality;
@@ -96,20 +103,12 @@ impl CoverageMap {
         if lowest.is_empty() {
             return 0.0;
         }
-        let geometry = view.geometry;
-        let stride = view.step_stride.max(1);
-        let origin = view.map_from_laser * Point3::origin();
-        let max_range_m = self
-            .quality_model()
-            .max_range_m
-            .min(f64::from(geometry.max_range_mm) * 1e-3);
+        let max_range_m = self.cast_range_m(&view.geometry);
         let prior = *self.surface_prior();
         let mut reached: std::collections::HashMap<[usize; 2], f64> =
             std::collections::HashMap::new();
-        for step in (geometry.first_step..=geometry.last_step).step_by(usize::from(stride)) {
-            let angle_rad = geometry.angle_rad(step);
-            let direction =
-                view.map_from_laser.rotation * Vector3::new(angle_rad.cos(), angle_rad.sin(), 0.0);
+        let (origin, directions) = view.beams();
+        for direction in directions {
             let mut reaches = 1.0;
             self.grid()
                 .walk(&origin, &direction, max_range_m, |voxel, _| {
@@ -130,6 +129,13 @@ impl CoverageMap {
                 });
         }
         reached.values().sum()
+    }
+
+    /// How far a cast beam goes: the sensor's range, or the quality model's if shorter.
+    fn cast_range_m(&self, geometry: &ScanGeometry) -> f64 {
+        self.quality_model()
+            .max_range_m
+            .min(f64::from(geometry.max_range_mm) * 1e-3)
     }
 
     /// One beam's gain (see [`CoverageMap::gain_of`]): through unknown voxels it goes on
