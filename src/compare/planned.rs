@@ -77,7 +77,7 @@ pub fn take_planned(
     let mut lines = Vec::new();
     let mut blocked = 0;
     let mut time_s = 0.0;
-    map.take_views(
+    let (_, ended) = map.take_views(
         &search,
         parked,
         &budget,
@@ -123,6 +123,7 @@ pub fn take_planned(
         lines,
         blocked,
         time_s,
+        ended: Some(ended.to_string()),
     })
 }
 

@@ -107,6 +107,9 @@ pub struct RigResult {
     /// The region's coverage as its scans went: after each, its end (s of the rig's time)
     /// and the fraction of the exposed grid covered.
     pub coverage_by_time: Vec<[f64; 2]>,
+    /// Why the planned arm stopped taking views; absent for the other rigs.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub ended: Option<String>,
 }
 
 impl RigResult {
@@ -167,6 +170,7 @@ impl RigResult {
             standoff_trace: vec![first],
             standoff_searched: true,
             coverage_by_time: Vec::new(),
+            ended: taken.ended.clone(),
         }
     }
 
@@ -305,6 +309,13 @@ impl Comparison {
             );
         }
         if let Some(planned) = self.rigs.iter().find(|rig| rig.rig == Rig::Planned) {
+            if let Some(ended) = &planned.ended {
+                let _ = writeln!(
+                    out,
+                    "\nplanned: stopped after {:.1} s: {ended}",
+                    planned.scan_time_s
+                );
+            }
             let _ = writeln!(
                 out,
                 "\nat equal time: the region covered by each rig's time, and by the planned \

@@ -25,6 +25,8 @@ pub struct TakenScans {
     pub blocked: usize,
     /// Robot time of moving and scanning, stop-scan-go, s.
     pub time_s: f64,
+    /// Why a planner stopped taking views; `None` for a rig that follows a plan.
+    pub ended: Option<String>,
 }
 
 /// Takes `plan` at `stand`: the sensor casts against the scene and the robot's body, with
@@ -63,6 +65,7 @@ pub fn take_scans(
         lines,
         blocked,
         time_s,
+        ended: None,
     }
 }
 

@@ -237,6 +237,7 @@ fn the_planned_arm_is_a_rig_whose_coverage_is_followed_in_time() {
         assert!((rig.covered_by(rig.scan_time_s) - last).abs() < 1e-9);
     }
     assert!(comparison.table().contains("at equal time"));
+    assert!(planned.ended.is_some() && arm.ended.is_none());
     // Its region of interest is the judged one: it covers the valley floor better than
     // the paper's sweep does.
     let floor = |rig: &crawler_twin::compare::RigResult| {
