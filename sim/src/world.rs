@@ -140,26 +140,18 @@ impl SimWorld {
             servo.set_errors(servo_errors);
         }
         let step_nanos = (physics.time_step_s * 1e9).round() as u64;
-        let arm_colliders = robot
-            .links
-            .iter()
-            .filter(|link| link.body != robot.base)
-            .filter_map(|link| Some((link, bodies.get(link.body)?)))
-            .flat_map(|(link, body)| {
-                body.colliders()
-                    .iter()
-                    .map(|&handle| (handle, link.name.clone()))
-                    .collect::<Vec<_>>()
-            })
-            .fold(
-                Vec::new(),
-                |mut unique: Vec<(ColliderHandle, String)>, (handle, name)| {
-                    if !unique.iter().any(|(known, _)| *known == handle) {
-                        unique.push((handle, name));
-                    }
-                    unique
-                },
-            );
+        // Each arm body's colliders once, named by the first link it carries.
+        let mut arm_colliders: Vec<(ColliderHandle, String)> = Vec::new();
+        for link in robot.links.iter().filter(|link| link.body != robot.base) {
+            let Some(body) = bodies.get(link.body) else {
+                continue;
+            };
+            for &handle in body.colliders() {
+                if !arm_colliders.iter().any(|(known, _)| *known == handle) {
+                    arm_colliders.push((handle, link.name.clone()));
+                }
+            }
+        }
         let imu = robot
             .links
             .iter()

@@ -6,8 +6,7 @@ use std::time::Duration;
 
 use crawler_robot::kinematics::ArmJoints;
 use crawler_robot::planner::{
-    CoverageMap, MeasurementQuality, PlannerConfig, Region, RobotBody, ViewBudget, ViewCost,
-    ViewSearch, beams_of,
+    PlannerConfig, PlannerSetup, Region, ViewBudget, ViewCost, ViewSearch, beams_of,
 };
 use crawler_robot::sensing::ScanTarget;
 use crawler_sim::{LrfEmulator, NoiseMode};
@@ -34,24 +33,15 @@ pub fn take_planned(
     noise: NoiseMode,
 ) -> Result<TakenScans> {
     let scenario = &loaded.scenario;
-    let invalid = |detail: String| Error::format(scenario.source.display(), detail);
-    let targets = config
-        .targets
-        .poses(loaded.arm.body_top_height_m())
-        .map_err(|err| invalid(err.in_table("planner.targets").to_string()))?;
-    let config = &PlannerConfig {
-        region: judged_in_map(judged, stand),
-        ..config.clone()
-    };
-    let mut map = CoverageMap::new(
-        config.map_region(&targets),
-        config.voxel_m,
-        MeasurementQuality::default(),
-    )
-    .map_err(|err| invalid(format!("[planner]: {err}")))?;
-    let body = RobotBody::new(&loaded.description, &loaded.arm, config.clearance_m);
-    let tilt = stand.tilt();
     let interest = judged_in_map(judged, stand);
+    let PlannerSetup {
+        targets,
+        mut map,
+        body,
+    } = config
+        .setup(&loaded.description, &loaded.arm, &interest)
+        .map_err(|err| Error::format(scenario.source.display(), format!("[planner]: {err}")))?;
+    let tilt = stand.tilt();
     let search = ViewSearch {
         interest: &interest,
         arm: &loaded.arm,

@@ -2,7 +2,7 @@
 //! settled on the ground by the physics, its distance from the border, and its body as
 //! something the sensors cannot see through.
 
-use crawler_robot::description::{Geometry, RobotDescription, pose_to_isometry};
+use crawler_robot::description::{RobotDescription, bounding_box_size_m, pose_to_isometry};
 use crawler_robot::sensing::TiltEstimate;
 use crawler_sim::SimWorld;
 use crawler_sim::scenario::{BoxObstacle, FaceRef};
@@ -106,14 +106,8 @@ fn body_shapes(description: &RobotDescription) -> Vec<(Isometry3<f64>, [f64; 3])
             continue;
         };
         for collision in &link.collision {
-            let size = match &collision.geometry {
-                Geometry::Box { size } => size.0,
-                Geometry::Cylinder { radius, length } => [2.0 * radius, 2.0 * radius, *length],
-                Geometry::Capsule { radius, length } => {
-                    [2.0 * radius, 2.0 * radius, length + 2.0 * radius]
-                }
-                Geometry::Sphere { radius } => [2.0 * radius; 3],
-                Geometry::Mesh { .. } => continue,
+            let Some(size) = bounding_box_size_m(&collision.geometry) else {
+                continue;
             };
             shapes.push((base_from_link * pose_to_isometry(&collision.origin), size));
         }

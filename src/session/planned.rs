@@ -6,9 +6,7 @@ use std::cell::RefCell;
 
 use crawler_robot::devices::Robot;
 use crawler_robot::kinematics::ArmJoints;
-use crawler_robot::planner::{
-    CoverageMap, MeasurementQuality, PlannedRun, RobotBody, ViewPlan, run_planned,
-};
+use crawler_robot::planner::{PlannedRun, PlannerSetup, ViewPlan, run_planned};
 use crawler_robot::sensing::{SensingController, SensingError};
 
 use super::{Loaded, RunObserver};
@@ -29,17 +27,13 @@ pub(super) fn run_views<O: RunObserver>(
         .planner
         .as_ref()
         .ok_or_else(|| Error::format(&source, "plan = \"auto\" needs a [planner] table"))?;
-    let targets = config
-        .targets
-        .poses(loaded.arm.body_top_height_m())
-        .map_err(|err| Error::format(&source, err.in_table("planner.targets")))?;
-    let mut map = CoverageMap::new(
-        config.map_region(&targets),
-        config.voxel_m,
-        MeasurementQuality::default(),
-    )
-    .map_err(|err| Error::format(&source, format!("[planner]: {err}")))?;
-    let body = RobotBody::new(&loaded.description, &loaded.arm, config.clearance_m);
+    let PlannerSetup {
+        targets,
+        mut map,
+        body,
+    } = config
+        .setup(&loaded.description, &loaded.arm, &config.region)
+        .map_err(|err| Error::format(&source, format!("[planner]: {err}")))?;
     let plan = ViewPlan {
         interest: &config.region,
         targets: &targets,

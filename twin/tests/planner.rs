@@ -5,7 +5,7 @@
 mod common;
 
 use common::root;
-use crawler_robot::planner::{CoverageMap, MeasurementQuality, PlannerConfig};
+use crawler_robot::planner::PlannerConfig;
 use crawler_sim::NoiseMode;
 use crawler_sim::profile::ProfileName;
 use crawler_twin::experiment::{Experiment, RunOutcome};
@@ -24,20 +24,15 @@ fn valley(profile: ProfileName, plan: &str) -> Experiment {
 /// own, from `lines` in order: after each scan, its end time (s of robot time), the
 /// region's measured voxels and their summed quality.
 fn coverage_curve(
+    experiment: &Experiment,
     config: &PlannerConfig,
-    arm_top_m: f64,
     lines: &[ScanLine],
 ) -> Vec<(f64, usize, f64)> {
-    let targets = config
-        .targets
-        .poses(arm_top_m)
-        .unwrap_or_else(|err| panic!("{err}"));
-    let mut map = CoverageMap::new(
-        config.map_region(&targets),
-        config.voxel_m,
-        MeasurementQuality::default(),
-    )
-    .unwrap_or_else(|err| panic!("{err}"));
+    let loaded = experiment.loaded();
+    let mut map = config
+        .setup(&loaded.description, &loaded.arm, &config.region)
+        .unwrap_or_else(|err| panic!("{err}"))
+        .map;
     let period_s = crawler_robot::devices::ScanGeometry::URG_04LX
         .scan_period
         .as_secs_f64();
@@ -82,9 +77,8 @@ fn planned_views_cover_the_valley_in_at_most_60_percent_of_the_paper_s_time() {
             .planner
             .clone()
             .expect("the valley has a [planner]");
-        let top_m = planned_experiment.loaded().arm.body_top_height_m();
-        let paper_curve = coverage_curve(&config, top_m, &paper.lines);
-        let planned_curve = coverage_curve(&config, top_m, &planned.lines);
+        let paper_curve = coverage_curve(&planned_experiment, &config, &paper.lines);
+        let planned_curve = coverage_curve(&planned_experiment, &config, &planned.lines);
         let &(paper_s, paper_voxels, paper_quality) = paper_curve.last().expect("scans");
         let reached_s = planned_curve
             .iter()

@@ -158,6 +158,21 @@ impl RobotDescription {
     }
 }
 
+/// The full size (x, y, z in the shape's frame) of the box bounding a collision shape, m:
+/// a cylinder's or capsule's along its z axis, a sphere's cube; `None` for a mesh, which
+/// is not loaded here.
+pub fn bounding_box_size_m(geometry: &Geometry) -> Option<[f64; 3]> {
+    match geometry {
+        Geometry::Box { size } => Some(size.0),
+        Geometry::Cylinder { radius, length } => Some([2.0 * radius, 2.0 * radius, *length]),
+        Geometry::Capsule { radius, length } => {
+            Some([2.0 * radius, 2.0 * radius, length + 2.0 * radius])
+        }
+        Geometry::Sphere { radius } => Some([2.0 * radius; 3]),
+        Geometry::Mesh { .. } => None,
+    }
+}
+
 /// The rigid transform of a URDF `<origin>`: translation, then fixed-axis roll, pitch, yaw.
 pub fn pose_to_isometry(pose: &Pose) -> nalgebra::Isometry3<f64> {
     let [x, y, z] = pose.xyz.0;

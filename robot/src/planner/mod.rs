@@ -23,7 +23,7 @@ pub use coverage_map::{Beam, CoverageCounts, CoverageMap, VoxelState, beams_of};
 pub use error::PlannerError;
 pub use measurement_quality::MeasurementQuality;
 pub use planned_run::{PlannedRun, ViewPlan, run_planned};
-pub use planner_config::{PlanKind, PlannerConfig, TargetGrid};
+pub use planner_config::{PlanKind, PlannerConfig, PlannerSetup, TargetGrid};
 pub use region::Region;
 pub use robot_body::{ArmContact, RobotBody};
 pub use surface_prior::SurfacePrior;

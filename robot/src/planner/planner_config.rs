@@ -4,11 +4,16 @@
 
 use serde::{Deserialize, Serialize};
 
+use super::coverage_map::CoverageMap;
+use super::error::PlannerError;
+use super::measurement_quality::MeasurementQuality;
 use super::region::Region;
+use super::robot_body::RobotBody;
 use super::view_choice::ViewCost;
 use super::view_loop::ViewBudget;
 use crate::ConfigError;
-use crate::kinematics::PlanarPose;
+use crate::description::RobotDescription;
+use crate::kinematics::{ArmModel, PlanarPose};
 use crate::sensing::{ArmFeedback, SettleConfig, StepRange};
 
 /// Which plan a standing run carries out.
@@ -128,7 +133,44 @@ pub struct PlannerConfig {
     pub clearance_m: f64,
 }
 
+/// What a planned run works with, made from a `[planner]` table for one robot.
+#[derive(Debug, Clone)]
+pub struct PlannerSetup {
+    /// The laser poses in base_link it chooses among.
+    pub targets: Vec<PlanarPose>,
+    /// The empty coverage map of the region and the targets, grown by the margin.
+    pub map: CoverageMap,
+    /// The robot's body, which the arm keeps clear of.
+    pub body: RobotBody,
+}
+
 impl PlannerConfig {
+    /// The targets, the empty map and the body for the robot of `description` and `arm`,
+    /// the region of interest `region` (the table's own, or one a caller judges on); an
+    /// error names the table's field that cannot be used.
+    pub fn setup(
+        &self,
+        description: &RobotDescription,
+        arm: &ArmModel,
+        region: &Region,
+    ) -> Result<PlannerSetup, PlannerError> {
+        let targets = self
+            .targets
+            .poses(arm.body_top_height_m())
+            .map_err(|err| err.in_table("planner.targets"))?;
+        let map_region = PlannerConfig {
+            region: *region,
+            ..self.clone()
+        }
+        .map_region(&targets);
+        let map = CoverageMap::new(map_region, self.voxel_m, MeasurementQuality::default())?;
+        Ok(PlannerSetup {
+            targets,
+            map,
+            body: RobotBody::new(description, arm, self.clearance_m),
+        })
+    }
+
     /// Checks every value; the error names the field as the scenario writes it
     /// (`planner.budget_s`).
     pub fn validate(&self) -> Result<(), ConfigError> {

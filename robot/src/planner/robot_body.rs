@@ -5,7 +5,7 @@
 use nalgebra::{Isometry3, Point3, Vector3};
 
 use super::coverage_map::{CoverageMap, VoxelState};
-use crate::description::{Geometry, RobotDescription, pose_to_isometry};
+use crate::description::{RobotDescription, bounding_box_size_m, pose_to_isometry};
 use crate::kinematics::{ArmJoints, ArmModel, RobotLinkPoses};
 
 /// Most degrees any joint turns between two checked poses of a move.
@@ -91,17 +91,10 @@ impl RobotBody {
                     .parent_joint(&link.name)
                     .is_some_and(|joint| !poses.moves_with_arm(&joint.parent.link));
             for collision in &link.collision {
-                let half_m = match &collision.geometry {
-                    Geometry::Box { size } => Vector3::new(size[0], size[1], size[2]) / 2.0,
-                    Geometry::Cylinder { radius, length } => {
-                        Vector3::new(*radius, *radius, length / 2.0)
-                    }
-                    Geometry::Capsule { radius, length } => {
-                        Vector3::new(*radius, *radius, length / 2.0 + radius)
-                    }
-                    Geometry::Sphere { radius } => Vector3::repeat(*radius),
-                    Geometry::Mesh { .. } => continue,
+                let Some(size_m) = bounding_box_size_m(&collision.geometry) else {
+                    continue;
                 };
+                let half_m = Vector3::from(size_m) / 2.0;
                 boxes.push(LinkBox {
                     link: link.name.clone(),
                     link_from_box: pose_to_isometry(&collision.origin),
