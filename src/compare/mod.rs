@@ -55,29 +55,36 @@ pub fn compare(
     let scenario = &loaded.scenario;
     let spec = compare_spec(scenario)?;
     let grids = face_grids(scenario, &spec.region_m);
-    let target = grids
-        .iter()
-        .position(|grid| grid.face == spec.standoff.face && !grid.points.is_empty())
-        .ok_or_else(|| {
-            Error::setting(
-                "compare.standoff.face",
-                format!(
-                    "'{}' has no exposed area inside compare.region_m",
-                    spec.standoff.face
-                ),
-            )
-        })?;
+    let standoff = spec.standoff.as_ref();
+    let target = standoff
+        .map(|standoff| {
+            grids
+                .iter()
+                .position(|grid| grid.face == standoff.face && !grid.points.is_empty())
+                .ok_or_else(|| {
+                    Error::setting(
+                        "compare.standoff.face",
+                        format!(
+                            "'{}' has no exposed area inside compare.region_m",
+                            standoff.face
+                        ),
+                    )
+                })
+        })
+        .transpose()?;
     let loaded_rigs = rigs
         .iter()
         .map(|&rig| LoadedRig::load(rig, loaded).map(|model| (rig, model)))
         .collect::<Result<Vec<_>>>()?;
     observer.started(scenario);
 
-    let steps = (spec.standoff.max_backing_mm / spec.standoff.step_mm).floor() as usize;
+    let (steps, step_mm) = standoff.map_or((0, 0.0), |s| {
+        ((s.max_backing_mm / s.step_mm).floor() as usize, s.step_mm)
+    });
     let mut results: Vec<RigResult> = Vec::with_capacity(rigs.len());
     for step in 0..=steps {
-        let backing_m = step as f64 * spec.standoff.step_mm * 1e-3;
-        let stand = stand_at(loaded, &spec.standoff.border, backing_m)?;
+        let backing_m = step as f64 * step_mm * 1e-3;
+        let stand = stand_at(loaded, standoff.map(|s| &s.border), backing_m)?;
         for (index, (rig, model)) in loaded_rigs.iter().enumerate() {
             // The planner plans afresh at each stand: it is judged where the scenario puts
             // the robot, and takes no part in the standoff search.
@@ -100,13 +107,14 @@ pub fn compare(
             )?;
             let points = world_points(&taken.lines, &stand.world_from_base)?;
             let on_faces = points_on_faces(&grids, &points);
-            let covered = covered_fraction(&grids[target], &PointHash::new(&on_faces[target]));
-            let trace = StandoffStep {
-                backing_mm: backing_m * 1e3,
-                border_distance_mm: stand.border_distance_m * 1e3,
-                covered,
-                blocked_scans: taken.blocked,
-            };
+            let trace = target
+                .zip(stand.border_distance_m)
+                .map(|(target, border_m)| StandoffStep {
+                    backing_mm: backing_m * 1e3,
+                    border_distance_mm: border_m * 1e3,
+                    covered: covered_fraction(&grids[target], &PointHash::new(&on_faces[target])),
+                    blocked_scans: taken.blocked,
+                });
             if step == 0 {
                 let header = RunHeader {
                     scenario: scenario.name.clone(),
@@ -149,9 +157,9 @@ pub fn compare(
                     RigResult::new(*rig, &taken, &stand, coverage, &evaluation.report, trace);
                 result.coverage_by_time =
                     coverage_by_time(&grids, &taken.lines, &stand.world_from_base)?;
-                result.standoff_searched = *rig != Rig::Planned;
+                result.standoff_searched &= *rig != Rig::Planned;
                 results.push(result);
-            } else if let Some(result) = results.get_mut(index) {
+            } else if let Some((result, trace)) = results.get_mut(index).zip(trace) {
                 result.standoff_trace.push(trace);
             }
         }
@@ -169,8 +177,8 @@ pub fn compare(
         density_cell_m: DENSITY_CELL_M,
         seen_fraction: SEEN_FRACTION,
         region_m: [spec.region_m.min, spec.region_m.max],
-        standoff_face: spec.standoff.face.to_string(),
-        border: spec.standoff.border.to_string(),
+        standoff_face: standoff.map(|s| s.face.to_string()),
+        border: standoff.map(|s| s.border.to_string()),
         rigs: results,
     };
     observer.finished(&comparison)?;
@@ -185,7 +193,8 @@ fn compare_spec(scenario: &Scenario) -> Result<&CompareSpec> {
             "compare",
             format!(
                 "scenario '{}' has no [compare] table: add one with region_m = {{ min, max }} \
-                 and [compare.standoff] face and border (see scenarios/valley.toml)",
+                 and, where there is a border to keep away from, [compare.standoff] face and \
+                 border (see scenarios/valley.toml)",
                 scenario.name
             ),
         )

@@ -16,6 +16,7 @@ use super::rig::{PlannedScan, SCAN_PERIOD_S};
 use super::scans::{TakenScans, still_line};
 use super::stand::Stand;
 use crate::error::{Error, Result};
+use crate::formats::report::PlannedViews;
 use crate::session::Loaded;
 use crate::truth::MapTruth;
 
@@ -48,6 +49,7 @@ pub fn take_planned(
         body: &body,
         map_from_base: tilt.map_from_base(),
         targets: &targets,
+        sweeps: config.sweeps,
     };
     let budget = ViewBudget {
         budget: Duration::from_secs_f64(config.budget_s),
@@ -67,15 +69,12 @@ pub fn take_planned(
     let mut lines = Vec::new();
     let mut blocked = 0;
     let mut time_s = 0.0;
-    let (_, ended) = map.take_views(
+    let (views, ended) = map.take_views(
         &search,
         parked,
         &budget,
         |view| -> Result<_> {
-            let (from, to) = (last.to_array(), view.joints.to_array());
-            let move_s = (0..3)
-                .map(|i| (to[i] - from[i]).abs() / limits[i].velocity_radps)
-                .fold(0.0, f64::max);
+            let move_s = last.move_time_s(view.joints, &limits);
             last = view.joints;
             time_s += move_s;
             let planned = PlannedScan {
@@ -113,7 +112,7 @@ pub fn take_planned(
         lines,
         blocked,
         time_s,
-        ended: Some(ended.to_string()),
+        planned_views: Some(PlannedViews::new(interest, &views, &ended)),
     })
 }
 

@@ -9,7 +9,7 @@ use super::scans::TakenScans;
 use super::stand::Stand;
 use crate::evaluation::Coverage;
 use crate::formats::NoiseLabel;
-use crate::formats::report::{SensingReport, StairsResult};
+use crate::formats::report::{PlannedViews, SensingReport, StairsResult};
 
 /// The whole comparison.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -32,10 +32,10 @@ pub struct Comparison {
     pub seen_fraction: f64,
     /// The judged region of the world, [min, max], m.
     pub region_m: [[f64; 3]; 2],
-    /// The face the standoff is about.
-    pub standoff_face: String,
-    /// The face whose plane is the border.
-    pub border: String,
+    /// The face the standoff is about; `None` without `[compare.standoff]`.
+    pub standoff_face: Option<String>,
+    /// The face whose plane is the border; `None` without `[compare.standoff]`.
+    pub border: Option<String>,
     /// Each rig, in the order asked.
     pub rigs: Vec<RigResult>,
 }
@@ -83,8 +83,9 @@ pub struct RigResult {
     pub scan_time_s: f64,
     /// Valid points.
     pub points: usize,
-    /// From the border to the robot's front at the scenario's stand, mm.
-    pub border_distance_mm: f64,
+    /// From the border to the robot's front at the scenario's stand, mm; `None` without a
+    /// border.
+    pub border_distance_mm: Option<f64>,
     /// Coverage and density of the region's faces.
     pub coverage: Coverage,
     /// The scenario's reference points.
@@ -99,10 +100,10 @@ pub struct RigResult {
     pub standoff_mm: Option<f64>,
     /// Whether it still saw it at the farthest stand tried (the standoff is at least this).
     pub standoff_at_search_limit: bool,
-    /// Every stand of the search, nearest first.
+    /// Every stand of the search, nearest first (none without a standoff).
     pub standoff_trace: Vec<StandoffStep>,
     /// Whether it took part in the standoff search (the planned arm does not: it plans
-    /// afresh at each stand).
+    /// afresh at each stand; no rig does without `[compare.standoff]`).
     pub standoff_searched: bool,
     /// The region's coverage as its scans went: after each, its end (s of the rig's time)
     /// and the fraction of the exposed grid covered.
@@ -110,6 +111,10 @@ pub struct RigResult {
     /// Why the planned arm stopped taking views; absent for the other rigs.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub ended: Option<String>,
+    /// The planned arm's views (as a planned run's `report.json` has them, its map's
+    /// figures in the judged region); absent for the other rigs.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub planned_views: Option<PlannedViews>,
 }
 
 impl RigResult {
@@ -125,14 +130,15 @@ impl RigResult {
 }
 
 impl RigResult {
-    /// The result of `rig` from its scans at the scenario's stand.
+    /// The result of `rig` from its scans at the scenario's stand, and its first step of
+    /// the standoff search if there is one.
     pub fn new(
         rig: Rig,
         taken: &TakenScans,
         stand: &Stand,
         coverage: Coverage,
         report: &SensingReport,
-        first: StandoffStep,
+        first: Option<StandoffStep>,
     ) -> Self {
         let measured = report.reference_points.iter().map(|r| ReferenceOutcome {
             name: r.row.name.clone(),
@@ -160,17 +166,21 @@ impl RigResult {
             blocked_scans: taken.blocked,
             scan_time_s: taken.time_s,
             points: report.header.points,
-            border_distance_mm: stand.border_distance_m * 1e3,
+            border_distance_mm: stand.border_distance_m.map(|m| m * 1e3),
             coverage,
             reference_points,
             stairs: report.stairs.clone(),
             stairs_tilt_sweep: report.stairs_tilt_sweep.clone(),
             standoff_mm: None,
             standoff_at_search_limit: false,
-            standoff_trace: vec![first],
-            standoff_searched: true,
+            standoff_searched: first.is_some(),
+            standoff_trace: first.into_iter().collect(),
             coverage_by_time: Vec::new(),
-            ended: taken.ended.clone(),
+            ended: taken
+                .planned_views
+                .as_ref()
+                .map(|views| views.ended.clone()),
+            planned_views: taken.planned_views.clone(),
         }
     }
 
@@ -248,16 +258,23 @@ impl Comparison {
     /// The comparison as a printed table: one row per rig, then each face's coverage.
     pub fn table(&self) -> String {
         let mut out = String::new();
+        let standoff = self.standoff_face.as_ref().map_or_else(
+            || "no standoff (no border)".to_owned(),
+            |face| {
+                format!(
+                    "standoff: farthest border distance seeing {face} ({:.0} % of it)",
+                    self.seen_fraction * 100.0
+                )
+            },
+        );
         let _ = writeln!(
             out,
             "{}: coverage on a {:.0} mm grid (a point within {:.0} mm), density in {:.0} mm \
-             cells, standoff: farthest border distance seeing {} ({:.0} % of it)",
+             cells, {standoff}",
             self.scenario,
             self.grid_m * 1e3,
             self.radius_m * 1e3,
             self.density_cell_m * 1e3,
-            self.standoff_face,
-            self.seen_fraction * 100.0
         );
         let _ = writeln!(
             out,
@@ -281,12 +298,18 @@ impl Comparison {
                     format!("{:.2}", d.cv),
                 )
             });
-            let target = rig
-                .coverage
-                .faces
-                .iter()
-                .find(|f| f.face == self.standoff_face)
-                .map_or(0.0, |f| f.covered);
+            let target = self.standoff_face.as_ref().map_or_else(
+                || "-".to_owned(),
+                |target| {
+                    let covered = rig
+                        .coverage
+                        .faces
+                        .iter()
+                        .find(|f| &f.face == target)
+                        .map_or(0.0, |f| f.covered);
+                    format!("{:.1}%", covered * 100.0)
+                },
+            );
             let standoff = match (rig.standoff_mm, rig.standoff_at_search_limit) {
                 _ if !rig.standoff_searched => "-".to_owned(),
                 (Some(mm), false) => format!("{mm:.0}"),
@@ -295,7 +318,7 @@ impl Comparison {
             };
             let _ = writeln!(
                 out,
-                "{:<8} {:>5} {:>7.1} {:>7} {:>7.1}% {:>14} {:>7} {:>7.1}% {:>18} {:>12}",
+                "{:<8} {:>5} {:>7.1} {:>7} {:>7.1}% {:>14} {:>7} {:>8} {:>18} {:>12}",
                 rig.rig.name(),
                 rig.scans,
                 rig.scan_time_s,
@@ -303,7 +326,7 @@ impl Comparison {
                 scene.covered * 100.0,
                 density,
                 cv,
-                target * 100.0,
+                target,
                 rig.references_cell(),
                 standoff
             );

@@ -217,12 +217,7 @@ fn plan_arm(loaded: &Loaded, tilt: &TiltEstimate) -> Result<(Vec<PlannedScan>, u
                 unreachable += 1;
                 continue;
             };
-            let move_s = last.map_or(0.0, |from| {
-                let (from, to) = (from.to_array(), joints.to_array());
-                (0..3)
-                    .map(|i| (to[i] - from[i]).abs() / limits[i].velocity_radps)
-                    .fold(0.0, f64::max)
-            });
+            let move_s = last.map_or(0.0, |from| from.move_time_s(joints, &limits));
             last = Some(joints);
             scans.push(PlannedScan {
                 sweep: index,

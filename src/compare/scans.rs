@@ -12,6 +12,7 @@ use super::rig::{PlannedScan, SCAN_PERIOD_S};
 use super::stand::Stand;
 use crate::error::Result;
 use crate::evaluation::{FaceGrid, PointHash, points_on_faces};
+use crate::formats::report::PlannedViews;
 use crate::formats::{ScanLine, StoredPose, StoredTruth};
 use crate::truth::MapTruth;
 
@@ -25,8 +26,9 @@ pub struct TakenScans {
     pub blocked: usize,
     /// Robot time of moving and scanning, stop-scan-go, s.
     pub time_s: f64,
-    /// Why a planner stopped taking views; `None` for a rig that follows a plan.
-    pub ended: Option<String>,
+    /// The planner's views (scan `i` is view `i`) and why it stopped, as a planned run's
+    /// report gives them; `None` for a rig that follows a plan.
+    pub planned_views: Option<PlannedViews>,
 }
 
 /// Takes `plan` at `stand`: the sensor casts against the scene and the robot's body, with
@@ -65,7 +67,7 @@ pub fn take_scans(
         lines,
         blocked,
         time_s,
-        ended: None,
+        planned_views: None,
     }
 }
 
@@ -106,15 +108,15 @@ pub fn still_line(
 
 /// The region's coverage as `lines` (at `world_from_base`) grow, on `grids`: after each
 /// scan, its end (its stamp and a scan period, s of the rig's time) and the fraction of
-/// the exposed grid points a measured point has come within reach of.
+/// the exposed area whose grid points a measured point has come within reach of.
 pub fn coverage_by_time(
     grids: &[FaceGrid],
     lines: &[ScanLine],
     world_from_base: &Isometry3<f64>,
 ) -> Result<Vec<[f64; 2]>> {
-    let total: usize = grids.iter().map(|grid| grid.points.len()).sum();
+    let total_m2: f64 = grids.iter().map(FaceGrid::area_m2).sum();
     let mut covered: Vec<Vec<bool>> = grids.iter().map(|g| vec![false; g.points.len()]).collect();
-    let mut count = 0usize;
+    let mut covered_m2 = 0.0;
     let mut curve = Vec::with_capacity(lines.len());
     for line in lines {
         let points = world_points(std::slice::from_ref(line), world_from_base)?;
@@ -124,15 +126,20 @@ pub fn coverage_by_time(
                 continue;
             }
             let hash = PointHash::new(on_face);
-            for ((point, _), seen) in grid.points.iter().zip(seen.iter_mut()) {
-                if !*seen && hash.any_near(point) {
+            for (point, seen) in grid.points.iter().zip(seen.iter_mut()) {
+                if !*seen && hash.any_near(&point.point_m) {
                     *seen = true;
-                    count += 1;
+                    covered_m2 += point.area_m2;
                 }
             }
         }
         let end_s = line.stamp_ns as f64 * 1e-9 + SCAN_PERIOD_S;
-        curve.push([end_s, count as f64 / total.max(1) as f64]);
+        let fraction = if total_m2 > 0.0 {
+            covered_m2 / total_m2
+        } else {
+            0.0
+        };
+        curve.push([end_s, fraction]);
     }
     Ok(curve)
 }

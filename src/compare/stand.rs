@@ -23,8 +23,8 @@ pub struct Stand {
     /// base_link in the world, settled.
     pub world_from_base: Isometry3<f64>,
     /// From the robot's front to the border's plane along its heading, m (negative: the
-    /// front overhangs the border).
-    pub border_distance_m: f64,
+    /// front overhangs the border); `None` without a border.
+    pub border_distance_m: Option<f64>,
     /// The scene with the robot's body (base_link and the links fixed to it) added as
     /// boxes: what the sensors cast against.
     pub scene_with_body: crawler_sim::scenario::Scene,
@@ -53,8 +53,9 @@ impl Stand {
 }
 
 /// The robot of `loaded` placed `backing_m` behind the scenario's start along its heading
-/// and left to land; `border` is the face whose plane the distance is measured from.
-pub fn stand_at(loaded: &Loaded, border: &FaceRef, backing_m: f64) -> Result<Stand> {
+/// and left to land; `border`, if any, is the face whose plane the distance is measured
+/// from.
+pub fn stand_at(loaded: &Loaded, border: Option<&FaceRef>, backing_m: f64) -> Result<Stand> {
     let mut scenario = loaded.scenario.clone();
     let yaw = scenario.robot.rpy_deg[2].to_radians();
     scenario.robot.position_m[0] -= backing_m * yaw.cos();
@@ -62,6 +63,29 @@ pub fn stand_at(loaded: &Loaded, border: &FaceRef, backing_m: f64) -> Result<Sta
     let mut world = SimWorld::new(&scenario, &loaded.description)?;
     world.advance(LANDING)?;
     let world_from_base = world.world_from_base();
+    let border_distance_m = border
+        .map(|border| border_distance_m(loaded, &scenario, &world_from_base, border))
+        .transpose()?;
+    let mut scene_with_body = scenario.scene.clone();
+    scene_with_body
+        .boxes
+        .extend(body_boxes(&loaded.description, &world_from_base));
+    Ok(Stand {
+        world,
+        world_from_base,
+        border_distance_m,
+        scene_with_body,
+    })
+}
+
+/// From the front of the robot at `world_from_base` to `border`'s plane along its
+/// heading, m.
+fn border_distance_m(
+    loaded: &Loaded,
+    scenario: &crawler_sim::scenario::Scenario,
+    world_from_base: &Isometry3<f64>,
+    border: &FaceRef,
+) -> Result<f64> {
     let front_m = body_front_m(&loaded.description).ok_or_else(|| {
         Error::format(
             loaded.description.source_name(),
@@ -84,17 +108,7 @@ pub fn stand_at(loaded: &Loaded, border: &FaceRef, backing_m: f64) -> Result<Sta
             format!("'{border}' runs along the robot's heading; the robot never reaches it"),
         ));
     }
-    let border_distance_m = (plane.center_m - front).dot(&plane.normal) / closing;
-    let mut scene_with_body = scenario.scene.clone();
-    scene_with_body
-        .boxes
-        .extend(body_boxes(&loaded.description, &world_from_base));
-    Ok(Stand {
-        world,
-        world_from_base,
-        border_distance_m,
-        scene_with_body,
-    })
+    Ok((plane.center_m - front).dot(&plane.normal) / closing)
 }
 
 /// Each collision shape of the links fixed to base_link, as a box in base_link: centre

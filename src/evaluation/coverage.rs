@@ -4,7 +4,7 @@
 
 use std::collections::HashMap;
 
-use crawler_sim::scenario::{FaceRef, Region, Scenario, SceneFace};
+use crawler_sim::scenario::{CurvedFace, FaceRef, Region, Scenario, SceneFace};
 use nalgebra::{Point3, Vector3};
 use serde::Serialize;
 
@@ -24,53 +24,129 @@ const EXPOSURE_OFFSET_M: f64 = 0.001;
 /// A density cell counts when at least this fraction of it is exposed face.
 const MIN_CELL_EXPOSED: f64 = 0.5;
 
+/// What a face is judged on: its rectangle, or a curved face's triangles.
+#[derive(Debug, Clone)]
+pub enum FaceShape {
+    /// A flat face: a box side, the ground, a planar mesh group or height map.
+    Flat(SceneFace),
+    /// A face on no single plane: a rock, a mound, a curved mesh group.
+    Curved(CurvedFace),
+}
+
+/// One exposed grid point of a face.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct GridPoint {
+    /// Where it is, world, m.
+    pub point_m: Point3<f64>,
+    /// Its density cell: (u, v, 0) cells of a flat face's rectangle, world cubes of a
+    /// curved face.
+    pub cell: (i64, i64, i64),
+    /// The face area it stands for, m² ([`COVERAGE_GRID_M`] squared on a flat face).
+    pub area_m2: f64,
+}
+
 /// One scene face and its exposed grid points inside the region (none for a face wholly
 /// outside it, or buried).
 #[derive(Debug, Clone)]
 pub struct FaceGrid {
-    /// The face, as the scenario names it (`far_block:-x`, `ground`).
+    /// The face, as the scenario names it (`far_block:-x`, `ground`, `mesh:pile_rock3`).
     pub face: FaceRef,
-    /// The face's rectangle in the world.
-    pub rect: SceneFace,
-    /// The exposed grid points, world, m, with their density cell.
-    pub points: Vec<(Point3<f64>, (i64, i64))>,
+    /// Its rectangle or triangles in the world.
+    pub shape: FaceShape,
+    /// The exposed grid points.
+    pub points: Vec<GridPoint>,
 }
 
 impl FaceGrid {
     /// The exposed area the grid stands for, m².
     pub fn area_m2(&self) -> f64 {
-        self.points.len() as f64 * COVERAGE_GRID_M * COVERAGE_GRID_M
+        self.points.iter().fold(0.0, |sum, p| sum + p.area_m2)
+    }
+
+    /// How far `point` lies off the face, m, when it lies over it: off a flat face's
+    /// plane with its foot in the rectangle grown by [`ON_FACE_M`], or from a curved
+    /// face's nearest point.
+    fn offset_m(&self, point: &Point3<f64>) -> Option<f64> {
+        match &self.shape {
+            FaceShape::Flat(rect) => face_offset(rect, point).map(|(off, _, _)| off.abs()),
+            FaceShape::Curved(curved) => Some(curved.distance_m(point)),
+        }
+    }
+
+    /// The density cell `point` (on the face) falls in; `None` off a flat face's
+    /// rectangle.
+    fn cell_of(&self, point: &Point3<f64>) -> Option<(i64, i64, i64)> {
+        match &self.shape {
+            FaceShape::Flat(rect) => face_offset(rect, point).map(|(_, cu, cv)| {
+                (
+                    ((cu + rect.half_u_m) / DENSITY_CELL_M).floor() as i64,
+                    ((cv + rect.half_v_m) / DENSITY_CELL_M).floor() as i64,
+                    0,
+                )
+            }),
+            FaceShape::Curved(_) => Some(cube_cell(point)),
+        }
     }
 }
 
-/// The exposed grids of every face of `scenario`'s scene inside `region`, in the scene's
-/// face order; a face with no exposed area there has an empty grid (it still claims the
+/// The world cube of [`DENSITY_CELL_M`] a curved face's point counts in.
+fn cube_cell(point: &Point3<f64>) -> (i64, i64, i64) {
+    let cell = |c: f64| (c / DENSITY_CELL_M).floor() as i64;
+    (cell(point.x), cell(point.y), cell(point.z))
+}
+
+/// The exposed grids of every face of `scenario`'s scene inside `region`: the flat faces
+/// in the scene's face order, then the curved ones (sampled on their triangles at the
+/// grid's spacing; exposed where either side is free, as a mesh's winding may face
+/// inward); a face with no exposed area there has an empty grid (it still claims the
 /// points measured on it).
 pub fn face_grids(scenario: &Scenario, region: &Region) -> Vec<FaceGrid> {
     let scene = &scenario.scene;
     let free = |p: &Point3<f64>| !scene.is_solid_at(p);
-    scene
-        .face_refs()
-        .into_iter()
-        .filter_map(|face| {
-            let rect = scene.face(&face)?;
-            // A mesh group's rectangle bounds its triangles: only the points on them count.
-            let points = grid_on(&rect, region)
-                .into_iter()
-                .filter(|(p, _)| {
-                    scene.face_contains(&face, p)
-                        && free(&(p + rect.normal.into_inner() * EXPOSURE_OFFSET_M))
-                })
-                .collect::<Vec<_>>();
-            Some(FaceGrid { face, rect, points })
+    let flat = scene.face_refs().into_iter().filter_map(|face| {
+        let rect = scene.face(&face)?;
+        // A mesh group's rectangle bounds its triangles: only the points on them count.
+        let points = grid_on(&rect, region)
+            .into_iter()
+            .filter(|p| {
+                scene.face_contains(&face, &p.point_m)
+                    && free(&(p.point_m + rect.normal.into_inner() * EXPOSURE_OFFSET_M))
+            })
+            .collect::<Vec<_>>();
+        Some(FaceGrid {
+            face,
+            shape: FaceShape::Flat(rect),
+            points,
         })
-        .collect()
+    });
+    let curved = scene.curved_faces().into_iter().map(|(face, curved)| {
+        let points = curved
+            .samples(COVERAGE_GRID_M)
+            .into_iter()
+            .filter(|s| {
+                let p = s.point_m;
+                let out = s.normal.into_inner() * EXPOSURE_OFFSET_M;
+                region.contains(&[p.x, p.y, p.z]) && (free(&(p + out)) || free(&(p - out)))
+            })
+            .map(|s| GridPoint {
+                point_m: s.point_m,
+                cell: cube_cell(&s.point_m),
+                area_m2: s.area_m2,
+            })
+            .collect();
+        FaceGrid {
+            face,
+            shape: FaceShape::Curved(curved),
+            points,
+        }
+    });
+    flat.chain(curved).collect()
 }
 
 /// The grid points of `rect` inside `region`, with their density cells: the grid is
 /// clipped to the region's extent along the face's axes first, so the ground's 200 m face
 /// costs no more than the region.
-fn grid_on(rect: &SceneFace, region: &Region) -> Vec<(Point3<f64>, (i64, i64))> {
+fn grid_on(rect: &SceneFace, region: &Region) -> Vec<GridPoint> {
     let u = rect.u_axis.into_inner();
     let v = rect.normal.cross(&u);
     let corners = (0..8).map(|k| {
@@ -103,7 +179,11 @@ fn grid_on(rect: &SceneFace, region: &Region) -> Vec<(Point3<f64>, (i64, i64))> 
             let cv = -rect.half_v_m + (j as f64 + 0.5) * COVERAGE_GRID_M;
             let point = rect.center_m + u * cu + v * cv;
             if region.contains(&[point.x, point.y, point.z]) {
-                points.push((point, (i / per_cell, j / per_cell)));
+                points.push(GridPoint {
+                    point_m: point,
+                    cell: (i / per_cell, j / per_cell, 0),
+                    area_m2: COVERAGE_GRID_M * COVERAGE_GRID_M,
+                });
             }
         }
     }
@@ -154,8 +234,8 @@ fn cube_of(point: &Point3<f64>) -> (i64, i64, i64) {
 }
 
 /// Each measured point (world, m) given to the face it lies on, in `grids`' order: the
-/// nearest face whose plane is within [`ON_FACE_M`] and whose rectangle (grown by that)
-/// holds its foot. So a point on a wall just above the floor covers the wall, not the
+/// nearest face within [`ON_FACE_M`] (a flat face's plane, with its foot in the rectangle
+/// grown by that; a curved face's triangles). So a point on a wall just above the floor covers the wall, not the
 /// floor along the wall's foot; points on no face (the robot's body, beyond the scene's
 /// faces) are dropped.
 pub fn points_on_faces(grids: &[FaceGrid], points: &[Point3<f64>]) -> Vec<Vec<Point3<f64>>> {
@@ -165,9 +245,9 @@ pub fn points_on_faces(grids: &[FaceGrid], points: &[Point3<f64>]) -> Vec<Vec<Po
             .iter()
             .enumerate()
             .filter_map(|(index, grid)| {
-                face_offset(&grid.rect, point)
-                    .filter(|&(off, _, _)| off.abs() <= ON_FACE_M)
-                    .map(|(off, _, _)| (index, off.abs()))
+                grid.offset_m(point)
+                    .filter(|&off| off <= ON_FACE_M)
+                    .map(|off| (index, off))
             })
             .min_by(|a, b| a.1.total_cmp(&b.1));
         if let Some((index, _)) = nearest {
@@ -193,12 +273,12 @@ pub fn covered_fraction(grid: &FaceGrid, points: &PointHash) -> f64 {
     if grid.points.is_empty() {
         return 0.0;
     }
-    let covered = grid
+    let covered: f64 = grid
         .points
         .iter()
-        .filter(|(p, _)| points.any_near(p))
-        .count();
-    covered as f64 / grid.points.len() as f64
+        .filter(|p| points.any_near(&p.point_m))
+        .fold(0.0, |sum, p| sum + p.area_m2);
+    covered / grid.area_m2()
 }
 
 /// Point density over a face's (or the scene's) cells that hold points, points per m².
@@ -319,34 +399,23 @@ pub fn evaluate_coverage(grids: &[FaceGrid], on_faces: &[Vec<Point3<f64>>]) -> C
 /// Each usable density cell of `grid` (at least half exposed): the points in it and its
 /// exposed area, m².
 fn face_densities(grid: &FaceGrid, points: &[Point3<f64>], cell_area_m2: f64) -> Vec<(usize, f64)> {
-    let mut exposed: HashMap<(i64, i64), usize> = HashMap::new();
-    for (_, cell) in &grid.points {
-        *exposed.entry(*cell).or_default() += 1;
+    let mut exposed: HashMap<(i64, i64, i64), f64> = HashMap::new();
+    for point in &grid.points {
+        *exposed.entry(point.cell).or_default() += point.area_m2;
     }
-    let rect = &grid.rect;
-    let mut counts: HashMap<(i64, i64), usize> = HashMap::new();
+    let mut counts: HashMap<(i64, i64, i64), usize> = HashMap::new();
     for point in points {
-        let Some((_, cu, cv)) = face_offset(rect, point) else {
+        let Some(cell) = grid.cell_of(point) else {
             continue;
         };
-        let cell = (
-            ((cu + rect.half_u_m) / DENSITY_CELL_M).floor() as i64,
-            ((cv + rect.half_v_m) / DENSITY_CELL_M).floor() as i64,
-        );
         if exposed.contains_key(&cell) {
             *counts.entry(cell).or_default() += 1;
         }
     }
-    let grid_area_m2 = COVERAGE_GRID_M * COVERAGE_GRID_M;
     let mut cells: Vec<_> = exposed
         .into_iter()
-        .filter(|&(_, n)| n as f64 * grid_area_m2 >= MIN_CELL_EXPOSED * cell_area_m2)
-        .map(|(cell, n)| {
-            (
-                counts.get(&cell).copied().unwrap_or(0),
-                n as f64 * grid_area_m2,
-            )
-        })
+        .filter(|&(_, area_m2)| area_m2 >= MIN_CELL_EXPOSED * cell_area_m2)
+        .map(|(cell, area_m2)| (counts.get(&cell).copied().unwrap_or(0), area_m2))
         .collect();
     cells.sort_by(|a, b| a.0.cmp(&b.0).then(a.1.total_cmp(&b.1)));
     cells

@@ -14,7 +14,8 @@ mod stairs;
 
 pub use coverage::{
     COVERAGE_GRID_M, COVERAGE_RADIUS_M, Coverage, DENSITY_CELL_M, Density, FaceCoverage, FaceGrid,
-    PointHash, covered_fraction, evaluate_coverage, face_grids, points_on_faces,
+    FaceShape, GridPoint, PointHash, covered_fraction, evaluate_coverage, face_grids,
+    points_on_faces,
 };
 pub use laser_gap::{LASER_GAP_LIMIT_M, laser_gap_warnings};
 pub use mapping::{MappingEvaluation, MethodMap, evaluate_mapping};

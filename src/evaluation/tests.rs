@@ -276,3 +276,60 @@ fn a_mesh_resting_on_a_face_covers_what_it_rests_on() {
         "the slab's exposed top: {slab_top} m^2"
     );
 }
+
+#[test]
+fn a_curved_face_is_judged_on_its_triangles() {
+    // A ridge along y: 0.1 m high at x = 1.0, down to the floor 0.2 m either side; each
+    // slope 0.2236 m across and 0.2 m along y.
+    let text = "name = \"t\"\n[robot]\nurdf = \"../urdf/crawler.urdf\"\n\
+                [[scene.heightmap]]\nname = \"ridge\"\nheights_m = [[0.0, 0.1, 0.0], [0.0, 0.1, 0.0]]\n\
+                size_x_m = 0.4\nsize_y_m = 0.2\ncenter_m = [1.0, 0.0, 0.0]\n";
+    let scenario = inline_scenario(text);
+    let region = crawler_sim::scenario::Region {
+        min: [0.7, -0.2, -0.01],
+        max: [1.3, 0.2, 0.3],
+    };
+    let grids = face_grids(&scenario, &region);
+    let ridge = grids
+        .iter()
+        .find(|g| g.face.to_string() == "heightmap:ridge")
+        .expect("the ridge is judged as a curved face");
+    let slopes_m2 = 2.0 * (0.2f64.powi(2) + 0.1f64.powi(2)).sqrt() * 0.2;
+    assert!(
+        (ridge.area_m2() - slopes_m2).abs() < 1e-6,
+        "ridge area {} m2, its slopes {slopes_m2} m2",
+        ridge.area_m2()
+    );
+    let on_ridge = |lift_m: f64| -> Vec<Point3<f64>> {
+        (0..=100)
+            .flat_map(|i| (0..=50).map(move |j| (i, j)))
+            .map(|(i, j)| {
+                let x = 0.8 + 0.004 * f64::from(i);
+                let z = 0.1 * (1.0 - (x - 1.0).abs() / 0.2);
+                Point3::new(x, -0.1 + 0.004 * f64::from(j), z + lift_m)
+            })
+            .collect()
+    };
+    let index = grids
+        .iter()
+        .position(|g| g.face.to_string() == "heightmap:ridge")
+        .expect("the ridge");
+    let judged = |points: &[Point3<f64>]| {
+        let on_faces = points_on_faces(&grids, points);
+        let coverage = evaluate_coverage(&grids, &on_faces);
+        let ridge = coverage.faces.iter().find(|f| f.face == "heightmap:ridge");
+        (ridge.map_or(0.0, |f| f.covered), on_faces[index].len())
+    };
+    // Only the points along its foot, on the floor as well, may go to the floor instead.
+    let (on, points) = judged(&on_ridge(0.0));
+    assert!(
+        on > 0.99 && points >= 101 * 51 - 2 * 51,
+        "points on it: covered {on}, {points} of {} points given to it",
+        101 * 51
+    );
+    let (off, points) = judged(&on_ridge(0.02));
+    assert!(
+        off == 0.0 && points == 0,
+        "20 mm above it: covered {off}, {points} points given to it"
+    );
+}

@@ -37,6 +37,7 @@ pub(super) fn run_views<O: RunObserver>(
     let plan = ViewPlan {
         interest: &config.region,
         targets: &targets,
+        sweeps: config.sweeps,
         body: &body,
         budget: config.budget(&scenario.sensing.settle, controller.feedback()),
         settle: scenario.sensing.settle,

@@ -209,7 +209,7 @@ fn the_map_score_campaign_ranks_every_map_and_tells_the_odometry_from_the_regist
 
 /// The view planner's safety campaign: 50 planned runs on ten seeded rubble piles within
 /// the arm's reach, five seeded robots of the real profile each; the twin's physics counts
-/// no touch of the arm and the scene in any (measured: none in 50, 8 to 11 views each).
+/// no touch of the arm and the scene in any (measured: none in 50, 8 to 10 views each).
 #[test]
 fn the_planner_never_lets_the_arm_touch_the_rubble_in_fifty_seeded_runs() {
     let dir = temp_files(&[]);

@@ -59,7 +59,7 @@ fn run(experiment: &Experiment, rigs: &[Rig]) -> Comparison {
 fn hand_hits(experiment: &Experiment, rig: Rig) -> Vec<(f64, f64)> {
     let loaded = experiment.loaded();
     let border = crawler_sim::scenario::FaceRef::try_from("wall:-x".to_owned()).expect("face");
-    let stand = stand_at(loaded, &border, 0.0).unwrap_or_else(|err| panic!("{err}"));
+    let stand = stand_at(loaded, Some(&border), 0.0).unwrap_or_else(|err| panic!("{err}"));
     let model = LoadedRig::load(rig, loaded).unwrap_or_else(|err| panic!("{err}"));
     let (plan, unreachable) = model
         .plan(loaded, &stand.tilt())
@@ -168,7 +168,7 @@ fn the_nodding_rig_loses_the_valley_floor_where_its_sight_line_over_the_border_s
     let loaded = experiment.loaded();
     let border =
         crawler_sim::scenario::FaceRef::try_from("near_block:+x".to_owned()).expect("face");
-    let stand = stand_at(loaded, &border, 0.0).unwrap_or_else(|err| panic!("{err}"));
+    let stand = stand_at(loaded, Some(&border), 0.0).unwrap_or_else(|err| panic!("{err}"));
     // The pivot is over the body's front edge: its sight line over the border (x 0.25 m,
     // 0.61 m up) reaches the floor 0.61 / h beyond it per metre back, h the pivot's height
     // over the border; the floor ends at the far wall, x 0.57 m.
@@ -238,6 +238,13 @@ fn the_planned_arm_is_a_rig_whose_coverage_is_followed_in_time() {
     }
     assert!(comparison.table().contains("at equal time"));
     assert!(planned.ended.is_some() && arm.ended.is_none());
+    let views = planned
+        .planned_views
+        .as_ref()
+        .expect("the planned arm's views");
+    assert_eq!(views.views.len(), planned.scans);
+    assert_eq!(Some(&views.ended), planned.ended.as_ref());
+    assert!(arm.planned_views.is_none());
     // Its region of interest is the judged one: it covers the valley floor better than
     // the paper's sweep does.
     let floor = |rig: &crawler_twin::compare::RigResult| {
@@ -258,4 +265,45 @@ fn the_planned_arm_is_a_rig_whose_coverage_is_followed_in_time() {
         .unwrap_or_else(|err| panic!("{err}"));
     let err = compare(&facing_e, &[Rig::Planned], &mut ()).expect_err("no [planner]");
     assert!(err.to_string().contains("[planner]"), "{err}");
+}
+
+/// A scene with no border and faces on no plane: the rubble pile's rocks are judged on
+/// their triangles beside its boxes and the floor, every rig at the robot's stand (no
+/// standoff). The rotating rigs see more of the pile than the paper's 0..40 deg sweep
+/// (measured, seed 0: arm 17.5 %, nodding 31.1 %; the rocks judged: 9 of 10, 0.10 m²).
+#[test]
+fn rubble_rocks_are_judged_on_their_triangles_without_a_standoff() {
+    let rubble = Experiment::load(root().join("scenarios/rubble.toml"))
+        .unwrap_or_else(|err| panic!("{err}"));
+    let comparison = run(&rubble, &[Rig::Arm, Rig::Nodding]);
+    println!("{}", comparison.table());
+    assert!(comparison.standoff_face.is_none() && comparison.border.is_none());
+    assert!(comparison.table().contains("no standoff"));
+    let (arm, nodding) = (&comparison.rigs[0], &comparison.rigs[1]);
+    for rig in [arm, nodding] {
+        assert!(rig.standoff_trace.is_empty() && !rig.standoff_searched);
+        assert_eq!(rig.border_distance_mm, None);
+    }
+    let rocks: Vec<_> = nodding
+        .coverage
+        .faces
+        .iter()
+        .filter(|face| face.face.contains("_rock"))
+        .collect();
+    let rock_area_m2: f64 = rocks.iter().map(|face| face.area_m2).sum();
+    println!("{} rocks judged, {rock_area_m2:.3} m2", rocks.len());
+    assert!(
+        rocks.len() >= 5 && rock_area_m2 > 0.05,
+        "{} rocks, {rock_area_m2} m2",
+        rocks.len()
+    );
+    assert!(
+        rocks.iter().any(|face| face.covered > 0.2),
+        "no rock seen: {rocks:?}"
+    );
+    let (a, n) = (arm.coverage.scene.covered, nodding.coverage.scene.covered);
+    assert!(
+        n > a && (0.1..0.25).contains(&a) && (0.2..0.45).contains(&n),
+        "arm {a}, nodding {n}"
+    );
 }

@@ -56,16 +56,14 @@ fn run(experiment: &Experiment) -> RunOutcome {
 }
 
 /// The issue's goal: the paper's coverage in at most 60 % of its time. On the valley, its
-/// floor and four walls, with the servos' angles read back (the ideal profile), the
-/// planner's views measure as many voxels as the paper's 51-scan sweep in 57 % of the
-/// sweep's time (measured: 1906 voxels by 9.6 s of 16.8 s; its quality sum by 10.2 s, 61 %).
-/// Without angle feedback (the paper's RC servos, the real profile) every move that ends
-/// a joint downwards is two moves, to come from below, and a view costs twice a sweep's
-/// step: within its 20 s budget (60 % of the sweep's 33.3 s) the planner matches the
-/// sweep's quality sum (961.5 against 933.4, by 20.5 s) but not yet its voxels (1347
-/// against 1502; it reaches them by 24.5 s, 74 %, given more time). Through the run
-/// pipeline it keeps to its budget, never lets the arm touch the scene, and reports every
-/// view with what it expected and what it got.
+/// floor and four walls, the planner's views measure as many voxels as the paper's
+/// 51-scan sweep, and as much quality, well within 60 % of the sweep's time: with the
+/// servos' angles read back (the ideal profile) by 9.1 s of 16.8 s (54 %, both); without
+/// angle feedback (the paper's RC servos, the real profile), where every move that ends a
+/// joint downwards is two moves to come from below, by 16.3 s (voxels, 49 %) and 15.1 s
+/// (quality, 45 %) of 33.3 s: there the tilt sweeps it builds step the wrist the way that
+/// needs no such approach. Through the run pipeline it keeps to its budget, never lets
+/// the arm touch the scene, and reports every view with what it expected and what it got.
 #[test]
 fn planned_views_cover_the_valley_in_at_most_60_percent_of_the_paper_s_time() {
     for profile in [ProfileName::Ideal, ProfileName::Real] {
@@ -112,18 +110,11 @@ fn planned_views_cover_the_valley_in_at_most_60_percent_of_the_paper_s_time() {
             Some(&[][..]),
             "{profile:?}: the arm touched the scene"
         );
-        match profile {
-            ProfileName::Ideal => assert!(
-                reached_s <= 0.6 * paper_s,
-                "{profile:?}: the paper's {paper_voxels} voxels by {reached_s:.1} s, its \
-                 sweep took {paper_s:.1} s"
-            ),
-            ProfileName::Real => assert!(
-                planned_s <= 0.65 * paper_s && planned_quality >= 0.95 * paper_quality,
-                "{profile:?}: quality {planned_quality:.1} by {planned_s:.1} s, the paper's \
-                 {paper_quality:.1} by {paper_s:.1} s"
-            ),
-        }
+        assert!(
+            reached_s <= 0.6 * paper_s && quality_s <= 0.6 * paper_s,
+            "{profile:?}: the paper's {paper_voxels} voxels by {reached_s:.1} s and its \
+             quality {paper_quality:.1} by {quality_s:.1} s; its sweep took {paper_s:.1} s"
+        );
         // The robot's own map, as the report gives it, is the one rebuilt from its scans.
         let last = views.views.last().expect("views");
         assert_eq!(last.measured_voxels, planned_voxels);

@@ -51,9 +51,9 @@ impl Recording {
         let mut colours = Vec::new();
         for (face, points) in grids.iter().zip(on_faces) {
             let hash = PointHash::new(points);
-            for (point, _) in &face.points {
-                grid.push(to_f32(point));
-                colours.push(if hash.any_near(point) {
+            for point in &face.points {
+                grid.push(to_f32(&point.point_m));
+                colours.push(if hash.any_near(&point.point_m) {
                     COVERED
                 } else {
                     MISSED

@@ -52,7 +52,9 @@ impl Recording {
                 .with_origins([to_f32(&start)])
                 .with_colors([colors::MEASURED])
                 .with_labels([format!(
-                    "expected {:.1}, got {:.1}",
+                    "{} {}: expected {:.1}, got {:.1}",
+                    view.kind,
+                    view.action,
                     view.view.gain.total(),
                     view.actual_gain
                 )]),

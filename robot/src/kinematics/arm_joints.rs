@@ -1,5 +1,7 @@
 //! Joint angles of the sensor arm.
 
+use super::JointLimit;
+
 /// The three arm joint angles, radians; zero is the arm straight up with the sensor flat,
 /// positive leans forward / pitches the sensor nose-down.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -38,6 +40,17 @@ impl ArmJoints {
     /// Angles in chain order, degrees.
     pub fn to_degrees(self) -> [f64; 3] {
         self.to_array().map(f64::to_degrees)
+    }
+
+    /// How long the move from here to `to` takes, s: its slowest joint at its rated speed
+    /// (`limits`, in chain order), the servos turning together.
+    pub fn move_time_s(self, to: Self, limits: &[JointLimit; 3]) -> f64 {
+        self.to_array()
+            .iter()
+            .zip(to.to_array())
+            .zip(limits)
+            .map(|((from, to), limit)| (to - from).abs() / limit.velocity_radps.max(1e-6))
+            .fold(0.0, f64::max)
     }
 
     /// The largest absolute difference to `other`, rad.

@@ -83,8 +83,14 @@ pub struct CoverageMap {
     /// Per column of voxels (x, y), the lowest layer a beam has reached (freed or
     /// measured), `u32::MAX` for none: what the arm may descend to where it cannot see.
     lowest_seen: Vec<u32>,
+    /// Per layer of voxels (z), how many beams crossed one of its voxels and how many
+    /// ended in one: how often a beam meets a surface at that height, as the scans found.
+    layer_beams: Vec<[u32; 2]>,
     quality: MeasurementQuality,
     prior: SurfacePrior,
+    /// The prior's chance of a surface in one voxel, kept with it: the beams' walks ask
+    /// for it at every unseen voxel.
+    prior_chance: f64,
 }
 
 impl CoverageMap {
@@ -120,8 +126,10 @@ impl CoverageMap {
             },
             cells: vec![Cell::default(); voxels as usize],
             lowest_seen: vec![u32::MAX; dims[0] * dims[1]],
+            layer_beams: vec![[0, 0]; dims[2]],
             quality,
             prior: SurfacePrior::default(),
+            prior_chance: SurfacePrior::default().chance_in(voxel_m),
         })
     }
 
@@ -142,6 +150,7 @@ impl CoverageMap {
 
     /// The same map expecting unseen surfaces by `prior`.
     pub fn with_surface_prior(mut self, prior: SurfacePrior) -> Self {
+        self.prior_chance = prior.chance_in(self.voxel_m());
         self.prior = prior;
         self
     }
@@ -286,7 +295,12 @@ impl CoverageMap {
             let end = origin + ray;
             let direction = ray / range_m;
             let end_voxel = returned.then(|| self.grid.voxel_of(&end)).flatten();
-            let (grid, cells, lowest_seen) = (&self.grid, &mut self.cells, &mut self.lowest_seen);
+            let (grid, cells, lowest_seen, layers) = (
+                &self.grid,
+                &mut self.cells,
+                &mut self.lowest_seen,
+                &mut self.layer_beams,
+            );
             grid.walk(
                 &origin,
                 &direction,
@@ -300,11 +314,13 @@ impl CoverageMap {
                         cell.state = VoxelState::Free;
                     }
                     Self::mark_seen(lowest_seen, grid.dims, voxel);
+                    layers[voxel[2]][0] = layers[voxel[2]][0].saturating_add(1);
                     ControlFlow::Continue(())
                 },
             );
             if let Some(voxel) = end_voxel {
                 let at = self.index(voxel);
+                self.layer_beams[voxel[2]][1] = self.layer_beams[voxel[2]][1].saturating_add(1);
                 self.cells[at].state = VoxelState::Measured;
                 Self::mark_seen(&mut self.lowest_seen, self.grid.dims, voxel);
                 ends.push((voxel, direction, range_m));
@@ -335,6 +351,27 @@ impl CoverageMap {
     pub fn insert_scan(&mut self, scan: &RecordedScan, map_from_base: &Isometry3<f64>) {
         let map_from_laser = map_from_base * scan.base_from_laser;
         self.insert(&map_from_laser, beams_of(scan));
+    }
+
+    /// The chance that the unseen `voxel` holds a surface. Level surfaces (the prior's
+    /// level fraction of them) lie in layers (the map's z is the vertical: floors, treads,
+    /// tops, and the air above them), so their chance is how often the scans' beams met a
+    /// surface in the voxel's layer, from the prior's chance before any beam with the
+    /// weight of one expected surface's worth of crossings; vertical ones cut across
+    /// layers and keep the prior's chance. Beside a measured voxel, at least the prior's
+    /// continuity chance.
+    pub(super) fn surface_chance(&self, voxel: [usize; 3]) -> f64 {
+        let prior = self.prior_chance.max(1e-9);
+        let [crossed, ended] = self.layer_beams.get(voxel[2]).copied().unwrap_or([0, 0]);
+        let in_layer =
+            (f64::from(ended) + 1.0) / (f64::from(crossed) + f64::from(ended) + 1.0 / prior);
+        let level = self.prior.level_fraction.clamp(0.0, 1.0);
+        let learned = level * in_layer + (1.0 - level) * prior;
+        if self.beside_surface(voxel) {
+            self.prior.continuity_chance.max(learned)
+        } else {
+            learned
+        }
     }
 
     /// The surface normal at a measured voxel: the plane fitted to the centres of the

@@ -5,6 +5,7 @@
 use super::coverage_map::{CoverageMap, beams_of};
 use super::region::Region;
 use super::robot_body::RobotBody;
+use super::sweep_choice::SweepConfig;
 use super::view_choice::ViewSearch;
 use super::view_loop::{TakenView, ViewBudget, ViewsEnded};
 use crate::devices::Robot;
@@ -32,6 +33,8 @@ pub struct ViewPlan<'a> {
     pub interest: &'a Region,
     /// The laser poses in base_link it chooses among.
     pub targets: &'a [PlanarPose],
+    /// The sweeps it may build through them.
+    pub sweeps: SweepConfig,
     /// The robot's body, which the arm keeps clear of, and its clearance from what the
     /// scans measured.
     pub body: &'a RobotBody,
@@ -65,6 +68,7 @@ pub fn run_planned(
         body: plan.body,
         map_from_base,
         targets: plan.targets,
+        sweeps: plan.sweeps,
     };
     let (views, ended) = map.take_views(
         &search,

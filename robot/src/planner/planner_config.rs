@@ -9,6 +9,7 @@ use super::error::PlannerError;
 use super::measurement_quality::MeasurementQuality;
 use super::region::Region;
 use super::robot_body::RobotBody;
+use super::sweep_choice::SweepConfig;
 use super::view_choice::ViewCost;
 use super::view_loop::ViewBudget;
 use crate::ConfigError;
@@ -131,6 +132,9 @@ pub struct PlannerConfig {
     /// accuracy, 10 mm).
     #[serde(default = "default_clearance_m")]
     pub clearance_m: f64,
+    /// The sweeps it may build through its best views (`[planner.sweeps]`).
+    #[serde(default)]
+    pub sweeps: SweepConfig,
 }
 
 /// What a planned run works with, made from a `[planner]` table for one robot.
@@ -194,7 +198,7 @@ impl PlannerConfig {
         self.targets
             .poses(0.0)
             .map_err(|err| err.in_table("planner.targets"))?;
-        Ok(())
+        self.sweeps.validate()
     }
 
     /// When the planner stops, and what a view costs under the controller's `settle`

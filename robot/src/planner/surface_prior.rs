@@ -43,16 +43,6 @@ impl SurfacePrior {
         1.0 - (-voxel_m / self.mean_free_path_m.max(1e-9)).exp()
     }
 
-    /// The chance that an unseen voxel of `voxel_m` holds a surface, `beside_surface` when
-    /// a measured voxel touches it.
-    pub fn chance_of(&self, voxel_m: f64, beside_surface: bool) -> f64 {
-        if beside_surface {
-            self.continuity_chance.max(self.chance_in(voxel_m))
-        } else {
-            self.chance_in(voxel_m)
-        }
-    }
-
     /// The expected quality of a reading along the unit `direction` (map frame) meeting an
     /// unseen surface at `range_m`: a level surface's, and a vertical one's averaged over
     /// its azimuth, by their fractions.

@@ -308,6 +308,7 @@ fn views_are_ranked_by_gain_per_second_and_the_pose_just_scanned_from_is_worth_n
         body: &body,
         map_from_base: Isometry3::identity(),
         targets: &targets,
+        sweeps: SweepConfig::default(),
     };
     let scored = map.score_views(&search, start, &cost, 2);
     assert!(
@@ -363,17 +364,9 @@ fn the_surface_prior_expects_level_surfaces_met_from_above_and_walls_met_level()
     assert!((prior.chance_in(0.5) - (1.0 - (-1.0f64).exp())).abs() < 1e-12);
 }
 
-#[test]
-fn the_planner_looks_into_a_trench_within_a_few_views_and_stops_when_nothing_is_left_to_gain() {
-    // The valley of the paper in small: a trench 0.4 m wide and 0.3 m deep across the
-    // robot's way, 0.6 m ahead, is the region of interest; the map covers the robot's
-    // surroundings. The robot's first scan, low and pitched 30 deg down, met the ground
-    // just short of the trench. No level view can see into it; the planner, knowing only
-    // its scans, finds views that do, and stops once the best left is worth under 1
-    // measured surface a second, within a 20 s budget. It expects unseen ground to let its
-    // beams pass (the surface prior's 0.5 m mean free path), so its first views may still
-    // meet the ground short of the trench (measured: 3.1 surfaces of the trench from view
-    // 0, none from view 1, 25.4 from view 2; 19 views, stopped at 0.07 a second).
+/// The planner's views of the trench of the next tests, with `sweeps`: what it took, why
+/// it stopped, and the trench as its map has it then.
+fn trench_views(sweeps: SweepConfig) -> (Vec<TakenView>, ViewsEnded, CoverageCounts) {
     let arm = crawler_arm();
     let top_m = arm.body_top_height_m();
     let ground_m = -0.05;
@@ -416,6 +409,7 @@ fn the_planner_looks_into_a_trench_within_a_few_views_and_stops_when_nothing_is_
         body: &body,
         map_from_base: Isometry3::identity(),
         targets: &targets,
+        sweeps,
     };
     let (taken, ended) = map
         .take_views(
@@ -429,6 +423,24 @@ fn the_planner_looks_into_a_trench_within_a_few_views_and_stops_when_nothing_is_
             |_, _| {},
         )
         .unwrap_or_else(|never| match never {});
+    let counts = map.counts_in(&interest);
+    (taken, ended, counts)
+}
+
+#[test]
+fn the_planner_looks_into_a_trench_within_a_few_views_and_stops_when_nothing_is_left_to_gain() {
+    // The valley of the paper in small: a trench 0.4 m wide and 0.3 m deep across the
+    // robot's way, 0.6 m ahead, is the region of interest; the map covers the robot's
+    // surroundings. The robot's first scan, low and pitched 30 deg down, met the ground
+    // just short of the trench. No level view can see into it; the planner, knowing only
+    // its scans, finds views that do, and stops once the best left is worth under 1
+    // measured surface a second, within a 20 s budget. It expects unseen ground to let its
+    // beams pass (the surface prior's 0.5 m mean free path), so its first views may still
+    // meet the ground short of the trench (measured: 3.1 surfaces of the trench from view
+    // 0, none from view 1, 25.4 from view 2; 19 views, stopped at 0.07 a second). Single
+    // scans only here: sweeps are the next test's.
+    let (taken, ended, counts) = trench_views(SweepConfig::NONE);
+    let top_m = crawler_arm().body_top_height_m();
     for (index, view) in taken.iter().enumerate() {
         println!(
             "view {index}: x {:.2} m, {:.0} mm above the upper surface, pitch {:.0} deg: \
@@ -441,7 +453,6 @@ fn the_planner_looks_into_a_trench_within_a_few_views_and_stops_when_nothing_is_
             view.view.cost.as_secs_f64()
         );
     }
-    let counts = map.counts_in(&interest);
     println!("ended {ended:?}; trench {counts:?}");
     let spent: f64 = taken.iter().map(|view| view.view.cost.as_secs_f64()).sum();
     assert!(spent <= 20.0, "{spent} s");
@@ -461,6 +472,45 @@ fn the_planner_looks_into_a_trench_within_a_few_views_and_stops_when_nothing_is_
     for view in &taken {
         assert!(view.view.target.pitch_rad > 0.1, "a level view: {view:?}");
     }
+}
+
+#[test]
+fn sweeps_through_the_best_views_measure_more_of_the_trench_in_the_same_time() {
+    // The same trench, the planner free to sweep: tilting or lifting the sensor in small
+    // steps through its best views costs a small move and a scan a step, not a new
+    // approach each, and measures more within the 20 s (measured: 326 voxels, quality
+    // 210.1, against 158 and 107.0 with single scans; the budget is spent with views still
+    // worth taking).
+    let (single, _, single_counts) = trench_views(SweepConfig::NONE);
+    let (swept, _, swept_counts) = trench_views(SweepConfig::default());
+    println!("single scans: {single_counts:?}; with sweeps: {swept_counts:?}");
+    let spent: f64 = swept.iter().map(|view| view.view.cost.as_secs_f64()).sum();
+    assert!(spent <= 20.0, "{spent} s");
+    assert!(
+        swept_counts.quality_sum > 1.2 * single_counts.quality_sum,
+        "quality {:.1} with sweeps, {:.1} without",
+        swept_counts.quality_sum,
+        single_counts.quality_sum
+    );
+    // Sweeps were taken, each a run of scans of one action stepping one coordinate.
+    let sweeps: Vec<&[TakenView]> = swept
+        .chunk_by(|a, b| a.action == b.action)
+        .filter(|scans| scans.len() > 1)
+        .collect();
+    assert!(!sweeps.is_empty(), "no sweep taken: {swept:?}");
+    for scans in sweeps {
+        let kind = scans[0].kind;
+        for pair in scans.windows(2) {
+            let (a, b) = (pair[0].view.target, pair[1].view.target);
+            let moved = match kind {
+                ActionKind::TiltSweep => a.x_m == b.x_m && a.z_m == b.z_m,
+                ActionKind::Lift => a.x_m == b.x_m && a.pitch_rad == b.pitch_rad,
+                ActionKind::View => false,
+            };
+            assert!(moved && pair[1].kind == kind, "{kind}: {a:?} then {b:?}");
+        }
+    }
+    assert!(single.iter().all(|view| view.kind == ActionKind::View));
 }
 
 #[test]
@@ -579,6 +629,7 @@ fn the_planner_first_looks_back_under_an_edge_at_the_face_no_other_view_can_see(
         body: &body,
         map_from_base: Isometry3::identity(),
         targets: &targets,
+        sweeps: SweepConfig::default(),
     };
     let budget = ViewBudget {
         budget: std::time::Duration::from_secs(3),
@@ -626,4 +677,59 @@ fn the_planner_first_looks_back_under_an_edge_at_the_face_no_other_view_can_see(
         first.view.target
     );
     assert!(first.actual_gain > 10.0, "{first:?}");
+}
+
+#[test]
+fn level_surfaces_are_expected_in_the_layers_where_the_robot_s_beams_ended() {
+    // A floor 0.3 m under a scan origin, the scan pitched 45 deg down: its beams cross the
+    // air above the floor and end on it. Where they ended (the floor's layer) the planner
+    // expects more level surfaces than before any beam; in the layers they crossed and
+    // never ended in, fewer, down to the vertical half of the prior that layers cannot
+    // tell (measured: floor layer 0.117, air 0.020, the prior 0.039 at 20 mm).
+    let floor: &Scene = &[([-2.0, -2.0, -1.0], [2.0, 2.0, -0.3])];
+    let region = Region {
+        min_m: [-1.0, -1.0, -0.5],
+        max_m: [1.0, 1.0, 0.3],
+    };
+    let mut map = CoverageMap::new(region, 0.02, MeasurementQuality::default())
+        .unwrap_or_else(|err| panic!("{err}"));
+    let prior = map.surface_prior().chance_in(0.02);
+    let voxel = |z_m: f64| {
+        map.grid()
+            .voxel_of(&Point3::new(0.9, 0.9, z_m))
+            .expect("in the map")
+    };
+    let (floor_voxel, air_voxel) = (voxel(-0.31), voxel(-0.1));
+    assert!(
+        (map.surface_chance(air_voxel) - prior).abs() < 1e-12,
+        "before any beam"
+    );
+    let laser = Isometry3::from_parts(
+        Translation3::new(0.0, 0.0, 0.0),
+        UnitQuaternion::from_euler_angles(0.0, 45f64.to_radians(), 0.0),
+    );
+    map.insert(&laser, scan(floor, &laser));
+    let (on_floor, in_air) = (
+        map.surface_chance(floor_voxel),
+        map.surface_chance(air_voxel),
+    );
+    println!("floor layer {on_floor:.3}, air {in_air:.3}, prior {prior:.3}");
+    let vertical = (1.0 - map.surface_prior().level_fraction) * prior;
+    assert!(
+        on_floor > 2.0 * prior,
+        "floor layer {on_floor}, prior {prior}"
+    );
+    assert!(
+        in_air < 0.6 * prior && in_air >= vertical,
+        "air {in_air}, prior {prior}, its vertical part {vertical}"
+    );
+}
+
+#[test]
+fn the_same_views_are_chosen_on_every_run() {
+    // Gains summed in a fixed order: the planner's choices do not depend on a hash seed.
+    let first = trench_views(SweepConfig::default());
+    let second = trench_views(SweepConfig::default());
+    assert_eq!(first.0, second.0);
+    assert_eq!(first.2, second.2);
 }

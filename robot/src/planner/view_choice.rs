@@ -8,6 +8,7 @@ use nalgebra::Isometry3;
 use super::coverage_map::CoverageMap;
 use super::region::Region;
 use super::robot_body::RobotBody;
+use super::sweep_choice::SweepConfig;
 use super::view_gain::{PlanarView, ViewGain};
 use crate::devices::ScanGeometry;
 use crate::kinematics::{ArmJoints, ArmModel, PlanarPose};
@@ -61,14 +62,7 @@ impl ViewCost {
     /// speed, by way of the approach from below without feedback), settle and scan.
     pub fn of(&self, arm: &ArmModel, from: ArmJoints, to: ArmJoints) -> Duration {
         let limits = arm.joint_limits();
-        let move_s = |from: ArmJoints, to: ArmJoints| {
-            (0..3)
-                .map(|i| {
-                    (to.to_array()[i] - from.to_array()[i]).abs()
-                        / limits[i].velocity_radps.max(1e-6)
-                })
-                .fold(0.0, f64::max)
-        };
+        let move_s = |from: ArmJoints, to: ArmJoints| from.move_time_s(to, &limits);
         let via = self
             .approach_overshoot_rad
             .and_then(|overshoot| approach_from_below(Some(from), to, &limits, overshoot));
@@ -81,7 +75,8 @@ impl ViewCost {
 }
 
 /// Where the planner looks for views: the region to measure, the robot's arm and body,
-/// where the robot stands, and the laser poses it may choose among.
+/// where the robot stands, the laser poses it may choose among and the sweeps it may build
+/// through them.
 #[derive(Debug, Clone, Copy)]
 pub struct ViewSearch<'a> {
     /// The region whose surfaces are to be measured, map frame.
@@ -94,6 +89,8 @@ pub struct ViewSearch<'a> {
     pub map_from_base: Isometry3<f64>,
     /// Laser poses in base_link.
     pub targets: &'a [PlanarPose],
+    /// The sweeps it may build through the best of them.
+    pub sweeps: SweepConfig,
 }
 
 /// A view the arm can take, scored.
@@ -107,6 +104,18 @@ pub struct ScoredView {
     pub gain: ViewGain,
     /// What it costs.
     pub cost: Duration,
+}
+
+impl ViewSearch<'_> {
+    /// The scan the laser would take with the arm at `joints`, cast at one beam in
+    /// `step_stride`.
+    pub fn planar_view(&self, joints: ArmJoints, step_stride: u16) -> PlanarView {
+        PlanarView {
+            map_from_laser: self.map_from_base * self.arm.base_from_laser(joints),
+            geometry: ScanGeometry::URG_04LX,
+            step_stride,
+        }
+    }
 }
 
 impl ScoredView {
@@ -133,20 +142,29 @@ impl CoverageMap {
             .iter()
             .filter_map(|&target| {
                 let joints = search.arm.solve(target).ok()?;
-                let view = PlanarView {
-                    map_from_laser: search.map_from_base * search.arm.base_from_laser(joints),
-                    geometry: ScanGeometry::URG_04LX,
-                    step_stride,
-                };
-                Some(ScoredView {
-                    target,
-                    joints,
-                    gain: self.gain_of(&view, search.interest),
-                    cost: cost.of(search.arm, from, joints),
-                })
+                Some(self.score_at(search, from, target, joints, cost, step_stride))
             })
             .collect();
         scored.sort_by(|a, b| b.rate().total_cmp(&a.rate()));
         scored
+    }
+
+    /// The view from `joints` (which put the laser at `target`), for the arm at `from`.
+    pub fn score_at(
+        &self,
+        search: &ViewSearch<'_>,
+        from: ArmJoints,
+        target: PlanarPose,
+        joints: ArmJoints,
+        cost: &ViewCost,
+        step_stride: u16,
+    ) -> ScoredView {
+        let view = search.planar_view(joints, step_stride);
+        ScoredView {
+            target,
+            joints,
+            gain: self.gain_of(&view, search.interest),
+            cost: cost.of(search.arm, from, joints),
+        }
     }
 }

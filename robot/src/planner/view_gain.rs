@@ -2,6 +2,7 @@
 //! beams would reach, each weighted by how well a reading there would measure a surface,
 //! and how much better it would measure the surfaces already seen.
 
+use std::collections::{BTreeMap, HashMap};
 use std::ops::ControlFlow;
 
 use nalgebra::{Isometry3, Point3, Vector3};
@@ -58,6 +59,20 @@ impl ViewGain {
     pub fn total(&self) -> f64 {
         self.unknown_quality + self.quality_gain
     }
+
+    fn add(&mut self, other: &Self) {
+        self.unknown_voxels += other.unknown_voxels;
+        self.unknown_quality += other.unknown_quality;
+        self.quality_gain += other.quality_gain;
+    }
+
+    fn scaled(self, by: f64) -> Self {
+        Self {
+            unknown_voxels: self.unknown_voxels * by,
+            unknown_quality: self.unknown_quality * by,
+            quality_gain: self.quality_gain * by,
+        }
+    }
 }
 
 impl CoverageMap {
@@ -67,22 +82,63 @@ impl CoverageMap {
     /// first measured voxel; it counts what it would measure inside `interest` only, and is
     /// stopped by what lies anywhere in the map.
     pub fn gain_of(&self, view: &PlanarView, interest: &Region) -> ViewGain {
-        let stride = view.step_stride.max(1);
+        let mut gain = ViewGain::default();
+        self.credit_view(view, interest, |_, credit| gain.add(&credit));
+        gain.scaled(f64::from(view.step_stride.max(1)))
+    }
+
+    /// The expected gains of the scans `views` taken one after another (a sweep), each
+    /// the part it adds to those before it: a voxel that several would measure is credited
+    /// once, with the most any of them adds there, to the scans that raise it (the map is
+    /// not updated between them, so what one scan measures stops the next one's beams only
+    /// where the map already does). The parts sum to the sweep's gain; voxels are merged
+    /// in order, so the sums are the same on every run.
+    pub fn gains_of_views(&self, views: &[PlanarView], interest: &Region) -> Vec<ViewGain> {
+        let mut best: BTreeMap<[usize; 3], ViewGain> = BTreeMap::new();
+        views
+            .iter()
+            .map(|view| {
+                let mut this: BTreeMap<[usize; 3], ViewGain> = BTreeMap::new();
+                self.credit_view(view, interest, |voxel, credit| {
+                    this.entry(voxel).or_default().add(&credit);
+                });
+                let mut part = ViewGain::default();
+                for (voxel, credit) in this {
+                    let kept = best.entry(voxel).or_default();
+                    if credit.total() > kept.total() {
+                        part.add(&ViewGain {
+                            unknown_voxels: credit.unknown_voxels - kept.unknown_voxels,
+                            unknown_quality: credit.unknown_quality - kept.unknown_quality,
+                            quality_gain: credit.quality_gain - kept.quality_gain,
+                        });
+                        *kept = credit;
+                    }
+                }
+                part.scaled(f64::from(view.step_stride.max(1)))
+            })
+            .collect()
+    }
+
+    /// Gives `credit` what each cast beam of `view` is expected to add at each voxel of
+    /// the region of `interest` (unscaled by the stride).
+    fn credit_view(
+        &self,
+        view: &PlanarView,
+        interest: &Region,
+        mut credit: impl FnMut([usize; 3], ViewGain),
+    ) {
         let max_range_m = self.cast_range_m(&view.geometry);
         let min_range_m = f64::from(view.geometry.min_range_mm) * 1e-3;
-        let mut gain = ViewGain::default();
         let (origin, directions) = view.beams();
         for direction in directions {
-            let beam = self.beam_gain(&origin, &direction, min_range_m, max_range_m, interest);
-            gain.unknown_voxels += beam.unknown_voxels;
-            gain.unknown_quality += beam.unknown_quality;
-            gain.quality_gain += beam.quality_gain;
-        }
-        let scale = f64::from(stride);
-        ViewGain {
-            unknown_voxels: gain.unknown_voxels * scale,
-            unknown_quality: gain.unknown_quality * scale,
-            quality_gain: gain.quality_gain * scale,
+            self.beam_gain(
+                &origin,
+                &direction,
+                min_range_m,
+                max_range_m,
+                interest,
+                &mut credit,
+            );
         }
     }
 
@@ -92,8 +148,7 @@ impl CoverageMap {
     /// layer, each counted once, weighted by the chance its beam gets there past unseen
     /// surfaces (the prior's).
     pub fn unseen_reach(&self, view: &PlanarView, blocking: &[Point3<f64>]) -> f64 {
-        let mut lowest: std::collections::HashMap<[usize; 2], usize> =
-            std::collections::HashMap::new();
+        let mut lowest: HashMap<[usize; 2], usize> = HashMap::new();
         for point in blocking {
             if let Some([i, j, k]) = self.grid().voxel_of(point) {
                 let layer = lowest.entry([i, j]).or_insert(k);
@@ -104,9 +159,8 @@ impl CoverageMap {
             return 0.0;
         }
         let max_range_m = self.cast_range_m(&view.geometry);
-        let prior = *self.surface_prior();
-        let mut reached: std::collections::HashMap<[usize; 2], f64> =
-            std::collections::HashMap::new();
+        // Ordered, so that the sum is the same on every run.
+        let mut reached: BTreeMap<[usize; 2], f64> = BTreeMap::new();
         let (origin, directions) = view.beams();
         for direction in directions {
             let mut reaches = 1.0;
@@ -120,8 +174,7 @@ impl CoverageMap {
                     match self.cell(voxel).0 {
                         VoxelState::Measured => ControlFlow::Break(()),
                         VoxelState::Unknown => {
-                            reaches *=
-                                1.0 - prior.chance_of(self.voxel_m(), self.beside_surface(voxel));
+                            reaches *= 1.0 - self.surface_chance(voxel);
                             ControlFlow::Continue(())
                         }
                         VoxelState::Free => ControlFlow::Continue(()),
@@ -149,10 +202,10 @@ impl CoverageMap {
         min_range_m: f64,
         max_range_m: f64,
         interest: &Region,
-    ) -> ViewGain {
+        credit: &mut impl FnMut([usize; 3], ViewGain),
+    ) {
         let quality = *self.quality_model();
         let prior = *self.surface_prior();
-        let mut gain = ViewGain::default();
         let mut reaches = 1.0;
         let mut entered_m = 0.0;
         self.grid()
@@ -163,7 +216,7 @@ impl CoverageMap {
                     return ControlFlow::Continue(());
                 }
                 let counts = interest.contains(&self.grid().centre_of(voxel));
-                let surface_chance = prior.chance_of(self.voxel_m(), self.beside_surface(voxel));
+                let surface_chance = self.surface_chance(voxel);
                 match self.cell(voxel) {
                     (VoxelState::Unknown, _) if !counts => {
                         reaches *= 1.0 - surface_chance;
@@ -171,10 +224,16 @@ impl CoverageMap {
                     }
                     (VoxelState::Measured, _) if !counts => ControlFlow::Break(()),
                     (VoxelState::Unknown, _) => {
-                        gain.unknown_voxels += reaches;
-                        gain.unknown_quality += reaches
-                            * surface_chance
-                            * prior.expected_quality(&quality, range_m, direction);
+                        credit(
+                            voxel,
+                            ViewGain {
+                                unknown_voxels: reaches,
+                                unknown_quality: reaches
+                                    * surface_chance
+                                    * prior.expected_quality(&quality, range_m, direction),
+                                quality_gain: 0.0,
+                            },
+                        );
                         reaches *= 1.0 - surface_chance;
                         ControlFlow::Continue(())
                     }
@@ -185,12 +244,17 @@ impl CoverageMap {
                         // reading.
                         let better = self.quality_along(voxel, range_m, direction) - best;
                         if better > MIN_QUALITY_GAIN {
-                            gain.quality_gain += reaches * better;
+                            credit(
+                                voxel,
+                                ViewGain {
+                                    quality_gain: reaches * better,
+                                    ..ViewGain::default()
+                                },
+                            );
                         }
                         ControlFlow::Break(())
                     }
                 }
             });
-        gain
     }
 }

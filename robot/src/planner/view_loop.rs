@@ -7,9 +7,8 @@ use nalgebra::Isometry3;
 
 use super::coverage_map::{Beam, CoverageCounts, CoverageMap};
 use super::robot_body::ArmContact;
+use super::sweep_choice::{ActionKind, ScoredAction, SweepPricing};
 use super::view_choice::{ScoredView, ViewCost, ViewSearch};
-use super::view_gain::PlanarView;
-use crate::devices::ScanGeometry;
 use crate::kinematics::ArmJoints;
 
 /// Least blocking columns per second a clearing view must be expected to see.
@@ -31,12 +30,18 @@ pub struct ViewBudget {
 /// A view the planner took: what it expected and what the scan added.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct TakenView {
-    /// The view as scored.
+    /// The view as scored (in a sweep, its move from the sweep's scan before it, and its
+    /// part of the sweep's gain).
     pub view: ScoredView,
+    /// The mode of the action it is a scan of.
+    pub kind: ActionKind,
+    /// Which action, counted from 0: a sweep's scans share it.
+    pub action: usize,
     /// The measured quality it added in the region of interest (new measured voxels' and
     /// better readings of old ones), measured surfaces.
     pub actual_gain: f64,
-    /// The better views passed over because the arm could not get there safely.
+    /// The better views passed over because the arm could not get there safely (on an
+    /// action's first scan).
     pub unsafe_skipped: usize,
     /// Taken to see space the arm works in that no beam had seen down to, because every
     /// view worth measuring lay where the arm could not yet go (its gain is still what it
@@ -75,10 +80,12 @@ impl std::fmt::Display for ViewsEnded {
 }
 
 impl CoverageMap {
-    /// Takes views of the search's region: each time the best target not yet taken, by
-    /// expected gain per second, that the arm reaches from where it is without touching its body or coming
-    /// nearer than the clearance to a measured surface, while it offers at least the
-    /// budget's threshold and fits the time left. `take` moves the arm there, scans and
+    /// Takes views of the search's region: each time the best action by expected gain per
+    /// second, while it offers at least the budget's threshold and fits the time left: a
+    /// single scan from the best target not yet taken that the arm reaches from where it
+    /// is without touching its body or coming nearer than the clearance to a measured
+    /// surface, or a sweep through one of the best of them (its moves as safe; a sweep
+    /// stops early where what its own scans measured makes its next move unsafe). `take` moves the arm there, scans and
     /// gives the scan's beams with its laser frame in the map, which the map takes in, and
     /// the time the view took (the budget counts what views took, not what they were
     /// expected to); `taken` sees each view with the map after it.
@@ -96,12 +103,22 @@ impl CoverageMap {
         // A pose once scanned from is not taken again: its scan would repeat the last one
         // (to within the sensor's noise, which the map does not average).
         let mut remaining = search.targets.to_vec();
+        // The pose the arm starts at is a view too, for the price of a scan, until the arm
+        // first leaves it.
+        let mut here = Some(from);
         loop {
             let left = ViewSearch {
                 targets: &remaining,
                 ..*search
             };
-            let scored = self.score_views(&left, at, &budget.cost, budget.step_stride);
+            let mut scored = self.score_views(&left, at, &budget.cost, budget.step_stride);
+            if let Some(joints) = here.take() {
+                let target = search.arm.laser_planar(joints);
+                let view =
+                    self.score_at(search, at, target, joints, &budget.cost, budget.step_stride);
+                let place = scored.partition_point(|other| other.rate() >= view.rate());
+                scored.insert(place, view);
+            }
             let mut unsafe_skipped = 0;
             let mut blocking = Vec::new();
             let mut best = None;
@@ -126,7 +143,31 @@ impl CoverageMap {
                     .clearing_view(search, at, &scored, &blocking, budget.step_stride)
                     .map(|view| (view, true));
             }
-            let Some((best, clearing)) = best else {
+            // `scored` is best first: the views worth their time lead it.
+            let worth = scored.partition_point(|view| view.rate() >= budget.min_gain_per_s);
+            let sweep = self
+                .score_sweeps(
+                    search,
+                    at,
+                    &scored[..worth],
+                    &SweepPricing {
+                        cost: &budget.cost,
+                        step_stride: budget.step_stride,
+                        time_left: budget.budget.saturating_sub(spent),
+                    },
+                )
+                .into_iter()
+                .next()
+                .filter(|sweep| sweep.rate() >= budget.min_gain_per_s);
+            let action = match (best, sweep) {
+                (Some((view, false)), Some(sweep)) if sweep.rate() > view.rate() => {
+                    Some((sweep, false))
+                }
+                (Some((view, clearing)), _) => Some((ScoredAction::single(view), clearing)),
+                (None, Some(sweep)) => Some((sweep, false)),
+                (None, None) => None,
+            };
+            let Some((action, clearing)) = action else {
                 let ended = match scored.get(unsafe_skipped) {
                     Some(view) => ViewsEnded::GainTooLow {
                         best_gain_per_s: view.rate(),
@@ -135,25 +176,34 @@ impl CoverageMap {
                 };
                 return Ok((views, ended));
             };
-            if spent + best.cost > budget.budget {
-                return Ok((views, ViewsEnded::BudgetSpent));
+            let index = views.last().map_or(0, |last: &TakenView| last.action + 1);
+            for (step, best) in action.views.iter().enumerate() {
+                // The sweep's own scans may have measured what its next move would near.
+                if step > 0 && self.move_contact(search, at, best.joints).is_some() {
+                    break;
+                }
+                if spent + best.cost > budget.budget {
+                    return Ok((views, ViewsEnded::BudgetSpent));
+                }
+                let before = self.counts_in(search.interest).quality_sum;
+                let (map_from_laser, beams, took) = take(best)?;
+                self.insert(&map_from_laser, beams);
+                spent += took;
+                at = best.joints;
+                remaining.retain(|target| *target != best.target);
+                let counts = self.counts_in(search.interest);
+                let view = TakenView {
+                    view: *best,
+                    kind: action.kind,
+                    action: index,
+                    actual_gain: counts.quality_sum - before,
+                    unsafe_skipped: if step == 0 { unsafe_skipped } else { 0 },
+                    clearing,
+                    counts,
+                };
+                taken(&view, self);
+                views.push(view);
             }
-            let before = self.counts_in(search.interest).quality_sum;
-            let (map_from_laser, beams, took) = take(&best)?;
-            self.insert(&map_from_laser, beams);
-            spent += took;
-            at = best.joints;
-            remaining.retain(|target| *target != best.target);
-            let counts = self.counts_in(search.interest);
-            let view = TakenView {
-                view: best,
-                actual_gain: counts.quality_sum - before,
-                unsafe_skipped,
-                clearing,
-                counts,
-            };
-            taken(&view, self);
-            views.push(view);
         }
     }
 
@@ -171,11 +221,7 @@ impl CoverageMap {
         let mut clearing: Vec<(f64, ScoredView)> = scored
             .iter()
             .map(|view| {
-                let planar = PlanarView {
-                    map_from_laser: search.map_from_base * search.arm.base_from_laser(view.joints),
-                    geometry: ScanGeometry::URG_04LX,
-                    step_stride,
-                };
+                let planar = search.planar_view(view.joints, step_stride);
                 let columns = self.unseen_reach(&planar, blocking);
                 (columns / view.cost.as_secs_f64().max(1e-9), *view)
             })
@@ -189,7 +235,7 @@ impl CoverageMap {
     }
 
     /// What the arm would touch moving from `from` to `to`, as the map knows the scene.
-    fn move_contact(
+    pub(super) fn move_contact(
         &self,
         search: &ViewSearch<'_>,
         from: ArmJoints,

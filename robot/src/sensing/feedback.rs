@@ -31,16 +31,13 @@ pub fn wait_open_loop(
     limits: &[JointLimit; 3],
     config: &SettleConfig,
 ) -> Result<(), DeviceError> {
-    let move_s = (0..3)
-        .map(|i| {
-            let limit = &limits[i];
-            let travel_rad = match from {
-                Some(from) => (to.to_array()[i] - from.to_array()[i]).abs(),
-                None => limit.upper_rad - limit.lower_rad,
-            };
-            travel_rad / limit.velocity_radps.max(1e-6)
-        })
-        .fold(0.0, f64::max);
+    let move_s = match from {
+        Some(from) => from.move_time_s(to, limits),
+        None => limits
+            .iter()
+            .map(|limit| (limit.upper_rad - limit.lower_rad) / limit.velocity_radps.max(1e-6))
+            .fold(0.0, f64::max),
+    };
     robot.wait(Duration::from_secs_f64(move_s + config.open_loop_wait_s))
 }
 

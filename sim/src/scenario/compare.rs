@@ -14,8 +14,10 @@ pub struct CompareSpec {
     /// The axis-aligned box of the world whose scene faces are judged (coverage, density),
     /// m: only face area inside it counts.
     pub region_m: Region,
-    /// How far back each rig still sees what matters.
-    pub standoff: StandoffSpec,
+    /// How far back each rig still sees what matters; without it (a scene with no border
+    /// to keep away from: terrain, rubble) the rigs are judged at the robot's stand only.
+    #[serde(default)]
+    pub standoff: Option<StandoffSpec>,
 }
 
 /// An axis-aligned box of the world, m.
@@ -75,13 +77,16 @@ impl CompareSpec {
                 format!("a corner below compare.region_m.max ({max:?}) on every axis"),
             ));
         }
-        check_face(scene, "compare.standoff.face", &self.standoff.face)?;
-        check_face(scene, "compare.standoff.border", &self.standoff.border)?;
+        let Some(standoff) = &self.standoff else {
+            return Ok(());
+        };
+        check_face(scene, "compare.standoff.face", &standoff.face)?;
+        check_face(scene, "compare.standoff.border", &standoff.border)?;
         let StandoffSpec {
             step_mm,
             max_backing_mm,
             ..
-        } = self.standoff;
+        } = *standoff;
         if !(step_mm.is_finite() && step_mm >= 1.0) {
             return Err(ConfigError::new(
                 "compare.standoff.step_mm",

@@ -7,6 +7,7 @@
 
 mod accelerometer_config;
 mod compare;
+mod curved_face;
 mod error;
 mod experiment;
 mod heightmap;
@@ -34,6 +35,7 @@ use serde::Deserialize;
 pub use accelerometer_config::AccelerometerConfig;
 pub use compare::{CompareSpec, Region, StandoffSpec};
 pub use crawler_robot::sensing::SensingPlan;
+pub use curved_face::{CurvedFace, SurfaceSample};
 pub use error::ScenarioError;
 pub use experiment::{
     DistanceOrigin, FaceRef, PaperRow, ReferenceFaces, ReferenceSpec, StairsSpec,

@@ -181,9 +181,15 @@ fn a_compare_table_is_checked_against_the_scene() {
     let scenario = Scenario::from_toml_str(&good, &inline_source()).expect("valid");
     let spec = scenario.compare.expect("a compare table");
     assert_eq!(
-        (spec.standoff.step_mm, spec.standoff.max_backing_mm),
-        (25.0, 1000.0)
+        spec.standoff
+            .as_ref()
+            .map(|s| (s.step_mm, s.max_backing_mm)),
+        Some((25.0, 1000.0))
     );
+    let no_border =
+        with("[compare]\nregion_m = { min = [0.8, -1.0, 0.0], max = [1.2, 1.0, 1.0] }\n");
+    let scenario = Scenario::from_toml_str(&no_border, &inline_source()).expect("valid");
+    assert_eq!(scenario.compare.expect("a compare table").standoff, None);
     let inverted = error_of(&with(
         "[compare]\nregion_m = { min = [1.2, -1.0, 0.0], max = [0.8, 1.0, 1.0] }\n\
          standoff = { face = \"wall:-x\", border = \"wall:-x\" }\n",

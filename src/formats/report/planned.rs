@@ -1,7 +1,7 @@
 //! The views a planned run (`plan = "auto"`) chose, each with what the planner expected of
 //! it and what its scan added, as the robot's own coverage map measures them.
 
-use crawler_robot::planner::{Region, TakenView, ViewsEnded};
+use crawler_robot::planner::{ActionKind, Region, TakenView, ViewsEnded};
 use serde::{Deserialize, Serialize};
 
 /// A planned run's views and why it stopped.
@@ -24,11 +24,19 @@ pub struct PlannedView {
     pub z_mm: f64,
     /// The laser's pitch in base_link, nose down, deg.
     pub pitch_deg: f64,
-    /// What the planner expected it to add, measured surfaces.
+    /// The mode of the action it is a scan of (`view`, `tilt_sweep`, `lift`).
+    #[serde(default = "single_view")]
+    pub kind: ActionKind,
+    /// Which action, from 0: a sweep's scans share it.
+    #[serde(default)]
+    pub action: usize,
+    /// What the planner expected it to add (in a sweep, its part of the sweep's),
+    /// measured surfaces.
     pub expected_gain: f64,
     /// What its scan added, measured surfaces.
     pub actual_gain: f64,
-    /// What it was expected to cost (move, settle, scan), s.
+    /// What it was expected to cost (move, settle, scan; in a sweep, from the scan before),
+    /// s.
     pub cost_s: f64,
     /// Better views passed over because the arm could not get there safely.
     pub unsafe_skipped: usize,
@@ -39,6 +47,10 @@ pub struct PlannedView {
     pub measured_voxels: usize,
     /// Their summed quality after it, measured surfaces.
     pub quality_sum: f64,
+}
+
+fn single_view() -> ActionKind {
+    ActionKind::View
 }
 
 impl PlannedViews {
@@ -53,6 +65,8 @@ impl PlannedViews {
                     x_mm: taken.view.target.x_m * 1e3,
                     z_mm: taken.view.target.z_m * 1e3,
                     pitch_deg: taken.view.target.pitch_rad.to_degrees(),
+                    kind: taken.kind,
+                    action: taken.action,
                     expected_gain: taken.view.gain.total(),
                     actual_gain: taken.actual_gain,
                     cost_s: taken.view.cost.as_secs_f64(),

@@ -1,0 +1,246 @@
+//! The arm's sensing modes as the planner's actions: besides a single scan, the paper's
+//! tilt sweep (the sensor pitched about its scan origin, sec. IV) and its vertical lift
+//! (the scan origin moved up or down at a fixed pitch), each built through one of the best
+//! single views and scored as a whole, by what its scans together would add per second.
+
+use std::time::Duration;
+
+use serde::{Deserialize, Serialize};
+
+use super::coverage_map::CoverageMap;
+use super::view_choice::{ScoredView, ViewCost, ViewSearch};
+use super::view_gain::PlanarView;
+use crate::ConfigError;
+use crate::kinematics::{ArmJoints, PlanarPose};
+
+/// Which of the arm's modes an action is.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ActionKind {
+    /// One scan from one pose (at pitch 0, the paper's level scan at a height).
+    View,
+    /// Scans stepping the pitch about a fixed scan origin.
+    TiltSweep,
+    /// Scans stepping the scan origin's height at a fixed pitch.
+    Lift,
+}
+
+impl std::fmt::Display for ActionKind {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self {
+            Self::View => "view",
+            Self::TiltSweep => "tilt sweep",
+            Self::Lift => "lift",
+        })
+    }
+}
+
+/// The sweeps the planner may build (`[planner.sweeps]`): through each of the best few
+/// single views, a tilt sweep and a lift each way from it.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct SweepConfig {
+    /// Through how many of the best single views sweeps are built each time; 0 leaves the
+    /// planner to single scans. Default 8.
+    pub expand: usize,
+    /// How far a tilt sweep pitches from the view, deg. Default 15.
+    pub tilt_span_deg: f64,
+    /// Its step, deg. Default 2.5 (at 0.5 m, 22 mm between scan lines: about a voxel).
+    pub tilt_step_deg: f64,
+    /// How far a lift moves the scan origin from the view, mm. Default 100.
+    pub lift_span_mm: f64,
+    /// Its step, mm. Default 25.
+    pub lift_step_mm: f64,
+}
+
+impl Default for SweepConfig {
+    fn default() -> Self {
+        Self {
+            expand: 8,
+            tilt_span_deg: 15.0,
+            tilt_step_deg: 2.5,
+            lift_span_mm: 100.0,
+            lift_step_mm: 25.0,
+        }
+    }
+}
+
+impl SweepConfig {
+    /// Single scans only.
+    pub const NONE: Self = Self {
+        expand: 0,
+        tilt_span_deg: 0.0,
+        tilt_step_deg: 1.0,
+        lift_span_mm: 0.0,
+        lift_step_mm: 1.0,
+    };
+
+    /// Checks every value; the error names the field as the scenario writes it.
+    pub fn validate(&self) -> Result<(), ConfigError> {
+        ConfigError::check_all_positive(&[
+            ("planner.sweeps.tilt_step_deg", self.tilt_step_deg),
+            ("planner.sweeps.lift_step_mm", self.lift_step_mm),
+        ])?;
+        ConfigError::check_non_negative("planner.sweeps.tilt_span_deg", self.tilt_span_deg)?;
+        ConfigError::check_non_negative("planner.sweeps.lift_span_mm", self.lift_span_mm)?;
+        Ok(())
+    }
+
+    /// The poses of the sweeps through `target`, each in its order from `target`: tilting
+    /// up and down, lifting up and down; each stops before its first pose past its span.
+    fn sweeps_through(&self, target: PlanarPose) -> Vec<(ActionKind, Vec<PlanarPose>)> {
+        let steps = |span: f64, step: f64| (span / step + 1e-9).floor() as usize;
+        let tilt_steps = steps(self.tilt_span_deg, self.tilt_step_deg);
+        let lift_steps = steps(self.lift_span_mm, self.lift_step_mm);
+        let mut sweeps = Vec::with_capacity(4);
+        for sign in [1.0, -1.0] {
+            let tilt = (0..=tilt_steps)
+                .map(|i| {
+                    let pitch_rad =
+                        target.pitch_rad + sign * (i as f64 * self.tilt_step_deg).to_radians();
+                    PlanarPose::new(target.x_m, target.z_m, pitch_rad)
+                })
+                .collect();
+            sweeps.push((ActionKind::TiltSweep, tilt));
+            let lift = (0..=lift_steps)
+                .map(|i| {
+                    let z_m = target.z_m + sign * i as f64 * self.lift_step_mm * 1e-3;
+                    PlanarPose::new(target.x_m, z_m, target.pitch_rad)
+                })
+                .collect();
+            sweeps.push((ActionKind::Lift, lift));
+        }
+        sweeps
+    }
+}
+
+/// What a sweep's scans cost and how they are cast, and the time left for them.
+#[derive(Debug, Clone, Copy)]
+pub struct SweepPricing<'a> {
+    /// What a scan costs.
+    pub cost: &'a ViewCost,
+    /// Every this many steps of a scan is cast.
+    pub step_stride: u16,
+    /// The budget left.
+    pub time_left: Duration,
+}
+
+/// A sensing action scored: its scans in order, each with its pose, its move's cost from
+/// the one before and the part of the action's gain it adds.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ScoredAction {
+    /// Which mode.
+    pub kind: ActionKind,
+    /// Its scans.
+    pub views: Vec<ScoredView>,
+}
+
+impl ScoredAction {
+    /// One scan.
+    pub fn single(view: ScoredView) -> Self {
+        Self {
+            kind: ActionKind::View,
+            views: vec![view],
+        }
+    }
+
+    /// What its scans together are expected to add.
+    pub fn gain(&self) -> f64 {
+        self.views.iter().map(|view| view.gain.total()).sum()
+    }
+
+    /// What its scans together cost.
+    pub fn cost(&self) -> Duration {
+        self.views.iter().map(|view| view.cost).sum()
+    }
+
+    /// Expected gain per second.
+    pub fn rate(&self) -> f64 {
+        self.gain() / self.cost().as_secs_f64().max(1e-9)
+    }
+}
+
+impl CoverageMap {
+    /// The sweeps through each of `best` (single views, best first), scored, best first by
+    /// gain per second: each as far as the arm reaches its poses and moves there from
+    /// `from` and between them safely, and its scans fit in `time_left`; one of fewer than
+    /// two scans is dropped.
+    pub fn score_sweeps(
+        &self,
+        search: &ViewSearch<'_>,
+        from: ArmJoints,
+        best: &[ScoredView],
+        pricing: &SweepPricing<'_>,
+    ) -> Vec<ScoredAction> {
+        let mut actions: Vec<ScoredAction> = best
+            .iter()
+            .take(search.sweeps.expand)
+            .flat_map(|view| search.sweeps.sweeps_through(view.target))
+            .filter_map(|(kind, poses)| self.score_sweep(search, from, kind, &poses, pricing))
+            .collect();
+        actions.sort_by(|a, b| b.rate().total_cmp(&a.rate()));
+        actions
+    }
+
+    fn score_sweep(
+        &self,
+        search: &ViewSearch<'_>,
+        from: ArmJoints,
+        kind: ActionKind,
+        poses: &[PlanarPose],
+        pricing: &SweepPricing<'_>,
+    ) -> Option<ScoredAction> {
+        let SweepPricing {
+            cost,
+            step_stride,
+            time_left,
+        } = *pricing;
+        let mut steps: Vec<(PlanarPose, ArmJoints, Duration)> = Vec::with_capacity(poses.len());
+        let mut at = from;
+        let mut spent = Duration::ZERO;
+        for &target in poses {
+            let Ok(joints) = search.arm.solve(target) else {
+                break;
+            };
+            let step_cost = cost.of(search.arm, at, joints);
+            if spent + step_cost > time_left || self.move_contact(search, at, joints).is_some() {
+                break;
+            }
+            spent += step_cost;
+            steps.push((target, joints, step_cost));
+            at = joints;
+        }
+        if steps.len() < 2 {
+            return None;
+        }
+        let planar: Vec<PlanarView> = steps
+            .iter()
+            .map(|&(_, joints, _)| search.planar_view(joints, step_stride))
+            .collect();
+        let gains = self.gains_of_views(&planar, search.interest);
+        let mut views: Vec<ScoredView> = steps
+            .into_iter()
+            .zip(gains)
+            .map(|((target, joints, cost), gain)| ScoredView {
+                target,
+                joints,
+                gain,
+                cost,
+            })
+            .collect();
+        // Only as far as it is worth going: the prefix with the most gain per second (a
+        // sweep's last scans may add nothing its first did not).
+        let (mut gain, mut cost) = (0.0, 0.0);
+        let mut best = (0, f64::NEG_INFINITY);
+        for (index, view) in views.iter().enumerate() {
+            gain += view.gain.total();
+            cost += view.cost.as_secs_f64();
+            let rate = gain / cost.max(1e-9);
+            if index >= 1 && rate > best.1 {
+                best = (index + 1, rate);
+            }
+        }
+        views.truncate(best.0);
+        (views.len() >= 2).then_some(ScoredAction { kind, views })
+    }
+}
