@@ -50,6 +50,7 @@ pub fn take_planned(
         map_from_base: tilt.map_from_base(),
         targets: &targets,
         sweeps: config.sweeps,
+        facing: &config.facing,
     };
     let budget = ViewBudget {
         budget: Duration::from_secs_f64(config.budget_s),

@@ -38,6 +38,7 @@ pub(super) fn run_views<O: RunObserver>(
         interest: &config.region,
         targets: &targets,
         sweeps: config.sweeps,
+        facing: &config.facing,
         body: &body,
         budget: config.budget(&scenario.sensing.settle, controller.feedback()),
         settle: scenario.sensing.settle,

@@ -261,9 +261,24 @@ fn the_planned_arm_is_a_rig_whose_coverage_is_followed_in_time() {
         floor(arm)
     );
 
-    let facing_e = Experiment::load(root().join("scenarios/valley_facing_e.toml"))
-        .unwrap_or_else(|err| panic!("{err}"));
-    let err = compare(&facing_e, &[Rig::Planned], &mut ()).expect_err("no [planner]");
+    // The valley without its [planner] table (and the planner's sub-tables).
+    let path = root().join("scenarios/valley.toml");
+    let text = std::fs::read_to_string(&path).unwrap_or_else(|err| panic!("{err}"));
+    let mut in_planner = false;
+    let unplanned: String = text
+        .lines()
+        .filter(|line| {
+            if line.starts_with('[') {
+                in_planner = line.trim_start_matches('[').starts_with("planner");
+            }
+            !in_planner
+        })
+        .map(|line| format!("{line}\n"))
+        .collect();
+    let unplanned =
+        Experiment::from_toml_str(&unplanned, &path).unwrap_or_else(|err| panic!("{err}"));
+    assert!(unplanned.scenario().planner.is_none());
+    let err = compare(&unplanned, &[Rig::Planned], &mut ()).expect_err("no [planner]");
     assert!(err.to_string().contains("[planner]"), "{err}");
 }
 

@@ -126,3 +126,52 @@ fn planned_views_cover_the_valley_in_at_most_60_percent_of_the_paper_s_time() {
         );
     }
 }
+
+/// Point e's mean signed error on the far wall (the paper's reading there, its most
+/// grazing face), mm, over `seeds` robots of `experiment`.
+fn e_on_far_wall_mm(experiment: &Experiment, seeds: u64) -> f64 {
+    let study = crawler_twin::study::seed_study(experiment, seeds, None)
+        .unwrap_or_else(|err| panic!("{err}"));
+    study
+        .points
+        .iter()
+        .find(|point| point.name == "e")
+        .and_then(|point| point.grazing.as_ref())
+        .and_then(|reading| reading.signed_error_mm.as_ref())
+        .map(|spread| spread.mean)
+        .unwrap_or_else(|| panic!("e not read on its grazing face"))
+}
+
+/// The paper's claim about e (sec. VII, "this error could be improved if the location of
+/// the sensor so that it can face to the right position to the point") put to the planner,
+/// under the sensor's own error (the range shortening at incidence, everything else
+/// exact, the scenario's noise): asked to read e on the far wall (`valley_facing_e.toml`'s
+/// `[[planner.facing]]`), the planner reads it nearer the truth than the same planner
+/// not asked to (by a quarter at least), and at under half the error of the hand-placed
+/// sweep that faces e. Measured, 4 seeds: -9.6, -20.6 and -38.7 mm; over 16, -8.4, -29.3
+/// and -39.3 (docs/planner.md, with the real profile's figures).
+#[test]
+fn asked_to_face_e_the_planner_reads_it_on_the_far_wall_nearer_the_truth() {
+    const SEEDS: u64 = 4;
+    let sensor_only = |plan: &str| {
+        Experiment::load(root().join("scenarios/valley_facing_e.toml"))
+            .and_then(|experiment| experiment.with_profile(ProfileName::Ideal))
+            .and_then(|experiment| experiment.with_field("profile.incidence_bias", true))
+            .and_then(|experiment| experiment.with_field("plan", plan))
+            .unwrap_or_else(|err| panic!("{err}"))
+    };
+    let facing = e_on_far_wall_mm(&sensor_only("auto"), SEEDS);
+    let unasked = sensor_only("auto")
+        .with_field("planner.facing", Vec::<i64>::new())
+        .unwrap_or_else(|err| panic!("{err}"));
+    let unasked = e_on_far_wall_mm(&unasked, SEEDS);
+    let by_hand = e_on_far_wall_mm(&sensor_only("paper"), SEEDS);
+    println!(
+        "e on the far wall, mean of {SEEDS} seeds: facing {facing:.1} mm, the planner not \
+         asked {unasked:.1} mm, the hand-placed sweep {by_hand:.1} mm"
+    );
+    assert!(
+        facing.abs() < 0.75 * unasked.abs() && facing.abs() < 0.5 * by_hand.abs(),
+        "facing {facing:.1} mm, unasked {unasked:.1} mm, by hand {by_hand:.1} mm"
+    );
+}

@@ -204,6 +204,16 @@ impl CoverageMap {
         }
     }
 
+    /// A voxel's best reading so far: its range, m, and its unit direction, map frame
+    /// (zero for a voxel never measured).
+    pub(super) fn best_reading(&self, voxel: [usize; 3]) -> (f64, Vector3<f64>) {
+        let cell = self.cells[self.index(voxel)];
+        (
+            f64::from(cell.range_m),
+            Vector3::from(cell.direction.map(f64::from)),
+        )
+    }
+
     /// The quality of `cell`'s best reading with the surface's normal at `voxel` now.
     fn reading_quality(&self, voxel: [usize; 3], cell: &Cell) -> f64 {
         let direction = Vector3::from(cell.direction.map(f64::from));

@@ -8,6 +8,7 @@
 
 mod coverage_map;
 mod error;
+mod facing;
 mod measurement_quality;
 mod planned_run;
 mod planner_config;
@@ -22,6 +23,7 @@ mod voxel_walk;
 
 pub use coverage_map::{Beam, CoverageCounts, CoverageMap, VoxelState, beams_of};
 pub use error::PlannerError;
+pub use facing::{FacingPoint, facing_poses};
 pub use measurement_quality::MeasurementQuality;
 pub use planned_run::{PlannedRun, ViewPlan, run_planned};
 pub use planner_config::{PlanKind, PlannerConfig, PlannerSetup, TargetGrid};

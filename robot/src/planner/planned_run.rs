@@ -3,6 +3,7 @@
 //! are.
 
 use super::coverage_map::{CoverageMap, beams_of};
+use super::facing::FacingPoint;
 use super::region::Region;
 use super::robot_body::RobotBody;
 use super::sweep_choice::SweepConfig;
@@ -35,6 +36,8 @@ pub struct ViewPlan<'a> {
     pub targets: &'a [PlanarPose],
     /// The sweeps it may build through them.
     pub sweeps: SweepConfig,
+    /// The points it is to read as well as it can.
+    pub facing: &'a [FacingPoint],
     /// The robot's body, which the arm keeps clear of, and its clearance from what the
     /// scans measured.
     pub body: &'a RobotBody,
@@ -69,6 +72,7 @@ pub fn run_planned(
         map_from_base,
         targets: plan.targets,
         sweeps: plan.sweeps,
+        facing: plan.facing,
     };
     let (views, ended) = map.take_views(
         &search,

@@ -6,6 +6,7 @@ use serde::{Deserialize, Serialize};
 
 use super::coverage_map::CoverageMap;
 use super::error::PlannerError;
+use super::facing::FacingPoint;
 use super::measurement_quality::MeasurementQuality;
 use super::region::Region;
 use super::robot_body::RobotBody;
@@ -135,6 +136,10 @@ pub struct PlannerConfig {
     /// The sweeps it may build through its best views (`[planner.sweeps]`).
     #[serde(default)]
     pub sweeps: SweepConfig,
+    /// Points to read as well as the arm can (`[[planner.facing]]`), each worth its
+    /// weight beside the region's surfaces. Default none.
+    #[serde(default)]
+    pub facing: Vec<FacingPoint>,
 }
 
 /// What a planned run works with, made from a `[planner]` table for one robot.
@@ -198,6 +203,9 @@ impl PlannerConfig {
         self.targets
             .poses(0.0)
             .map_err(|err| err.in_table("planner.targets"))?;
+        for (index, point) in self.facing.iter().enumerate() {
+            point.validate(index)?;
+        }
         self.sweeps.validate()
     }
 
@@ -212,10 +220,17 @@ impl PlannerConfig {
         }
     }
 
-    /// The map's box: the region and the targets' scan origins, grown by the margin.
+    /// The map's box: the region, the facing points and the targets' scan origins, grown
+    /// by the margin.
     pub fn map_region(&self, targets: &[PlanarPose]) -> Region {
         let mut min_m = self.region.min_m;
         let mut max_m = self.region.max_m;
+        for point in &self.facing {
+            for axis in 0..3 {
+                min_m[axis] = min_m[axis].min(point.point_m[axis]);
+                max_m[axis] = max_m[axis].max(point.point_m[axis]);
+            }
+        }
         for target in targets {
             for (axis, value) in [(0, target.x_m), (2, target.z_m)] {
                 min_m[axis] = min_m[axis].min(value);

@@ -5,9 +5,11 @@
 
 use std::time::Duration;
 
+use nalgebra::Isometry3;
 use serde::{Deserialize, Serialize};
 
 use super::coverage_map::CoverageMap;
+use super::facing::FacingPoint;
 use super::view_choice::{ScoredView, ViewCost, ViewSearch};
 use super::view_gain::PlanarView;
 use crate::ConfigError;
@@ -23,6 +25,9 @@ pub enum ActionKind {
     TiltSweep,
     /// Scans stepping the scan origin's height at a fixed pitch.
     Lift,
+    /// Scans whose planes pass through a facing point: one, or a lift whose pitch follows
+    /// the point.
+    Facing,
 }
 
 impl std::fmt::Display for ActionKind {
@@ -31,6 +36,7 @@ impl std::fmt::Display for ActionKind {
             Self::View => "view",
             Self::TiltSweep => "tilt sweep",
             Self::Lift => "lift",
+            Self::Facing => "facing",
         })
     }
 }
@@ -112,6 +118,29 @@ impl SweepConfig {
         }
         sweeps
     }
+
+    /// The lifts through `target` (base_link) that keep facing `point`: each scan origin
+    /// stepped up or down from the target's, pitched so its plane passes through the point.
+    fn facing_lifts(
+        &self,
+        target: PlanarPose,
+        point: &FacingPoint,
+        map_from_base: &Isometry3<f64>,
+    ) -> Vec<(ActionKind, Vec<PlanarPose>)> {
+        let steps = (self.lift_span_mm / self.lift_step_mm + 1e-9).floor() as usize;
+        [1.0, -1.0]
+            .into_iter()
+            .map(|sign| {
+                let poses = (0..=steps)
+                    .map_while(|i| {
+                        let z_m = target.z_m + sign * i as f64 * self.lift_step_mm * 1e-3;
+                        point.pose_from(target.x_m, z_m, map_from_base)
+                    })
+                    .collect();
+                (ActionKind::Facing, poses)
+            })
+            .collect()
+    }
 }
 
 /// What a sweep's scans cost and how they are cast, and the time left for them.
@@ -136,10 +165,15 @@ pub struct ScoredAction {
 }
 
 impl ScoredAction {
-    /// One scan.
+    /// One scan: a facing one where it is expected to read a facing point better.
     pub fn single(view: ScoredView) -> Self {
+        let kind = if view.gain.facing_gain > 0.0 {
+            ActionKind::Facing
+        } else {
+            ActionKind::View
+        };
         Self {
-            kind: ActionKind::View,
+            kind,
             views: vec![view],
         }
     }
@@ -175,7 +209,20 @@ impl CoverageMap {
         let mut actions: Vec<ScoredAction> = best
             .iter()
             .take(search.sweeps.expand)
-            .flat_map(|view| search.sweeps.sweeps_through(view.target))
+            .flat_map(|view| {
+                let mut sweeps = search.sweeps.sweeps_through(view.target);
+                let planar = search.planar_view(view.joints, pricing.step_stride);
+                for point in search.facing {
+                    if self.faces(&planar, point) {
+                        sweeps.extend(search.sweeps.facing_lifts(
+                            view.target,
+                            point,
+                            &search.map_from_base,
+                        ));
+                    }
+                }
+                sweeps
+            })
             .filter_map(|(kind, poses)| self.score_sweep(search, from, kind, &poses, pricing))
             .collect();
         actions.sort_by(|a, b| b.rate().total_cmp(&a.rate()));
@@ -218,14 +265,18 @@ impl CoverageMap {
             .map(|&(_, joints, _)| search.planar_view(joints, step_stride))
             .collect();
         let gains = self.gains_of_views(&planar, search.interest);
+        let facing = self.facing_gains(&planar, search.facing);
         let mut views: Vec<ScoredView> = steps
             .into_iter()
-            .zip(gains)
-            .map(|((target, joints, cost), gain)| ScoredView {
-                target,
-                joints,
-                gain,
-                cost,
+            .zip(gains.into_iter().zip(facing))
+            .map(|((target, joints, cost), (mut gain, facing_gain))| {
+                gain.facing_gain = facing_gain;
+                ScoredView {
+                    target,
+                    joints,
+                    gain,
+                    cost,
+                }
             })
             .collect();
         // Only as far as it is worth going: the prefix with the most gain per second (a

@@ -309,6 +309,7 @@ fn views_are_ranked_by_gain_per_second_and_the_pose_just_scanned_from_is_worth_n
         map_from_base: Isometry3::identity(),
         targets: &targets,
         sweeps: SweepConfig::default(),
+        facing: &[],
     };
     let scored = map.score_views(&search, start, &cost, 2);
     assert!(
@@ -366,22 +367,34 @@ fn the_surface_prior_expects_level_surfaces_met_from_above_and_walls_met_level()
 
 /// The planner's views of the trench of the next tests, with `sweeps`: what it took, why
 /// it stopped, and the trench as its map has it then.
-fn trench_views(sweeps: SweepConfig) -> (Vec<TakenView>, ViewsEnded, CoverageCounts) {
+/// The trench's ground level, base_link, m: 0.6 m ahead, 0.4 m wide, 0.3 m deep.
+const TRENCH_GROUND_M: f64 = -0.05;
+
+/// The trench's boxes.
+const TRENCH: &Scene = &[
+    (
+        [-1.0, -2.0, TRENCH_GROUND_M - 0.5],
+        [0.6, 2.0, TRENCH_GROUND_M],
+    ),
+    (
+        [1.0, -2.0, TRENCH_GROUND_M - 0.5],
+        [3.0, 2.0, TRENCH_GROUND_M],
+    ),
+    (
+        [-1.0, -2.0, TRENCH_GROUND_M - 0.5],
+        [3.0, 2.0, TRENCH_GROUND_M - 0.3],
+    ),
+];
+
+/// A robot before the trench after its first scan (the laser 50 mm over its upper surface
+/// at the shoulder, pitched 30 deg down): the map of its surroundings, the arm's joints
+/// there, and the poses the planner chooses among.
+fn before_the_trench() -> (CoverageMap, ArmJoints, Vec<crate::kinematics::PlanarPose>) {
     let arm = crawler_arm();
     let top_m = arm.body_top_height_m();
-    let ground_m = -0.05;
-    let trench: &Scene = &[
-        ([-1.0, -2.0, ground_m - 0.5], [0.6, 2.0, ground_m]),
-        ([1.0, -2.0, ground_m - 0.5], [3.0, 2.0, ground_m]),
-        ([-1.0, -2.0, ground_m - 0.5], [3.0, 2.0, ground_m - 0.3]),
-    ];
     let surroundings = Region {
-        min_m: [0.0, -0.6, ground_m - 0.34],
+        min_m: [0.0, -0.6, TRENCH_GROUND_M - 0.34],
         max_m: [1.6, 0.6, top_m + 0.5],
-    };
-    let interest = Region {
-        min_m: [0.6, -0.4, ground_m - 0.3],
-        max_m: [1.0, 0.4, ground_m],
     };
     let mut map = CoverageMap::new(surroundings, 0.02, MeasurementQuality::default())
         .unwrap_or_else(|err| panic!("{err}"));
@@ -393,9 +406,21 @@ fn trench_views(sweeps: SweepConfig) -> (Vec<TakenView>, ViewsEnded, CoverageCou
         ))
         .unwrap_or_else(|err| panic!("{err}"));
     let first_view = arm.base_from_laser(first);
-    map.insert(&first_view, scan(trench, &first_view));
-    assert_eq!(map.counts_in(&interest).measured, 0, "the trench is unseen");
+    map.insert(&first_view, scan(TRENCH, &first_view));
     let targets = arm_targets(top_m, &[50.0, 100.0, 150.0, 200.0, 250.0, 300.0, 350.0]);
+    (map, first, targets)
+}
+
+/// The planner's views of `interest` in the trench, from `first` over `map`, for 20 s.
+fn trench_planned(
+    map: &mut CoverageMap,
+    first: ArmJoints,
+    targets: &[crate::kinematics::PlanarPose],
+    interest: &Region,
+    sweeps: SweepConfig,
+    facing: &[FacingPoint],
+) -> (Vec<TakenView>, ViewsEnded) {
+    let arm = crawler_arm();
     let budget = ViewBudget {
         budget: std::time::Duration::from_secs(20),
         min_gain_per_s: 1.0,
@@ -404,25 +429,35 @@ fn trench_views(sweeps: SweepConfig) -> (Vec<TakenView>, ViewsEnded, CoverageCou
     };
     let body = crawler_body();
     let search = ViewSearch {
-        interest: &interest,
+        interest,
         arm: &arm,
         body: &body,
         map_from_base: Isometry3::identity(),
-        targets: &targets,
+        targets,
         sweeps,
+        facing,
     };
-    let (taken, ended) = map
-        .take_views(
-            &search,
-            first,
-            &budget,
-            |view| -> Result<_, std::convert::Infallible> {
-                let laser = arm.base_from_laser(view.joints);
-                Ok((laser, scan(trench, &laser), view.cost))
-            },
-            |_, _| {},
-        )
-        .unwrap_or_else(|never| match never {});
+    map.take_views(
+        &search,
+        first,
+        &budget,
+        |view| -> Result<_, std::convert::Infallible> {
+            let laser = arm.base_from_laser(view.joints);
+            Ok((laser, scan(TRENCH, &laser), view.cost))
+        },
+        |_, _| {},
+    )
+    .unwrap_or_else(|never| match never {})
+}
+
+fn trench_views(sweeps: SweepConfig) -> (Vec<TakenView>, ViewsEnded, CoverageCounts) {
+    let interest = Region {
+        min_m: [0.6, -0.4, TRENCH_GROUND_M - 0.3],
+        max_m: [1.0, 0.4, TRENCH_GROUND_M],
+    };
+    let (mut map, first, targets) = before_the_trench();
+    assert_eq!(map.counts_in(&interest).measured, 0, "the trench is unseen");
+    let (taken, ended) = trench_planned(&mut map, first, &targets, &interest, sweeps, &[]);
     let counts = map.counts_in(&interest);
     (taken, ended, counts)
 }
@@ -505,6 +540,7 @@ fn sweeps_through_the_best_views_measure_more_of_the_trench_in_the_same_time() {
             let moved = match kind {
                 ActionKind::TiltSweep => a.x_m == b.x_m && a.z_m == b.z_m,
                 ActionKind::Lift => a.x_m == b.x_m && a.pitch_rad == b.pitch_rad,
+                ActionKind::Facing => a.x_m == b.x_m,
                 ActionKind::View => false,
             };
             assert!(moved && pair[1].kind == kind, "{kind}: {a:?} then {b:?}");
@@ -630,6 +666,7 @@ fn the_planner_first_looks_back_under_an_edge_at_the_face_no_other_view_can_see(
         map_from_base: Isometry3::identity(),
         targets: &targets,
         sweeps: SweepConfig::default(),
+        facing: &[],
     };
     let budget = ViewBudget {
         budget: std::time::Duration::from_secs(3),
@@ -732,4 +769,84 @@ fn the_same_views_are_chosen_on_every_run() {
     let second = trench_views(SweepConfig::default());
     assert_eq!(first.0, second.0);
     assert_eq!(first.2, second.2);
+}
+
+/// The trench, the region of interest its floor's near half, its far wall's foot named
+/// as a facing point (on the wall, normal towards the robot) when `facing` is set: the
+/// views taken, how well the point is read after them, and the best reading of it any
+/// facing pose the arm reaches would give in the true scene.
+fn trench_facing_views(facing: bool) -> (Vec<TakenView>, f64, f64) {
+    let arm = crawler_arm();
+    let interest = Region {
+        min_m: [0.6, -0.4, TRENCH_GROUND_M - 0.32],
+        max_m: [0.8, 0.4, TRENCH_GROUND_M - 0.28],
+    };
+    let point = FacingPoint {
+        point_m: [0.995, 0.0, TRENCH_GROUND_M - 0.27],
+        normal: Some([-1.0, 0.0, 0.0]),
+        weight: 100.0,
+    };
+    let (mut map, first, targets) = before_the_trench();
+    // The best any facing pose could do: its beam to the point meets the true scene
+    // within a voxel of it.
+    let quality = MeasurementQuality::default();
+    let best_possible = facing_poses(&[point], &targets, &Isometry3::identity())
+        .into_iter()
+        .filter_map(|pose| {
+            let joints = arm.solve(pose).ok()?;
+            let origin = arm.base_from_laser(joints) * Point3::origin();
+            let to_point = point.point() - origin;
+            let range_m = cast(TRENCH, &origin, &to_point.normalize(), 5.6)?;
+            ((range_m - to_point.norm()).abs() < 0.02).then(|| {
+                let cos = to_point.normalize().x.abs();
+                quality.of(range_m, cos.acos().to_degrees())
+            })
+        })
+        .fold(0.0, f64::max);
+    let points = if facing { vec![point] } else { Vec::new() };
+    let sweeps = SweepConfig::default();
+    let (taken, _) = trench_planned(&mut map, first, &targets, &interest, sweeps, &points);
+    (taken, map.facing_quality(&point), best_possible)
+}
+
+#[test]
+fn a_named_point_is_read_about_as_well_as_any_pose_that_faces_it_could() {
+    // The region of interest is the near half of a trench's floor; the point to read is
+    // the foot of its far wall, outside the region. Facing it, the planner reads it within
+    // the estimate's margin (0.05) of the best reading any pose facing it from the arm's
+    // scan origins gives in the true scene; without it, only as its views of the floor
+    // happen to cross it.
+    let (faced, facing_quality, best_possible) = trench_facing_views(true);
+    let (plain, plain_quality, _) = trench_facing_views(false);
+    for view in &faced {
+        println!(
+            "{} {}: x {:.2} z {:.2} pitch {:.1}: expected {:.1} (facing {:.1}), got {:.1}",
+            view.kind,
+            view.action,
+            view.view.target.x_m,
+            view.view.target.z_m,
+            view.view.target.pitch_rad.to_degrees(),
+            view.view.gain.total(),
+            view.view.gain.facing_gain,
+            view.actual_gain
+        );
+    }
+    println!(
+        "the point read at quality {facing_quality:.3} in {} scans facing it, {plain_quality:.3} \
+         in {} not; the best facing pose gives {best_possible:.3}",
+        faced.len(),
+        plain.len()
+    );
+    assert!(
+        faced.iter().any(|view| view.view.gain.facing_gain > 0.0),
+        "no view was expected to read the point better"
+    );
+    assert!(
+        facing_quality >= best_possible - 0.05,
+        "{facing_quality:.3} against the best {best_possible:.3}"
+    );
+    assert!(
+        facing_quality > plain_quality + 0.05,
+        "{facing_quality:.3} against {plain_quality:.3}"
+    );
 }

@@ -6,6 +6,7 @@ use std::time::Duration;
 use nalgebra::Isometry3;
 
 use super::coverage_map::CoverageMap;
+use super::facing::FacingPoint;
 use super::region::Region;
 use super::robot_body::RobotBody;
 use super::sweep_choice::SweepConfig;
@@ -91,6 +92,9 @@ pub struct ViewSearch<'a> {
     pub targets: &'a [PlanarPose],
     /// The sweeps it may build through the best of them.
     pub sweeps: SweepConfig,
+    /// The points it is to read as well as it can, each worth its weight; the poses
+    /// facing them are candidates besides `targets`.
+    pub facing: &'a [FacingPoint],
 }
 
 /// A view the arm can take, scored.
@@ -160,10 +164,12 @@ impl CoverageMap {
         step_stride: u16,
     ) -> ScoredView {
         let view = search.planar_view(joints, step_stride);
+        let mut gain = self.gain_of(&view, search.interest);
+        gain.facing_gain = self.facing_gains(&[view], search.facing)[0];
         ScoredView {
             target,
             joints,
-            gain: self.gain_of(&view, search.interest),
+            gain,
             cost: cost.of(search.arm, from, joints),
         }
     }

@@ -12,7 +12,7 @@ use super::region::Region;
 use crate::devices::ScanGeometry;
 
 /// Least improvement of a measured voxel's quality a view is credited with.
-const MIN_QUALITY_GAIN: f64 = 0.05;
+pub(super) const MIN_QUALITY_GAIN: f64 = 0.05;
 
 /// A planar scan as the planner considers it: where its laser frame would be, and which of
 /// the device's steps it casts.
@@ -51,19 +51,23 @@ pub struct ViewGain {
     /// How much better it would measure the measured voxels its beams end on (the new
     /// quality over the best so far, where it is better), summed.
     pub quality_gain: f64,
+    /// What it would add to the facing points, by their weights (measured surfaces):
+    /// their exact beams are cast, not the strided ones.
+    pub facing_gain: f64,
 }
 
 impl ViewGain {
     /// The gain in measured-voxel equivalents: the quality new voxels would be measured at
     /// plus the quality added to voxels measured before.
     pub fn total(&self) -> f64 {
-        self.unknown_quality + self.quality_gain
+        self.unknown_quality + self.quality_gain + self.facing_gain
     }
 
     fn add(&mut self, other: &Self) {
         self.unknown_voxels += other.unknown_voxels;
         self.unknown_quality += other.unknown_quality;
         self.quality_gain += other.quality_gain;
+        self.facing_gain += other.facing_gain;
     }
 
     fn scaled(self, by: f64) -> Self {
@@ -71,6 +75,7 @@ impl ViewGain {
             unknown_voxels: self.unknown_voxels * by,
             unknown_quality: self.unknown_quality * by,
             quality_gain: self.quality_gain * by,
+            facing_gain: self.facing_gain,
         }
     }
 }
@@ -110,6 +115,7 @@ impl CoverageMap {
                             unknown_voxels: credit.unknown_voxels - kept.unknown_voxels,
                             unknown_quality: credit.unknown_quality - kept.unknown_quality,
                             quality_gain: credit.quality_gain - kept.quality_gain,
+                            facing_gain: 0.0,
                         });
                         *kept = credit;
                     }
@@ -171,17 +177,23 @@ impl CoverageMap {
                         let chance = reached.entry([i, j]).or_insert(0.0);
                         *chance = chance.max(reaches);
                     }
-                    match self.cell(voxel).0 {
-                        VoxelState::Measured => ControlFlow::Break(()),
-                        VoxelState::Unknown => {
-                            reaches *= 1.0 - self.surface_chance(voxel);
-                            ControlFlow::Continue(())
-                        }
-                        VoxelState::Free => ControlFlow::Continue(()),
-                    }
+                    self.pass_through(voxel, &mut reaches)
                 });
         }
         reached.values().sum()
+    }
+
+    /// A cast beam at `voxel` on its way: stopped by a measured one, past an unknown one
+    /// with the chance it holds no surface (taken from `reaches`), on through free space.
+    pub(super) fn pass_through(&self, voxel: [usize; 3], reaches: &mut f64) -> ControlFlow<()> {
+        match self.cell(voxel).0 {
+            VoxelState::Measured => ControlFlow::Break(()),
+            VoxelState::Unknown => {
+                *reaches *= 1.0 - self.surface_chance(voxel);
+                ControlFlow::Continue(())
+            }
+            VoxelState::Free => ControlFlow::Continue(()),
+        }
     }
 
     /// How far a cast beam goes: the sensor's range, or the quality model's if shorter.
@@ -232,6 +244,7 @@ impl CoverageMap {
                                     * surface_chance
                                     * prior.expected_quality(&quality, range_m, direction),
                                 quality_gain: 0.0,
+                                facing_gain: 0.0,
                             },
                         );
                         reaches *= 1.0 - surface_chance;

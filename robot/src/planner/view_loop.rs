@@ -6,6 +6,7 @@ use std::time::Duration;
 use nalgebra::Isometry3;
 
 use super::coverage_map::{Beam, CoverageCounts, CoverageMap};
+use super::facing::facing_poses;
 use super::robot_body::ArmContact;
 use super::sweep_choice::{ActionKind, ScoredAction, SweepPricing};
 use super::view_choice::{ScoredView, ViewCost, ViewSearch};
@@ -28,7 +29,7 @@ pub struct ViewBudget {
 }
 
 /// A view the planner took: what it expected and what the scan added.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct TakenView {
     /// The view as scored (in a sweep, its move from the sweep's scan before it, and its
     /// part of the sweep's gain).
@@ -38,8 +39,12 @@ pub struct TakenView {
     /// Which action, counted from 0: a sweep's scans share it.
     pub action: usize,
     /// The measured quality it added in the region of interest (new measured voxels' and
-    /// better readings of old ones), measured surfaces.
+    /// better readings of old ones), and to the facing points by their weights, measured
+    /// surfaces.
     pub actual_gain: f64,
+    /// How well each facing point is read after it (its voxel's best reading's quality),
+    /// in the search's order.
+    pub facing_quality: Vec<f64>,
     /// The better views passed over because the arm could not get there safely (on an
     /// action's first scan).
     pub unsafe_skipped: usize,
@@ -103,6 +108,11 @@ impl CoverageMap {
         // A pose once scanned from is not taken again: its scan would repeat the last one
         // (to within the sensor's noise, which the map does not average).
         let mut remaining = search.targets.to_vec();
+        remaining.extend(facing_poses(
+            search.facing,
+            search.targets,
+            &search.map_from_base,
+        ));
         // The pose the arm starts at is a view too, for the price of a scan, until the arm
         // first leaves it.
         let mut here = Some(from);
@@ -185,18 +195,25 @@ impl CoverageMap {
                 if spent + best.cost > budget.budget {
                     return Ok((views, ViewsEnded::BudgetSpent));
                 }
-                let before = self.counts_in(search.interest).quality_sum;
+                let before =
+                    self.counts_in(search.interest).quality_sum + self.facing_value(search.facing);
                 let (map_from_laser, beams, took) = take(best)?;
                 self.insert(&map_from_laser, beams);
                 spent += took;
                 at = best.joints;
                 remaining.retain(|target| *target != best.target);
                 let counts = self.counts_in(search.interest);
+                let facing_quality = search
+                    .facing
+                    .iter()
+                    .map(|point| self.facing_quality(point))
+                    .collect();
                 let view = TakenView {
                     view: *best,
                     kind: action.kind,
                     action: index,
-                    actual_gain: counts.quality_sum - before,
+                    actual_gain: counts.quality_sum + self.facing_value(search.facing) - before,
+                    facing_quality,
                     unsafe_skipped: if step == 0 { unsafe_skipped } else { 0 },
                     clearing,
                     counts,

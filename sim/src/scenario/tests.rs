@@ -250,4 +250,15 @@ urdf = "../urdf/crawler.urdf"
         "{auto}\n[planner]\nregion = {{ min_m = [0.6, -0.5, -0.6], max_m = [0.2, 0.5, 0.0] }}\nbudget_s = 5\n"
     ));
     assert!(err.contains("planner.region.min_m[0]"), "{err}");
+    // The second of two facing points is bad: its index and field are named.
+    let facing = |bad: &str| {
+        error_of(&format!(
+            "{auto}{planner}budget_s = 5\n[[planner.facing]]\npoint_m = [0.5, 0.0, -0.5]\n\
+             [[planner.facing]]\npoint_m = [0.5, 0.1, -0.5]\n{bad}\n"
+        ))
+    };
+    let err = facing("normal = [0.0, 0.0, 0.0]");
+    assert!(err.contains("planner.facing[1].normal"), "{err}");
+    let err = facing("weight = -1.0");
+    assert!(err.contains("planner.facing[1].weight"), "{err}");
 }

@@ -24,7 +24,7 @@ pub struct PlannedView {
     pub z_mm: f64,
     /// The laser's pitch in base_link, nose down, deg.
     pub pitch_deg: f64,
-    /// The mode of the action it is a scan of (`view`, `tilt_sweep`, `lift`).
+    /// The mode of the action it is a scan of (`view`, `tilt_sweep`, `lift`, `facing`).
     #[serde(default = "single_view")]
     pub kind: ActionKind,
     /// Which action, from 0: a sweep's scans share it.
@@ -47,6 +47,13 @@ pub struct PlannedView {
     pub measured_voxels: usize,
     /// Their summed quality after it, measured surfaces.
     pub quality_sum: f64,
+    /// Of what it was expected to add, the part on the facing points, measured surfaces.
+    #[serde(default)]
+    pub expected_facing_gain: f64,
+    /// How well each of `[[planner.facing]]`'s points is read after it (its best reading's
+    /// quality, 0..1), in the table's order.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub facing_quality: Vec<f64>,
 }
 
 fn single_view() -> ActionKind {
@@ -74,6 +81,8 @@ impl PlannedViews {
                     clearing: taken.clearing,
                     measured_voxels: taken.counts.measured,
                     quality_sum: taken.counts.quality_sum,
+                    expected_facing_gain: taken.view.gain.facing_gain,
+                    facing_quality: taken.facing_quality.clone(),
                 })
                 .collect(),
         }
