@@ -59,6 +59,8 @@ struct Cell {
     direction: [f32; 3],
     /// A measured voxel touches it (of the 26 around it).
     beside_surface: bool,
+    /// The robot's own body fills it (in part): a beam the planner casts stops there.
+    robot_body: bool,
 }
 
 /// How many voxels of the map are in each state, and the measured ones' mean quality.
@@ -202,6 +204,23 @@ impl CoverageMap {
             VoxelState::Measured => (cell.state, self.reading_quality(voxel, &cell)),
             _ => (cell.state, 0.0),
         }
+    }
+
+    /// Marks the voxels holding `points_m` (map frame), which fill the robot's own body
+    /// (its links that do not move with the arm): the planner's beams stop there, as the
+    /// sensor's do on its own deck and tracks.
+    pub fn mark_robot_body(&mut self, points_m: impl IntoIterator<Item = Point3<f64>>) {
+        for point in points_m {
+            if let Some(voxel) = self.grid.voxel_of(&point) {
+                let at = self.grid.index(voxel);
+                self.cells[at].robot_body = true;
+            }
+        }
+    }
+
+    /// Whether the robot's body fills `voxel` (see [`CoverageMap::mark_robot_body`]).
+    pub(super) fn is_robot_body(&self, voxel: [usize; 3]) -> bool {
+        self.cells[self.index(voxel)].robot_body
     }
 
     /// A voxel's best reading so far: its range, m, and its unit direction, map frame

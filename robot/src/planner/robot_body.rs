@@ -116,6 +116,23 @@ impl RobotBody {
         self.clearance_m
     }
 
+    /// Points (base_link) filling the boxes of the links that do not move with the arm, no
+    /// further apart than `spacing_m`: where the robot's own body stops its laser's beams.
+    pub fn fixed_points(&self, spacing_m: f64) -> Vec<Point3<f64>> {
+        let base_from_links = self.poses.base_from_links(ArmJoints::default());
+        let mut points = Vec::new();
+        for part in self.boxes.iter().filter(|part| !part.on_arm) {
+            let Some((_, base_from_link)) =
+                base_from_links.iter().find(|(name, _)| *name == part.link)
+            else {
+                continue;
+            };
+            let base_from_box = base_from_link * part.link_from_box;
+            points.extend(box_lattice(&part.half_m, spacing_m).map(|point| base_from_box * point));
+        }
+        points
+    }
+
     /// What the arm at `joints` would touch: a link of the body, or a measured voxel of
     /// `map` within the clearance of an arm link (the robot at `map_from_base`), or it
     /// would reach, with its clearance, lower than any beam has seen in the column under

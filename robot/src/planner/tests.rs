@@ -514,7 +514,7 @@ fn sweeps_through_the_best_views_measure_more_of_the_trench_in_the_same_time() {
     // The same trench, the planner free to sweep: tilting or lifting the sensor in small
     // steps through its best views costs a small move and a scan a step, not a new
     // approach each, and measures more within the 20 s (measured: 326 voxels, quality
-    // 210.1, against 158 and 107.0 with single scans; the budget is spent with views still
+    // 210.1, against 140 and 91.7 with single scans; the budget is spent with views still
     // worth taking).
     let (single, _, single_counts) = trench_views(SweepConfig::NONE);
     let (swept, _, swept_counts) = trench_views(SweepConfig::default());

@@ -183,9 +183,13 @@ impl CoverageMap {
         reached.values().sum()
     }
 
-    /// A cast beam at `voxel` on its way: stopped by a measured one, past an unknown one
-    /// with the chance it holds no surface (taken from `reaches`), on through free space.
+    /// A cast beam at `voxel` on its way: stopped by the robot's body and by a measured
+    /// voxel, past an unknown one with the chance it holds no surface (taken from
+    /// `reaches`), on through free space.
     pub(super) fn pass_through(&self, voxel: [usize; 3], reaches: &mut f64) -> ControlFlow<()> {
+        if self.is_robot_body(voxel) {
+            return ControlFlow::Break(());
+        }
         match self.cell(voxel).0 {
             VoxelState::Measured => ControlFlow::Break(()),
             VoxelState::Unknown => {
@@ -226,6 +230,9 @@ impl CoverageMap {
                 entered_m = leaves_m;
                 if range_m < min_range_m {
                     return ControlFlow::Continue(());
+                }
+                if self.is_robot_body(voxel) {
+                    return ControlFlow::Break(());
                 }
                 let counts = interest.contains(&self.grid().centre_of(voxel));
                 let surface_chance = self.surface_chance(voxel);

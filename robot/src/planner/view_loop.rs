@@ -15,6 +15,13 @@ use crate::kinematics::ArmJoints;
 /// Least blocking columns per second a clearing view must be expected to see.
 const MIN_CLEARING_PER_S: f64 = 0.5;
 
+/// How many times the best safe view's gain per second a view blocked by unseen space must
+/// offer for a clearing view to be taken before the safe one (a planner setting, measured
+/// with `twin compare`, docs/compare.md: on the cave every view worth much lies beyond the
+/// roof's edge, where no beam has yet been; at 2 the upward stairs lost coverage to
+/// clearing views).
+const CLEARING_WORTH: f64 = 4.0;
+
 /// When the planner stops.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ViewBudget {
@@ -102,6 +109,8 @@ impl CoverageMap {
         mut take: impl FnMut(&ScoredView) -> Result<(Isometry3<f64>, Vec<Beam>, Duration), E>,
         mut taken: impl FnMut(&TakenView, &CoverageMap),
     ) -> Result<(Vec<TakenView>, ViewsEnded), E> {
+        let body = search.body.fixed_points(0.5 * self.voxel_m());
+        self.mark_robot_body(body.iter().map(|point| search.map_from_base * point));
         let mut views = Vec::new();
         let mut spent = Duration::ZERO;
         let mut at = from;
@@ -131,6 +140,7 @@ impl CoverageMap {
             }
             let mut unsafe_skipped = 0;
             let mut blocking = Vec::new();
+            let mut best_blocked_rate: Option<f64> = None;
             let mut best = None;
             for view in &scored {
                 if view.rate() < budget.min_gain_per_s {
@@ -140,6 +150,7 @@ impl CoverageMap {
                     Some(ArmContact::Unseen { point_m, .. }) => {
                         unsafe_skipped += 1;
                         blocking.push(point_m);
+                        best_blocked_rate.get_or_insert(view.rate());
                     }
                     Some(_) => unsafe_skipped += 1,
                     None => {
@@ -148,10 +159,18 @@ impl CoverageMap {
                     }
                 }
             }
-            if best.is_none() && !blocking.is_empty() {
-                best = self
-                    .clearing_view(search, at, &scored, &blocking, budget.step_stride)
-                    .map(|view| (view, true));
+            // Unseen space blocks views worth far more than the best safe one: seeing it
+            // first is worth more than the safe view.
+            let blocked_far_better = match (&best, best_blocked_rate) {
+                (Some((view, _)), Some(blocked)) => blocked > CLEARING_WORTH * view.rate(),
+                _ => false,
+            };
+            if (best.is_none() || blocked_far_better)
+                && !blocking.is_empty()
+                && let Some(view) =
+                    self.clearing_view(search, at, &scored, &blocking, budget.step_stride)
+            {
+                best = Some((view, true));
             }
             // `scored` is best first: the views worth their time lead it.
             let worth = scored.partition_point(|view| view.rate() >= budget.min_gain_per_s);
