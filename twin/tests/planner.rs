@@ -167,6 +167,29 @@ fn asked_to_face_e_the_planner_reads_it_on_the_far_wall_nearer_the_truth_than_by
         .unwrap_or_else(|err| panic!("{err}"));
     let unasked = e_on_far_wall_mm(&unasked, SEEDS);
     let by_hand = e_on_far_wall_mm(&sensor_only("paper"), SEEDS);
+    // The run faces e: an action aimed at it, and e read at its end as well as the arm's
+    // squarest view reads it (at 66 deg from 1.06 m).
+    let run = run(&sensor_only("auto"));
+    let views = run
+        .report
+        .header()
+        .planned_views
+        .clone()
+        .expect("a planned run");
+    let read = views
+        .views
+        .last()
+        .and_then(|view| view.facing_quality.first().copied())
+        .unwrap_or(0.0);
+    println!("e's facing quality at the end of seed 0: {read:.3}");
+    assert!(
+        views
+            .views
+            .iter()
+            .any(|view| view.kind == crawler_robot::planner::ActionKind::Facing),
+        "no facing action"
+    );
+    assert!(read > 0.3, "e read at quality {read:.3}");
     println!(
         "e on the far wall, mean of {SEEDS} seeds: facing {facing:.1} mm, the planner not \
          asked {unasked:.1} mm, the hand-placed sweep {by_hand:.1} mm"

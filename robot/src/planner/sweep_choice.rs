@@ -95,9 +95,8 @@ impl SweepConfig {
     /// The poses of the sweeps through `target`, each in its order from `target`: tilting
     /// up and down, lifting up and down; each stops before its first pose past its span.
     fn sweeps_through(&self, target: PlanarPose) -> Vec<(ActionKind, Vec<PlanarPose>)> {
-        let steps = |span: f64, step: f64| (span / step + 1e-9).floor() as usize;
-        let tilt_steps = steps(self.tilt_span_deg, self.tilt_step_deg);
-        let lift_steps = steps(self.lift_span_mm, self.lift_step_mm);
+        let tilt_steps = steps_within(self.tilt_span_deg, self.tilt_step_deg);
+        let lift_steps = steps_within(self.lift_span_mm, self.lift_step_mm);
         let mut sweeps = Vec::with_capacity(4);
         for sign in [1.0, -1.0] {
             let tilt = (0..=tilt_steps)
@@ -127,7 +126,7 @@ impl SweepConfig {
         point: &FacingPoint,
         map_from_base: &Isometry3<f64>,
     ) -> Vec<(ActionKind, Vec<PlanarPose>)> {
-        let steps = (self.lift_span_mm / self.lift_step_mm + 1e-9).floor() as usize;
+        let steps = steps_within(self.lift_span_mm, self.lift_step_mm);
         [1.0, -1.0]
             .into_iter()
             .map(|sign| {
@@ -141,6 +140,12 @@ impl SweepConfig {
             })
             .collect()
     }
+}
+
+/// How many steps of `step` fit within `span` (a span that is a whole number of steps
+/// included).
+fn steps_within(span: f64, step: f64) -> usize {
+    (span / step + 1e-9).floor() as usize
 }
 
 /// What a sweep's scans cost and how they are cast, and the time left for them.
