@@ -149,8 +149,8 @@ fn e_on_far_wall_mm(experiment: &Experiment, seeds: u64) -> f64 {
 /// exact, the scenario's noise): asked to read e on the far wall (`valley_facing_e.toml`'s
 /// `[[planner.facing]]`), the planner reads it at under half the error of the hand-placed
 /// sweep that faces e. The same planner not asked to face e is printed beside them: where
-/// its views happen to cross e it reads it as well (measured, 4 seeds: facing -7.3 mm,
-/// unasked -4.2, by hand -38.7; docs/planner.md has 16 seeds and the real profile).
+/// its views happen to cross e it reads it as well (measured, 4 seeds: facing -6.1 mm,
+/// unasked -7.1, by hand -38.7; docs/planner.md has 16 seeds and the real profile).
 #[test]
 fn asked_to_face_e_the_planner_reads_it_on_the_far_wall_nearer_the_truth_than_by_hand() {
     const SEEDS: u64 = 4;

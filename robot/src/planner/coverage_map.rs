@@ -2,6 +2,7 @@
 //! seen free (a beam passed through it), or measured (a beam ended in it), and how well
 //! the best reading of a measured voxel measured it.
 
+use std::collections::HashMap;
 use std::ops::ControlFlow;
 
 use nalgebra::{Isometry3, Point3, Vector3};
@@ -27,6 +28,14 @@ const NORMAL_FIT: PlaneFitConfig = PlaneFitConfig {
 /// The URG-04LX's error code for a beam that found nothing: "possibly an object at 22 m",
 /// beyond its range.
 const NOTHING_WITHIN_RANGE: u16 = 0;
+
+/// Where a returned beam ended: its voxel, its point and the surface's normal there (map
+/// frame), as the map has it with the beam's scan in.
+struct BeamEnd {
+    voxel: [usize; 3],
+    point_m: Point3<f64>,
+    normal: Option<Vector3<f64>>,
+}
 
 /// One beam of a scan, in the laser frame.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -297,18 +306,19 @@ impl CoverageMap {
         counts
     }
 
-    /// Adds a scan's readings, its laser frame at `map_from_laser`: each returned beam frees
-    /// the voxels it crossed and measures the one it ended in, at the quality its range and
-    /// its incidence on the surface there give (the surface's normal from the measured
-    /// voxels around it, once every beam of the scan is in); a beam that found nothing
-    /// within the sensor's range frees the voxels along all of it.
+    /// Adds a scan's readings, its laser frame at `map_from_laser`: each returned beam
+    /// measures the voxel it ended in, at the quality its range and its incidence on the
+    /// surface there give (the surface's normal from the measured voxels around it, once
+    /// every beam of the scan is in), and frees the voxels it crossed that the surface it
+    /// met cannot pass through (see [`CoverageMap::may_hold_end_surface`]); a beam that
+    /// found nothing within the sensor's range frees the voxels along all of it.
     pub fn insert(
         &mut self,
         map_from_laser: &Isometry3<f64>,
         beams: impl IntoIterator<Item = Beam>,
     ) {
         let origin = map_from_laser * Point3::origin();
-        let mut ends: Vec<([usize; 3], Vector3<f64>, f64)> = Vec::new();
+        let mut rays: Vec<(Vector3<f64>, f64, Option<[usize; 3]>)> = Vec::new();
         for beam in beams {
             let (ray, returned) = match beam {
                 Beam::Return(point) => (map_from_laser * point - origin, true),
@@ -321,9 +331,26 @@ impl CoverageMap {
             if !(range_m.is_finite() && range_m > 0.0) {
                 continue;
             }
-            let end = origin + ray;
-            let direction = ray / range_m;
-            let end_voxel = returned.then(|| self.grid.voxel_of(&end)).flatten();
+            let end_voxel = returned
+                .then(|| self.grid.voxel_of(&(origin + ray)))
+                .flatten();
+            if let Some(voxel) = end_voxel {
+                let at = self.index(voxel);
+                self.layer_beams[voxel[2]][1] = self.layer_beams[voxel[2]][1].saturating_add(1);
+                self.cells[at].state = VoxelState::Measured;
+                Self::mark_seen(&mut self.lowest_seen, self.grid.dims, voxel);
+            }
+            rays.push((ray / range_m, range_m, end_voxel));
+        }
+        let mut normals: HashMap<[usize; 3], Option<Vector3<f64>>> = HashMap::new();
+        for &(direction, range_m, end_voxel) in &rays {
+            let end = end_voxel.map(|voxel| BeamEnd {
+                voxel,
+                point_m: origin + direction * range_m,
+                normal: *normals
+                    .entry(voxel)
+                    .or_insert_with(|| self.normal_at(voxel)),
+            });
             let (grid, cells, lowest_seen, layers) = (
                 &self.grid,
                 &mut self.cells,
@@ -335,8 +362,13 @@ impl CoverageMap {
                 &direction,
                 range_m,
                 |voxel, _| -> ControlFlow<()> {
-                    if Some(voxel) == end_voxel {
-                        return ControlFlow::Break(());
+                    if let Some(end) = &end {
+                        if voxel == end.voxel {
+                            return ControlFlow::Break(());
+                        }
+                        if Self::may_hold_end_surface(grid, voxel, end) {
+                            return ControlFlow::Continue(());
+                        }
                     }
                     let cell = &mut cells[grid.index(voxel)];
                     if cell.state == VoxelState::Unknown {
@@ -347,21 +379,15 @@ impl CoverageMap {
                     ControlFlow::Continue(())
                 },
             );
-            if let Some(voxel) = end_voxel {
-                let at = self.index(voxel);
-                self.layer_beams[voxel[2]][1] = self.layer_beams[voxel[2]][1].saturating_add(1);
-                self.cells[at].state = VoxelState::Measured;
-                Self::mark_seen(&mut self.lowest_seen, self.grid.dims, voxel);
-                ends.push((voxel, direction, range_m));
-            }
         }
-        for (voxel, _, _) in &ends {
-            for near in self.grid.neighbours(*voxel, 1) {
+        for voxel in rays.iter().filter_map(|ray| ray.2) {
+            for near in self.grid.neighbours(voxel, 1) {
                 let at = self.grid.index(near);
                 self.cells[at].beside_surface = true;
             }
         }
-        for (voxel, direction, range_m) in ends {
+        for (direction, range_m, end_voxel) in rays {
+            let Some(voxel) = end_voxel else { continue };
             let at = self.index(voxel);
             let cell = self.cells[at];
             let better = cell.range_m == 0.0
@@ -373,6 +399,23 @@ impl CoverageMap {
                     [direction.x, direction.y, direction.z].map(|c| c as f32);
             }
         }
+    }
+
+    /// Whether the surface a beam met at `end_m` (in `end_voxel`, its normal `normal` as
+    /// the map has it) may pass through `voxel`, which the beam crossed on its way: then
+    /// the beam does not free it. A beam that meets a surface at a grazing angle runs
+    /// within a voxel of it for several voxels before it ends (at 67 deg, 2.5 voxels);
+    /// freeing them would leave the surface there unmeasured and no longer expected. The
+    /// surface's plane passes through the voxel's cube when the centre lies within half an
+    /// edge times the normal's summed components of it. Without a normal (too few
+    /// measured voxels around the end yet) nothing is kept: keeping the voxels before
+    /// every end would leave the air before each surface unknown, and a view that saw it
+    /// worth seeing again.
+    fn may_hold_end_surface(grid: &Grid, voxel: [usize; 3], end: &BeamEnd) -> bool {
+        end.normal.is_some_and(|normal| {
+            let offset_m = normal.dot(&(grid.centre_of(voxel) - end.point_m)).abs();
+            offset_m <= 0.5 * grid.voxel_m * normal.abs().sum()
+        })
     }
 
     /// Adds a recorded scan placed at `map_from_base` (its odometry's or the mapper's):

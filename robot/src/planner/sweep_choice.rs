@@ -53,6 +53,13 @@ pub struct SweepConfig {
     pub tilt_span_deg: f64,
     /// Its step, deg. Default 2.5 (at 0.5 m, 22 mm between scan lines: about a voxel).
     pub tilt_step_deg: f64,
+    /// How far a fine tilt sweep pitches from the view, deg; 0 builds none. Default 5.
+    pub fine_tilt_span_deg: f64,
+    /// Its step, deg. Default 0.5: on a surface met far off and at a grazing angle (the
+    /// upward stairs' treads from 1.2 m at 67 deg), the tilt sweep's lines land 130 mm
+    /// apart, the fine one's 27 mm, about a voxel; which is worth its time the gain
+    /// decides.
+    pub fine_tilt_step_deg: f64,
     /// How far a lift moves the scan origin from the view, mm. Default 100.
     pub lift_span_mm: f64,
     /// Its step, mm. Default 25.
@@ -65,6 +72,8 @@ impl Default for SweepConfig {
             expand: 8,
             tilt_span_deg: 15.0,
             tilt_step_deg: 2.5,
+            fine_tilt_span_deg: 5.0,
+            fine_tilt_step_deg: 0.5,
             lift_span_mm: 100.0,
             lift_step_mm: 25.0,
         }
@@ -77,6 +86,8 @@ impl SweepConfig {
         expand: 0,
         tilt_span_deg: 0.0,
         tilt_step_deg: 1.0,
+        fine_tilt_span_deg: 0.0,
+        fine_tilt_step_deg: 1.0,
         lift_span_mm: 0.0,
         lift_step_mm: 1.0,
     };
@@ -85,28 +96,43 @@ impl SweepConfig {
     pub fn validate(&self) -> Result<(), ConfigError> {
         ConfigError::check_all_positive(&[
             ("planner.sweeps.tilt_step_deg", self.tilt_step_deg),
+            ("planner.sweeps.fine_tilt_step_deg", self.fine_tilt_step_deg),
             ("planner.sweeps.lift_step_mm", self.lift_step_mm),
         ])?;
         ConfigError::check_non_negative("planner.sweeps.tilt_span_deg", self.tilt_span_deg)?;
+        ConfigError::check_non_negative(
+            "planner.sweeps.fine_tilt_span_deg",
+            self.fine_tilt_span_deg,
+        )?;
         ConfigError::check_non_negative("planner.sweeps.lift_span_mm", self.lift_span_mm)?;
         Ok(())
     }
 
     /// The poses of the sweeps through `target`, each in its order from `target`: tilting
-    /// up and down, lifting up and down; each stops before its first pose past its span.
+    /// up and down, finely and coarsely, lifting up and down; each stops before its first
+    /// pose past its span, and one of no step is left out.
     fn sweeps_through(&self, target: PlanarPose) -> Vec<(ActionKind, Vec<PlanarPose>)> {
-        let tilt_steps = steps_within(self.tilt_span_deg, self.tilt_step_deg);
+        let tilts = [
+            (self.tilt_span_deg, self.tilt_step_deg),
+            (self.fine_tilt_span_deg, self.fine_tilt_step_deg),
+        ];
         let lift_steps = steps_within(self.lift_span_mm, self.lift_step_mm);
-        let mut sweeps = Vec::with_capacity(4);
+        let mut sweeps = Vec::with_capacity(6);
         for sign in [1.0, -1.0] {
-            let tilt = (0..=tilt_steps)
-                .map(|i| {
-                    let pitch_rad =
-                        target.pitch_rad + sign * (i as f64 * self.tilt_step_deg).to_radians();
-                    PlanarPose::new(target.x_m, target.z_m, pitch_rad)
-                })
-                .collect();
-            sweeps.push((ActionKind::TiltSweep, tilt));
+            for (span_deg, step_deg) in tilts {
+                let steps = steps_within(span_deg, step_deg);
+                if steps == 0 {
+                    continue;
+                }
+                let tilt = (0..=steps)
+                    .map(|i| {
+                        let pitch_rad =
+                            target.pitch_rad + sign * (i as f64 * step_deg).to_radians();
+                        PlanarPose::new(target.x_m, target.z_m, pitch_rad)
+                    })
+                    .collect();
+                sweeps.push((ActionKind::TiltSweep, tilt));
+            }
             let lift = (0..=lift_steps)
                 .map(|i| {
                     let z_m = target.z_m + sign * i as f64 * self.lift_step_mm * 1e-3;

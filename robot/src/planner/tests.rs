@@ -199,6 +199,46 @@ fn a_scan_frees_the_space_before_a_wall_and_measures_the_wall_by_range_and_incid
 }
 
 #[test]
+fn a_beam_grazing_a_floor_leaves_the_floor_it_passed_over_unseen() {
+    // A floor whose top lies mid-layer (z = 10 mm); scans looking straight down measure a
+    // patch of it from x = 0.6 m on (so the map knows its normal there). A scan from
+    // 0.1 m up, pitched to meet the floor at 0.61 m, runs within the floor's layer for its
+    // last 68 mm: the floor under that stretch was not seen, so it stays unknown; the air
+    // the beam crossed higher up is free.
+    let region = Region {
+        min_m: [0.0, -0.3, -0.1],
+        max_m: [1.0, 0.3, 0.2],
+    };
+    let floor: &Scene = &[([-1.0, -2.0, -0.1], [3.0, 2.0, 0.01])];
+    let mut map = CoverageMap::new(region, 0.02, MeasurementQuality::default())
+        .unwrap_or_else(|err| panic!("{err}"));
+    for index in 0..6 {
+        let above = laser_at([0.61 + 0.02 * index as f64, 0.0, 0.3], 90.0);
+        map.insert(&above, scan(floor, &above));
+    }
+    let grazing_deg = (0.09_f64 / 0.61).atan().to_degrees();
+    let grazing = laser_at([0.0, 0.0, 0.1], grazing_deg);
+    map.insert(&grazing, scan(floor, &grazing));
+    let state = |x_m: f64, z_m: f64| map.state_at(&Point3::new(x_m, 0.0, z_m));
+    println!(
+        "floor layer at 0.55 / 0.57 / 0.59 m: {:?} {:?} {:?}; above it at 0.45 m: {:?}",
+        state(0.55, 0.01),
+        state(0.57, 0.01),
+        state(0.59, 0.01),
+        state(0.45, 0.03)
+    );
+    for x_m in [0.55, 0.57, 0.59] {
+        assert_eq!(
+            state(x_m, 0.01),
+            Some(VoxelState::Unknown),
+            "floor at {x_m} m"
+        );
+    }
+    assert_eq!(state(0.45, 0.03), Some(VoxelState::Free));
+    assert_eq!(state(0.61, 0.01), Some(VoxelState::Measured));
+}
+
+#[test]
 fn a_view_over_the_edge_of_a_step_gains_what_a_level_scan_before_it_cannot() {
     // A step 0.3 m high from x = 0.6 m; the robot's level scan at 0.15 m sees its front
     // face only. Again from there it adds nothing; pitched 35 deg down from 0.5 m above
@@ -514,7 +554,7 @@ fn sweeps_through_the_best_views_measure_more_of_the_trench_in_the_same_time() {
     // The same trench, the planner free to sweep: tilting or lifting the sensor in small
     // steps through its best views costs a small move and a scan a step, not a new
     // approach each, and measures more within the 20 s (measured: 326 voxels, quality
-    // 210.1, against 140 and 91.7 with single scans; the budget is spent with views still
+    // 204.8, against 188 and 119.4 with single scans; the budget is spent with views still
     // worth taking).
     let (single, _, single_counts) = trench_views(SweepConfig::NONE);
     let (swept, _, swept_counts) = trench_views(SweepConfig::default());
