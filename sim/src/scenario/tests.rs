@@ -261,4 +261,28 @@ urdf = "../urdf/crawler.urdf"
     assert!(err.contains("planner.facing[1].normal"), "{err}");
     let err = facing("weight = -1.0");
     assert!(err.contains("planner.facing[1].weight"), "{err}");
+    // A sweep's step must be positive, its span not negative; a span of 0 builds none.
+    let sweeps = |table: &str| {
+        Scenario::from_toml_str(
+            &format!("{auto}{planner}budget_s = 5\nsweeps = {{ {table} }}\n"),
+            &inline_source(),
+        )
+    };
+    for (table, field) in [
+        ("tilt_step_deg = 0.0", "planner.sweeps.tilt_step_deg"),
+        (
+            "fine_tilt_step_deg = -0.5",
+            "planner.sweeps.fine_tilt_step_deg",
+        ),
+        (
+            "fine_tilt_span_deg = -5.0",
+            "planner.sweeps.fine_tilt_span_deg",
+        ),
+    ] {
+        let err = sweeps(table).map(|_| ()).expect_err(table).to_string();
+        assert!(err.contains(field), "{table}: {err}");
+    }
+    let fine_off = sweeps("fine_tilt_span_deg = 0.0").unwrap_or_else(|err| panic!("{err}"));
+    let config = fine_off.planner.expect("the planner");
+    assert_eq!(config.sweeps.fine_tilt_span_deg, 0.0);
 }
