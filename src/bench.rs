@@ -8,7 +8,7 @@ use crawler_robot::devices::TrackSpeeds;
 use crawler_sim::{NoiseMode, SimBackend, SimWorld};
 
 use crate::error::{Error, Result};
-use crate::experiment::{Backend, Experiment, RunSink};
+use crate::experiment::{Backend, Experiment, RunSink, parse_setting};
 use crate::session::Loaded;
 
 /// What to measure.
@@ -59,6 +59,9 @@ pub enum Bench {
     Run {
         /// The scenario files.
         scenarios: Vec<PathBuf>,
+        /// Fields set in each first, as `twin run --set` takes them (`plan=auto` times the
+        /// planned run).
+        settings: Vec<String>,
         /// Number of runs of each.
         runs: usize,
     },
@@ -87,7 +90,11 @@ pub fn run(bench: &Bench, open_sinks: &OpenSinks<'_>) -> Result<String> {
             batch,
         } => icp(*point_to_point, *runs, *batch),
         Bench::Mapper { scenario, runs } => mapper(scenario, *runs),
-        Bench::Run { scenarios, runs } => experiments(scenarios, *runs, open_sinks),
+        Bench::Run {
+            scenarios,
+            settings,
+            runs,
+        } => experiments(scenarios, settings, *runs, open_sinks),
     }
 }
 
@@ -310,11 +317,20 @@ fn icp(point_to_point: bool, runs: usize, batch: u32) -> Result<String> {
     ))
 }
 
-fn experiments(paths: &[PathBuf], runs: usize, open_sinks: &OpenSinks<'_>) -> Result<String> {
+fn experiments(
+    paths: &[PathBuf],
+    settings: &[String],
+    runs: usize,
+    open_sinks: &OpenSinks<'_>,
+) -> Result<String> {
     at_least_one("--runs", runs)?;
     let mut lines = Vec::new();
     for path in paths {
-        let experiment = Experiment::load(path)?;
+        let mut experiment = Experiment::load(path)?;
+        for setting in settings {
+            let (field, value) = parse_setting(setting)?;
+            experiment = experiment.with_field(&field, value)?;
+        }
         let out = Path::new("out")
             .join("bench")
             .join(&experiment.scenario().name);
@@ -329,9 +345,13 @@ fn experiments(paths: &[PathBuf], runs: usize, open_sinks: &OpenSinks<'_>) -> Re
         }
         let wall = Stats::of(&mut wall_s);
         lines.push(format!(
-            "twin run {}: median wall time {:.3} s (min {:.3}, max {:.3}), real-time factor median \
+            "twin run {}{}: median wall time {:.3} s (min {:.3}, max {:.3}), real-time factor median \
              {:.1}x, over {runs} runs",
             path.display(),
+            settings
+                .iter()
+                .map(|setting| format!(" --set {setting}"))
+                .collect::<String>(),
             wall.median,
             wall.min,
             wall.max,

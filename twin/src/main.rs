@@ -299,6 +299,10 @@ enum BenchCommand {
         /// The scenario files (by default the paper's four experiments).
         #[arg(default_values = ["scenarios/stairs.toml", "scenarios/valley.toml", "scenarios/cave.toml", "scenarios/corridor.toml"])]
         scenarios: Vec<PathBuf>,
+        /// Set a scenario field in each first, as FIELD=VALUE (as `twin run --set`):
+        /// `--set plan=auto` times the planned run. Repeatable.
+        #[arg(long = "set", value_name = "FIELD=VALUE")]
+        settings: Vec<String>,
         /// Number of runs of each.
         #[arg(long, default_value_t = 5)]
         runs: usize,
@@ -345,8 +349,15 @@ impl BenchCommand {
             },
             Self::Mapper { scenario, runs } => bench::Bench::Mapper { scenario, runs },
             Self::Run {
-                scenarios, runs, ..
-            } => bench::Bench::Run { scenarios, runs },
+                scenarios,
+                settings,
+                runs,
+                ..
+            } => bench::Bench::Run {
+                scenarios,
+                settings,
+                runs,
+            },
         }
     }
 

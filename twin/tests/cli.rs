@@ -392,3 +392,38 @@ fn compare_writes_each_rigs_coverage_and_refuses_what_it_cannot_judge() {
     assert!(!outcome.success && !outcome.stderr.contains("panicked"));
     names(&outcome.stderr, &["--profile real", "exactly"]);
 }
+
+#[test]
+fn bench_run_times_a_planned_run_and_names_a_bad_setting() {
+    let outcome = twin([
+        "bench",
+        "run",
+        "scenarios/valley.toml",
+        "--set",
+        "plan=auto",
+        "--set",
+        "planner.budget_s=2",
+        "--runs",
+        "1",
+    ]);
+    assert!(outcome.success, "{}", outcome.stderr);
+    names(
+        &outcome.stdout,
+        &[
+            "twin run scenarios/valley.toml --set plan=auto --set planner.budget_s=2",
+            "median wall time",
+        ],
+    );
+    let outcome = twin([
+        "bench",
+        "run",
+        "scenarios/flat.toml",
+        "--set",
+        "plan=auto",
+        "--runs",
+        "1",
+    ]);
+    assert!(!outcome.success, "{}", outcome.stdout);
+    assert!(!outcome.stderr.contains("panicked"), "{}", outcome.stderr);
+    names(&outcome.stderr, &["flat.toml", "plan", "[planner]"]);
+}

@@ -226,18 +226,26 @@ impl ScoredAction {
 }
 
 impl CoverageMap {
-    /// The sweeps through each of `best` (single views, best first), scored, best first by
-    /// gain per second: each as far as the arm reaches its poses and moves there from
-    /// `from` and between them safely, and its scans fit in `time_left`; one of fewer than
-    /// two scans is dropped.
-    pub fn score_sweeps(
+    /// The best of the sweeps through each of `best` (single views, best first) by gain per
+    /// second: each as far as the arm reaches its poses and moves there from `from` and
+    /// between them safely, and its scans fit in `time_left`, and only as far as its gain
+    /// per second is best; one of fewer than two scans is left out. Of equally good ones,
+    /// the first built.
+    ///
+    /// Checking a move's safety is the costly part (every link against the map, every
+    /// 2 deg), so each sweep is first scored on the poses the arm reaches in time, which
+    /// bounds its rate from above (a safe part's best prefix is one of the whole's), and
+    /// the moves are checked from the best bound down, only up to the prefix that counts,
+    /// until no bound left can beat the best sweep found: the same choice as checking
+    /// every move of every sweep.
+    pub fn best_sweep(
         &self,
         search: &ViewSearch<'_>,
         from: ArmJoints,
         best: &[ScoredView],
         pricing: &SweepPricing<'_>,
-    ) -> Vec<ScoredAction> {
-        let mut actions: Vec<ScoredAction> = best
+    ) -> Option<ScoredAction> {
+        let mut candidates: Vec<(usize, ActionKind, Vec<ScoredView>, Prefix)> = best
             .iter()
             .take(search.sweeps.expand)
             .flat_map(|view| {
@@ -254,20 +262,61 @@ impl CoverageMap {
                 }
                 sweeps
             })
-            .filter_map(|(kind, poses)| self.score_sweep(search, from, kind, &poses, pricing))
+            .enumerate()
+            .filter_map(|(built, (kind, poses))| {
+                let views = self.score_reached(search, from, &poses, pricing)?;
+                let bound = Prefix::best_of(&views)?;
+                Some((built, kind, views, bound))
+            })
             .collect();
-        actions.sort_by(|a, b| b.rate().total_cmp(&a.rate()));
-        actions
+        candidates.sort_by(|a, b| b.3.rate.total_cmp(&a.3.rate));
+        let mut chosen: Option<(usize, ActionKind, Vec<ScoredView>, Prefix)> = None;
+        for (built, kind, views, bound) in candidates {
+            if let Some((chosen_built, _, _, found)) = &chosen {
+                let beats =
+                    bound.rate > found.rate || (bound.rate == found.rate && built < *chosen_built);
+                if !beats {
+                    break;
+                }
+            }
+            let mut at = from;
+            let safe = views[..bound.len]
+                .iter()
+                .position(|view| {
+                    let contact = self.move_contact(search, at, view.joints).is_some();
+                    at = view.joints;
+                    contact
+                })
+                .unwrap_or(bound.len);
+            let exact = if safe == bound.len {
+                Some(bound)
+            } else {
+                Prefix::best_of(&views[..safe])
+            };
+            let Some(exact) = exact else { continue };
+            let better = chosen.as_ref().is_none_or(|(chosen_built, _, _, found)| {
+                exact.rate > found.rate || (exact.rate == found.rate && built < *chosen_built)
+            });
+            if better {
+                chosen = Some((built, kind, views, exact));
+            }
+        }
+        chosen.map(|(_, kind, mut views, prefix)| {
+            views.truncate(prefix.len);
+            ScoredAction { kind, views }
+        })
     }
 
-    fn score_sweep(
+    /// The scans of `poses` the arm reaches in turn from `from` within the time left, each
+    /// with its move's cost and its part of their gain (the moves not yet checked for
+    /// safety); `None` for fewer than two.
+    fn score_reached(
         &self,
         search: &ViewSearch<'_>,
         from: ArmJoints,
-        kind: ActionKind,
         poses: &[PlanarPose],
         pricing: &SweepPricing<'_>,
-    ) -> Option<ScoredAction> {
+    ) -> Option<Vec<ScoredView>> {
         let SweepPricing {
             cost,
             step_stride,
@@ -281,7 +330,7 @@ impl CoverageMap {
                 break;
             };
             let step_cost = cost.of(search.arm, at, joints);
-            if spent + step_cost > time_left || self.move_contact(search, at, joints).is_some() {
+            if spent + step_cost > time_left {
                 break;
             }
             spent += step_cost;
@@ -297,32 +346,48 @@ impl CoverageMap {
             .collect();
         let gains = self.gains_of_views(&planar, search.interest);
         let facing = self.facing_gains(&planar, search.facing);
-        let mut views: Vec<ScoredView> = steps
-            .into_iter()
-            .zip(gains.into_iter().zip(facing))
-            .map(|((target, joints, cost), (mut gain, facing_gain))| {
-                gain.facing_gain = facing_gain;
-                ScoredView {
-                    target,
-                    joints,
-                    gain,
-                    cost,
-                }
-            })
-            .collect();
-        // Only as far as it is worth going: the prefix with the most gain per second (a
-        // sweep's last scans may add nothing its first did not).
+        Some(
+            steps
+                .into_iter()
+                .zip(gains.into_iter().zip(facing))
+                .map(|((target, joints, cost), (mut gain, facing_gain))| {
+                    gain.facing_gain = facing_gain;
+                    ScoredView {
+                        target,
+                        joints,
+                        gain,
+                        cost,
+                    }
+                })
+                .collect(),
+        )
+    }
+}
+
+/// How much of a sweep to take: its first `len` scans, and their gain per second.
+#[derive(Debug, Clone, Copy)]
+struct Prefix {
+    len: usize,
+    rate: f64,
+}
+
+impl Prefix {
+    /// The prefix of at least two of `views` with the most gain per second (a sweep's last
+    /// scans may add nothing its first did not); `None` for fewer than two.
+    fn best_of(views: &[ScoredView]) -> Option<Self> {
         let (mut gain, mut cost) = (0.0, 0.0);
-        let mut best = (0, f64::NEG_INFINITY);
+        let mut best: Option<Self> = None;
         for (index, view) in views.iter().enumerate() {
             gain += view.gain.total();
             cost += view.cost.as_secs_f64();
             let rate = gain / cost.max(1e-9);
-            if index >= 1 && rate > best.1 {
-                best = (index + 1, rate);
+            if index >= 1 && best.is_none_or(|found| rate > found.rate) {
+                best = Some(Self {
+                    len: index + 1,
+                    rate,
+                });
             }
         }
-        views.truncate(best.0);
-        (views.len() >= 2).then_some(ScoredAction { kind, views })
+        best
     }
 }

@@ -175,7 +175,7 @@ impl CoverageMap {
             // `scored` is best first: the views worth their time lead it.
             let worth = scored.partition_point(|view| view.rate() >= budget.min_gain_per_s);
             let sweep = self
-                .score_sweeps(
+                .best_sweep(
                     search,
                     at,
                     &scored[..worth],
@@ -185,8 +185,6 @@ impl CoverageMap {
                         time_left: budget.budget.saturating_sub(spent),
                     },
                 )
-                .into_iter()
-                .next()
                 .filter(|sweep| sweep.rate() >= budget.min_gain_per_s);
             let action = match (best, sweep) {
                 (Some((view, false)), Some(sweep)) if sweep.rate() > view.rate() => {
