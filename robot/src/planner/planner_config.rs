@@ -30,9 +30,10 @@ pub enum PlanKind {
 }
 
 /// The laser poses in base_link the planner chooses among: every combination of the three
-/// ranges.
+/// ranges. A table may leave out any range, and any of a range's `from`, `to` and `step`:
+/// what it leaves out keeps the default's (`--set planner.targets.pitch_deg.to=135`).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields, default)]
+#[serde(from = "TargetGridTable")]
 pub struct TargetGrid {
     /// The scan origin's x in base_link, mm. Default 140..440 in 75 mm steps (the
     /// shoulder is at 140 mm).
@@ -53,6 +54,46 @@ impl Default for TargetGrid {
             x_mm: range(140.0, 440.0, 75.0),
             above_top_mm: range(50.0, 350.0, 75.0),
             pitch_deg: range(0.0, 90.0, 7.5),
+        }
+    }
+}
+
+/// A `targets` table as written: any range or value of one may be left out.
+#[derive(Debug, Clone, Copy, Default, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+struct TargetGridTable {
+    x_mm: PartialRange,
+    above_top_mm: PartialRange,
+    pitch_deg: PartialRange,
+}
+
+/// A range as written, each value optional.
+#[derive(Debug, Clone, Copy, Default, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+struct PartialRange {
+    from: Option<f64>,
+    to: Option<f64>,
+    step: Option<f64>,
+}
+
+impl PartialRange {
+    /// The range with what this one leaves out taken from `default`.
+    fn over(self, default: StepRange) -> StepRange {
+        StepRange {
+            from: self.from.unwrap_or(default.from),
+            to: self.to.unwrap_or(default.to),
+            step: self.step.unwrap_or(default.step),
+        }
+    }
+}
+
+impl From<TargetGridTable> for TargetGrid {
+    fn from(table: TargetGridTable) -> Self {
+        let default = Self::default();
+        Self {
+            x_mm: table.x_mm.over(default.x_mm),
+            above_top_mm: table.above_top_mm.over(default.above_top_mm),
+            pitch_deg: table.pitch_deg.over(default.pitch_deg),
         }
     }
 }

@@ -246,6 +246,22 @@ urdf = "../urdf/crawler.urdf"
         "{auto}{planner}budget_s = 5\ntargets = {{ pitch_deg = {{ from = 0, to = 90, step = 0 }} }}\n"
     ));
     assert!(err.contains("planner.targets.pitch_deg.step"), "{err}");
+    // What a targets table leaves out keeps the default's.
+    let partial = Scenario::from_toml_str(
+        &format!("{auto}{planner}budget_s = 5\ntargets = {{ pitch_deg = {{ to = 135.0 }} }}\n"),
+        &inline_source(),
+    )
+    .unwrap_or_else(|err| panic!("{err}"));
+    let targets = partial.planner.expect("the planner").targets;
+    let default = crawler_robot::planner::TargetGrid::default();
+    assert_eq!(targets.pitch_deg.to, 135.0);
+    assert_eq!(targets.pitch_deg.from, default.pitch_deg.from);
+    assert_eq!(targets.pitch_deg.step, default.pitch_deg.step);
+    assert_eq!(targets.x_mm, default.x_mm);
+    let err = error_of(&format!(
+        "{auto}{planner}budget_s = 5\ntargets = {{ pitch_deg = {{ last = 135.0 }} }}\n"
+    ));
+    assert!(err.contains("last"), "{err}");
     let err = error_of(&format!(
         "{auto}\n[planner]\nregion = {{ min_m = [0.6, -0.5, -0.6], max_m = [0.2, 0.5, 0.0] }}\nbudget_s = 5\n"
     ));
