@@ -324,12 +324,15 @@ fn experiments(
     open_sinks: &OpenSinks<'_>,
 ) -> Result<String> {
     at_least_one("--runs", runs)?;
+    let fields = settings
+        .iter()
+        .map(|setting| parse_setting(setting))
+        .collect::<Result<Vec<_>>>()?;
     let mut lines = Vec::new();
     for path in paths {
         let mut experiment = Experiment::load(path)?;
-        for setting in settings {
-            let (field, value) = parse_setting(setting)?;
-            experiment = experiment.with_field(&field, value)?;
+        for (field, value) in &fields {
+            experiment = experiment.with_field(field, value.clone())?;
         }
         let out = Path::new("out")
             .join("bench")

@@ -62,9 +62,9 @@ fn run(experiment: &Experiment) -> RunOutcome {
 /// (quality, 43 %) of 16.8 s; without angle feedback (the paper's RC servos, the real
 /// profile), where every move that ends a joint downwards is two moves to come from below,
 /// by 15.3 s (voxels, 46 %) and 14.7 s (quality, 44 %) of 33.3 s: there the tilt sweeps
-/// it builds step the wrist the way that
-/// needs no such approach. Through the run pipeline it keeps to its budget, never lets
-/// the arm touch the scene, and reports every view with what it expected and what it got.
+/// it builds step the wrist the way that needs no such approach. Through the run pipeline
+/// it keeps to its budget, never lets the arm touch the scene, and reports every view with
+/// what it expected and what it got.
 #[test]
 fn planned_views_cover_the_valley_in_at_most_60_percent_of_the_paper_s_time() {
     for profile in [ProfileName::Ideal, ProfileName::Real] {

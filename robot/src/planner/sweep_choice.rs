@@ -245,7 +245,7 @@ impl CoverageMap {
         best: &[ScoredView],
         pricing: &SweepPricing<'_>,
     ) -> Option<ScoredAction> {
-        let mut candidates: Vec<(usize, ActionKind, Vec<ScoredView>, Prefix)> = best
+        let mut candidates: Vec<SweepCandidate> = best
             .iter()
             .take(search.sweeps.expand)
             .flat_map(|view| {
@@ -265,45 +265,53 @@ impl CoverageMap {
             .enumerate()
             .filter_map(|(built, (kind, poses))| {
                 let views = self.score_reached(search, from, &poses, pricing)?;
-                let bound = Prefix::best_of(&views)?;
-                Some((built, kind, views, bound))
+                let prefix = Prefix::best_of(&views)?;
+                Some(SweepCandidate {
+                    built,
+                    kind,
+                    views,
+                    prefix,
+                })
             })
             .collect();
-        candidates.sort_by(|a, b| b.3.rate.total_cmp(&a.3.rate));
-        let mut chosen: Option<(usize, ActionKind, Vec<ScoredView>, Prefix)> = None;
-        for (built, kind, views, bound) in candidates {
-            if let Some((chosen_built, _, _, found)) = &chosen {
-                let beats =
-                    bound.rate > found.rate || (bound.rate == found.rate && built < *chosen_built);
-                if !beats {
-                    break;
-                }
+        candidates.sort_by(|a, b| b.prefix.rate.total_cmp(&a.prefix.rate));
+        let mut chosen: Option<SweepCandidate> = None;
+        for mut candidate in candidates {
+            // Its bound, unchecked, cannot beat the best found: nor can any after it.
+            if chosen
+                .as_ref()
+                .is_some_and(|found| !candidate.ahead_of(found))
+            {
+                break;
             }
             let mut at = from;
-            let safe = views[..bound.len]
+            let safe = candidate.views[..candidate.prefix.len]
                 .iter()
                 .position(|view| {
                     let contact = self.move_contact(search, at, view.joints).is_some();
                     at = view.joints;
                     contact
                 })
-                .unwrap_or(bound.len);
-            let exact = if safe == bound.len {
-                Some(bound)
-            } else {
-                Prefix::best_of(&views[..safe])
-            };
-            let Some(exact) = exact else { continue };
-            let better = chosen.as_ref().is_none_or(|(chosen_built, _, _, found)| {
-                exact.rate > found.rate || (exact.rate == found.rate && built < *chosen_built)
-            });
-            if better {
-                chosen = Some((built, kind, views, exact));
+                .unwrap_or(candidate.prefix.len);
+            if safe < candidate.prefix.len {
+                let Some(prefix) = Prefix::best_of(&candidate.views[..safe]) else {
+                    continue;
+                };
+                candidate.prefix = prefix;
+            }
+            if chosen
+                .as_ref()
+                .is_none_or(|found| candidate.ahead_of(found))
+            {
+                chosen = Some(candidate);
             }
         }
-        chosen.map(|(_, kind, mut views, prefix)| {
-            views.truncate(prefix.len);
-            ScoredAction { kind, views }
+        chosen.map(|mut sweep| {
+            sweep.views.truncate(sweep.prefix.len);
+            ScoredAction {
+                kind: sweep.kind,
+                views: sweep.views,
+            }
         })
     }
 
@@ -361,6 +369,23 @@ impl CoverageMap {
                 })
                 .collect(),
         )
+    }
+}
+
+/// A sweep being chosen: the order it was built in, its mode, its scans and how much of
+/// it to take (an upper bound until its moves are checked).
+struct SweepCandidate {
+    built: usize,
+    kind: ActionKind,
+    views: Vec<ScoredView>,
+    prefix: Prefix,
+}
+
+impl SweepCandidate {
+    /// Whether it goes before `other`: more gain per second, or as much and built first.
+    fn ahead_of(&self, other: &Self) -> bool {
+        self.prefix.rate > other.prefix.rate
+            || (self.prefix.rate == other.prefix.rate && self.built < other.built)
     }
 }
 
