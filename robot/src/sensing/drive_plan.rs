@@ -60,6 +60,18 @@ impl DrivePlan {
         (self.low_above_top_mm + (self.high_above_top_mm - self.low_above_top_mm) * up_down) * 1e-3
     }
 
+    /// About how many scans the drive takes: one at the start and one every
+    /// `scan_every_m` of odometric travel short of `distance_m` (what a run's progress
+    /// counts towards; the odometry's steps may add or drop the last one).
+    pub fn scan_count(&self) -> usize {
+        let count = (self.distance_m / self.scan_every_m - 1e-9).ceil();
+        if count.is_finite() && count >= 1.0 {
+            count as usize
+        } else {
+            1
+        }
+    }
+
     /// Checks the numbers; the error names the field within the plan's own table
     /// (`speed_mps`), which the caller puts its table in front of.
     pub fn validate(&self) -> Result<(), ConfigError> {
@@ -93,5 +105,32 @@ impl DrivePlan {
             ));
         }
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_drive_counts_a_scan_at_the_start_and_every_spacing_short_of_its_end() {
+        let plan = |distance_m: f64| DrivePlan {
+            speed_mps: 0.2,
+            distance_m,
+            scan_every_m: 0.4,
+            sensor_x_m: 0.14,
+            low_above_top_mm: 50.0,
+            high_above_top_mm: 340.0,
+            period_s: 3.1,
+            control_interval_s: 0.02,
+            tilt_time_constant_s: 0.5,
+            effective_tread_factor: 1.0,
+        };
+        // Scans at 0, 0.4, ... while the travel is short of the distance.
+        for (distance_m, scans) in [(7.0, 18), (4.0, 10), (4.1, 11), (0.1, 1)] {
+            let count = plan(distance_m).scan_count();
+            println!("{distance_m} m: {count} scans");
+            assert_eq!(count, scans, "{distance_m} m");
+        }
     }
 }

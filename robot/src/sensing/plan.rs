@@ -89,6 +89,20 @@ pub enum Sweep {
     },
 }
 
+impl Sweep {
+    /// The scans this sweep takes: one per height or angle (none for an angle range that
+    /// cannot be used, which validation refuses).
+    pub fn scan_count(&self) -> usize {
+        match self {
+            Self::Vertical {
+                heights_above_top_mm,
+                ..
+            } => heights_above_top_mm.len(),
+            Self::Tilt { pitch_deg, .. } => pitch_deg.values().map_or(0, |values| values.len()),
+        }
+    }
+}
+
 /// When the arm counts as settled before a scan.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -168,6 +182,12 @@ pub struct SensingPlan {
 }
 
 impl SensingPlan {
+    /// The scans the whole plan takes, every sweep's together: what a run's progress
+    /// counts towards.
+    pub fn scan_count(&self) -> usize {
+        self.sweeps.iter().map(Sweep::scan_count).sum()
+    }
+
     /// Checks the plan's numbers; the error names the field as the scenario writes it
     /// (`sensing.settle.hold_s`).
     pub fn validate(&self) -> Result<(), ConfigError> {
@@ -245,6 +265,32 @@ impl SensingPlan {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_plan_counts_a_scan_per_height_and_per_angle() {
+        let plan = SensingPlan {
+            sweeps: vec![
+                Sweep::Vertical {
+                    x_m: 0.2,
+                    heights_above_top_mm: vec![100.0, 200.0, 300.0],
+                },
+                Sweep::Tilt {
+                    x_m: 0.3,
+                    z_m: 0.5,
+                    pitch_deg: StepRange {
+                        from: 0.0,
+                        to: 40.0,
+                        step: 5.0,
+                    },
+                },
+            ],
+            ..SensingPlan::default()
+        };
+        let counts: Vec<usize> = plan.sweeps.iter().map(Sweep::scan_count).collect();
+        println!("scans per sweep {counts:?}, in all {}", plan.scan_count());
+        assert_eq!(counts, [3, 9]);
+        assert_eq!(plan.scan_count(), 12);
+    }
 
     #[test]
     fn a_bad_value_is_named_by_its_field_value_and_what_it_must_be() {
