@@ -18,6 +18,7 @@ mod error;
 pub mod evaluation;
 pub mod experiment;
 pub mod formats;
+pub mod progress;
 pub mod run_folder;
 pub mod session;
 pub mod study;
@@ -30,6 +31,7 @@ pub use error::{Error, Result};
 pub use evaluation::Evaluation;
 pub use experiment::{Backend, Experiment, RunEnd, RunOutcome, RunSink};
 pub use formats::{NoiseLabel, RunHeader, RunReport};
+pub use progress::{Progress, ProgressEvent};
 pub use run_folder::{RunDir, ScanLogFile, replay};
 
 /// The pages of `docs/`, for rustdoc only: their code blocks compile and run as doctests,
