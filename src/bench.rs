@@ -9,6 +9,7 @@ use crawler_sim::{NoiseMode, SimBackend, SimWorld};
 
 use crate::error::{Error, Result};
 use crate::experiment::{Backend, Experiment, RunSink, parse_setting};
+use crate::progress::{Progress, Task};
 use crate::session::Loaded;
 
 /// What to measure.
@@ -71,34 +72,35 @@ pub enum Bench {
 pub type OpenSinks<'a> = dyn Fn(&Experiment, &Path) -> Result<Vec<Box<dyn RunSink>>> + 'a;
 
 /// Runs the benchmark; its medians, one line per measurement. A whole-run benchmark's runs
-/// write what `open_sinks` opens (their cost is part of the run's).
-pub fn run(bench: &Bench, open_sinks: &OpenSinks<'_>) -> Result<String> {
+/// write what `open_sinks` opens (their cost is part of the run's). `progress` is told of
+/// each timed run or batch as it ends, outside what is timed.
+pub fn run(bench: &Bench, open_sinks: &OpenSinks<'_>, progress: &dyn Progress) -> Result<String> {
     match bench {
         Bench::Physics {
             scenario,
             sim_s,
             runs,
-        } => physics(scenario, *sim_s, *runs),
+        } => physics(scenario, *sim_s, *runs, progress),
         Bench::Scan {
             scenario,
             runs,
             batch,
-        } => scan(scenario, *runs, *batch),
+        } => scan(scenario, *runs, *batch, progress),
         Bench::Icp {
             point_to_point,
             runs,
             batch,
-        } => icp(*point_to_point, *runs, *batch),
-        Bench::Mapper { scenario, runs } => mapper(scenario, *runs),
+        } => icp(*point_to_point, *runs, *batch, progress),
+        Bench::Mapper { scenario, runs } => mapper(scenario, *runs, progress),
         Bench::Run {
             scenarios,
             settings,
             runs,
-        } => experiments(scenarios, settings, *runs, open_sinks),
+        } => experiments(scenarios, settings, *runs, open_sinks, progress),
     }
 }
 
-fn mapper(path: &Path, runs: usize) -> Result<String> {
+fn mapper(path: &Path, runs: usize, progress: &dyn Progress) -> Result<String> {
     use crawler_robot::mapper::{MappingMethod, map_scans};
     at_least_one("--runs", runs)?;
     let experiment = Experiment::load(path)?;
@@ -123,12 +125,16 @@ fn mapper(path: &Path, runs: usize) -> Result<String> {
         scans.len(),
         path.display()
     )];
+    let total = (runs * MappingMethod::ALL.len()) as u64;
+    let mut task = Task::start(progress, "bench mapper", Some(total), "mappings");
     for method in MappingMethod::ALL {
         let mut per_scan_ms: Vec<f64> = (0..runs)
             .map(|_| {
                 let start = Instant::now();
                 let _ = std::hint::black_box(map_scans(&scans, method, &spec.mapper));
-                start.elapsed().as_secs_f64() * 1e3 / per_scan
+                let ms = start.elapsed().as_secs_f64() * 1e3 / per_scan;
+                task.advance();
+                ms
             })
             .collect();
         let stats = Stats::of(&mut per_scan_ms);
@@ -140,10 +146,11 @@ fn mapper(path: &Path, runs: usize) -> Result<String> {
             stats.max
         ));
     }
+    drop(task);
     Ok(lines.join("\n"))
 }
 
-fn physics(path: &Path, sim_s: f64, runs: usize) -> Result<String> {
+fn physics(path: &Path, sim_s: f64, runs: usize, progress: &dyn Progress) -> Result<String> {
     at_least_one("--runs", runs)?;
     if !(sim_s.is_finite() && sim_s > 0.0 && sim_s <= 3600.0) {
         return Err(Error::setting(
@@ -154,6 +161,7 @@ fn physics(path: &Path, sim_s: f64, runs: usize) -> Result<String> {
     let loaded = Loaded::read(path)?;
     let mut step_us = Vec::with_capacity(runs);
     let mut rtf = Vec::with_capacity(runs);
+    let mut task = Task::start(progress, "bench physics", Some(runs as u64), "runs");
     for _ in 0..runs {
         let mut world = SimWorld::new(&loaded.scenario, &loaded.description)?;
         world.set_track_speeds(TrackSpeeds {
@@ -169,7 +177,9 @@ fn physics(path: &Path, sim_s: f64, runs: usize) -> Result<String> {
         let wall = start.elapsed();
         step_us.push(wall.as_secs_f64() * 1e6 / steps as f64);
         rtf.push(world.time().as_secs_f64() / wall.as_secs_f64());
+        task.advance();
     }
+    drop(task);
     let step = Stats::of(&mut step_us);
     Ok(format!(
         "physics step (robot driving on '{}', {runs} runs of {sim_s} s): median {:.1} us (min {:.1}, \
@@ -182,7 +192,7 @@ fn physics(path: &Path, sim_s: f64, runs: usize) -> Result<String> {
     ))
 }
 
-fn scan(path: &Path, runs: usize, batch: u32) -> Result<String> {
+fn scan(path: &Path, runs: usize, batch: u32, progress: &dyn Progress) -> Result<String> {
     at_least_one("--runs", runs)?;
     at_least_one("--batch", batch as usize)?;
     let loaded = Loaded::read(path)?;
@@ -191,15 +201,19 @@ fn scan(path: &Path, runs: usize, batch: u32) -> Result<String> {
     let pose = bench_laser_pose(&loaded, robot.world())?;
     let readings = robot.lrf().cast_scan_at(&pose);
     let hits = readings.iter().filter(|&&r| r >= 20).count();
+    let mut task = Task::start(progress, "bench scan", Some(runs as u64), "batches");
     let mut per_scan_us: Vec<f64> = (0..runs)
         .map(|_| {
             let start = Instant::now();
             for _ in 0..batch {
                 std::hint::black_box(robot.lrf().cast_scan_at(std::hint::black_box(&pose)));
             }
-            start.elapsed().as_secs_f64() * 1e6 / f64::from(batch)
+            let us = start.elapsed().as_secs_f64() * 1e6 / f64::from(batch);
+            task.advance();
+            us
         })
         .collect();
+    drop(task);
     let stats = Stats::of(&mut per_scan_us);
     Ok(format!(
         "one {}-beam scan ({hits} hits) in '{}' ({} boxes, {} meshes, {} height maps): median {:.1} us ({:.0} ns a beam), \
@@ -245,7 +259,7 @@ fn bench_laser_pose(loaded: &Loaded, world: &SimWorld) -> Result<nalgebra::Isome
     Ok(world_from_base * loaded.arm.base_from_laser(joints))
 }
 
-fn icp(point_to_point: bool, runs: usize, batch: u32) -> Result<String> {
+fn icp(point_to_point: bool, runs: usize, batch: u32, progress: &dyn Progress) -> Result<String> {
     use crawler_robot::mapping::register_icp;
     at_least_one("--runs", runs)?;
     at_least_one("--batch", batch as usize)?;
@@ -288,15 +302,19 @@ fn icp(point_to_point: bool, runs: usize, batch: u32) -> Result<String> {
             what: "the benchmark's registration".to_owned(),
             detail: err.to_string(),
         })?;
+    let mut task = Task::start(progress, "bench icp", Some(runs as u64), "batches");
     let mut per_registration_us: Vec<f64> = (0..runs)
         .map(|_| {
             let start = Instant::now();
             for _ in 0..batch {
                 let _ = std::hint::black_box(register_icp(&source, &target, &guess, &config));
             }
-            start.elapsed().as_secs_f64() * 1e6 / f64::from(batch)
+            let us = start.elapsed().as_secs_f64() * 1e6 / f64::from(batch);
+            task.advance();
+            us
         })
         .collect();
+    drop(task);
     let stats = Stats::of(&mut per_registration_us);
     Ok(format!(
         "one {} ICP registration ({} source, {} target points, {} iterations, converged {}, \
@@ -322,6 +340,7 @@ fn experiments(
     settings: &[String],
     runs: usize,
     open_sinks: &OpenSinks<'_>,
+    progress: &dyn Progress,
 ) -> Result<String> {
     at_least_one("--runs", runs)?;
     let fields = settings
@@ -329,6 +348,8 @@ fn experiments(
         .map(|setting| parse_setting(setting))
         .collect::<Result<Vec<_>>>()?;
     let mut lines = Vec::new();
+    let total = (paths.len() * runs) as u64;
+    let mut task = Task::start(progress, "bench run", Some(total), "runs");
     for path in paths {
         let mut experiment = Experiment::load(path)?;
         for (field, value) in &fields {
@@ -345,6 +366,7 @@ fn experiments(
             let elapsed = start.elapsed().as_secs_f64();
             wall_s.push(elapsed);
             rtf.push(outcome.report.header().sim_time_s / elapsed);
+            task.advance();
         }
         let wall = Stats::of(&mut wall_s);
         lines.push(format!(
@@ -361,6 +383,7 @@ fn experiments(
             Stats::of(&mut rtf).median
         ));
     }
+    drop(task);
     Ok(lines.join("\n"))
 }
 

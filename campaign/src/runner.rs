@@ -10,6 +10,7 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 use super::figures::figures;
 use super::manifest::{Manifest, RunEntry};
 use super::outcome::{RunResult, RunStatus};
+use super::progress::CampaignEvent;
 use super::shard::Shard;
 use super::spec::CampaignSpec;
 use crawler_twin::experiment::{Backend, Experiment};
@@ -47,13 +48,15 @@ pub fn runs_dir(out: &Path) -> PathBuf {
     out.join("runs")
 }
 
-/// Runs this shard of the campaign at `campaign`; `progress` is told of each run as it
-/// ends. An error if the campaign cannot run at all (a bad file, a folder not writable,
-/// runs already there without `resume`); a run that fails is counted, not an error.
+/// Runs this shard of the campaign at `campaign`; `progress` is told how many runs it
+/// has to do, then of each run as it ends (with the counts so far, one call at a time),
+/// then that it ended. An error if the campaign cannot run at all (a bad file, a folder
+/// not writable, runs already there without `resume`); a run that fails is counted, not
+/// an error.
 pub fn run_campaign(
     campaign: &Path,
     options: &CampaignOptions,
-    progress: &(dyn Fn(&RunEntry, &RunStatus) + Sync),
+    progress: &(dyn Fn(&CampaignEvent<'_>) + Sync),
 ) -> Result<CampaignTally> {
     let spec = CampaignSpec::read(campaign)?;
     let manifest = spec.expand(campaign.parent().unwrap_or(Path::new(".")))?;
@@ -108,6 +111,12 @@ pub fn run_campaign(
             None => todo.push(run),
         }
     }
+    let what = format!("campaign {}", manifest.campaign);
+    progress(&CampaignEvent::Started {
+        what: &what,
+        runs: todo.len(),
+        skipped: tally.skipped,
+    });
     let next = AtomicUsize::new(0);
     let counts = Mutex::new((0_usize, 0_usize));
     let worker_error: Mutex<Option<Error>> = Mutex::new(None);
@@ -117,12 +126,18 @@ pub fn run_campaign(
                 while let Some(run) = todo.get(next.fetch_add(1, Ordering::SeqCst)) {
                     match run_one(run, &runs_dir) {
                         Ok(status) => {
-                            progress(run, &status);
+                            // Counted and told under one lock: the counts told never fall.
                             let mut counts = counts.lock().unwrap_or_else(|e| e.into_inner());
                             match status {
                                 RunStatus::Done => counts.0 += 1,
                                 RunStatus::Failed { .. } => counts.1 += 1,
                             }
+                            progress(&CampaignEvent::RunEnded {
+                                run,
+                                status: &status,
+                                ended: counts.0 + counts.1,
+                                failed: counts.1,
+                            });
                         }
                         Err(err) => {
                             // The folder could not be written: the campaign cannot go on.
@@ -137,6 +152,7 @@ pub fn run_campaign(
             });
         }
     });
+    progress(&CampaignEvent::Finished);
     if let Some(err) = worker_error.into_inner().unwrap_or_else(|e| e.into_inner()) {
         return Err(err);
     }

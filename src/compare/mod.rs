@@ -35,6 +35,7 @@ use crate::evaluation::{
 };
 use crate::experiment::Experiment;
 use crate::formats::{NoiseLabel, RunHeader};
+use crate::progress::{Progress, Task};
 use scans::{coverage_by_time, world_points};
 
 /// A rig sees the standoff face at a stand when it covers at least this fraction of it.
@@ -42,11 +43,13 @@ pub const SEEN_FRACTION: f64 = 0.01;
 
 /// Runs the comparison of `rigs` in `experiment`'s scene (its seed and noise; its error
 /// profile is not used: every rig is exact), showing `observer` each rig's cloud and
-/// coverage at the first stand and the comparison at the end.
+/// coverage at the first stand and the comparison at the end, and `progress` each rig's
+/// scans taken at each stand.
 pub fn compare(
     experiment: &Experiment,
     rigs: &[Rig],
     observer: &mut dyn CompareObserver,
+    progress: &dyn Progress,
 ) -> Result<Comparison> {
     if rigs.is_empty() {
         return Err(Error::setting("--rigs", "name at least one rig"));
@@ -82,6 +85,11 @@ pub fn compare(
         ((s.max_backing_mm / s.step_mm).floor() as usize, s.step_mm)
     });
     let mut results: Vec<RigResult> = Vec::with_capacity(rigs.len());
+    // The planner stands at the first stand only.
+    let planned = rigs.iter().filter(|&&rig| rig == Rig::Planned).count();
+    let takes = (steps + 1) * rigs.len() - steps * planned;
+    let what = format!("compare {}", scenario.name);
+    let mut task = Task::start(progress, &what, Some(takes as u64), "rig stands");
     for step in 0..=steps {
         let backing_m = step as f64 * step_mm * 1e-3;
         let stand = stand_at(loaded, standoff.map(|s| &s.border), backing_m)?;
@@ -162,8 +170,10 @@ pub fn compare(
             } else if let Some((result, trace)) = results.get_mut(index).zip(trace) {
                 result.standoff_trace.push(trace);
             }
+            task.advance();
         }
     }
+    drop(task);
     for result in &mut results {
         result.settle_standoff();
     }

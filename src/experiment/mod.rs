@@ -7,6 +7,7 @@ mod calibrate;
 mod definition;
 mod outcome;
 mod overrides;
+mod progress_sink;
 mod run;
 mod sink;
 
@@ -14,4 +15,5 @@ pub use calibrate::{CalibrationOutcome, calibrate, fit_run_calibration};
 pub use definition::Experiment;
 pub use outcome::{Backend, RunOutcome};
 pub use overrides::{parse_setting, set_field};
+pub use progress_sink::ProgressSink;
 pub use sink::{RunEnd, RunSink};

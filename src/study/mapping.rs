@@ -6,9 +6,10 @@ use std::fmt::Write;
 use crawler_robot::mapper::MappingMethod;
 
 use super::Spread;
-use super::{calibrated, calibrated_title, seed_range, seeds_from};
+use super::{calibrated, calibrated_title, seed_range, seeds_from, seeds_task};
 use crate::error::{Error, Result};
 use crate::experiment::Experiment;
+use crate::progress::Progress;
 
 /// One method over the seeds.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
@@ -51,11 +52,13 @@ pub struct MappingStudy {
 
 /// Runs the mapping `experiment` on the twin with `seeds` seeds from its own (`0..seeds` for seed 0) and summarises each
 /// method.
-/// With `calibrate_on`, each seed's robot is calibrated on that sensing experiment first.
+/// With `calibrate_on`, each seed's robot is calibrated on that sensing experiment first;
+/// `progress` is told of each seed as it is done.
 pub fn mapping_study(
     experiment: &Experiment,
     seeds: u64,
     calibrate_on: Option<&Experiment>,
+    progress: &dyn Progress,
 ) -> Result<MappingStudy> {
     if seeds == 0 {
         return Err(Error::setting("--seeds", "at least one seed"));
@@ -63,7 +66,9 @@ pub fn mapping_study(
     let mut values: Vec<[Vec<f64>; 6]> = vec![Default::default(); MappingMethod::ALL.len()];
     let mut best = vec![0; MappingMethod::ALL.len()];
     let first_seed = experiment.seed();
-    for seed in seed_range(first_seed, seeds)? {
+    let seed_range = seed_range(first_seed, seeds)?;
+    let mut task = seeds_task(progress, experiment, seeds);
+    for seed in seed_range {
         let outcome = calibrated::seeded(experiment, seed, calibrate_on)?.run_twin()?;
         let report = outcome
             .report
@@ -92,7 +97,9 @@ pub fn mapping_study(
         {
             best[index] += 1;
         }
+        task.advance();
     }
+    drop(task);
     let scenario = experiment.scenario();
     Ok(MappingStudy {
         scenario: scenario.name.clone(),

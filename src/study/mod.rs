@@ -14,6 +14,7 @@ pub use sensing::{PointStudy, ReadingStudy, SeedStudy, seed_study};
 use crate::error::{Error, Result};
 use crate::evaluation::percentile;
 use crate::experiment::Experiment;
+use crate::progress::{Progress, Task};
 
 /// Mean and 5th..95th percentile of a quantity over the seeds.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
@@ -82,6 +83,12 @@ fn seed_range(first: u64, count: u64) -> Result<std::ops::Range<u64>> {
     Ok(first..end)
 }
 
+/// The progress of a study of `experiment` over `seeds` seeds, a unit a seed.
+fn seeds_task<'a>(progress: &'a dyn Progress, experiment: &Experiment, seeds: u64) -> Task<'a> {
+    let what = format!("study {}", experiment.scenario().name);
+    Task::start(progress, &what, Some(seeds), "seeds")
+}
+
 /// ", each robot calibrated on FILE first" for a calibrated study's title.
 fn calibrated_title(calibrated_on: Option<&str>) -> String {
     calibrated_on.map_or_else(String::new, |file| {
@@ -101,11 +108,12 @@ fn seeds_from(first: u64) -> String {
 /// Runs `experiment` on the twin with `seeds` seeds from its own (`0..seeds` for seed 0)
 /// and summarises it, as its scenario is a sensing or a mapping experiment. With
 /// `calibrate_on` (a sensing experiment of a known scene), each seed's robot is calibrated
-/// on it first.
+/// on it first. `progress` is told of each seed as it is done.
 pub fn study(
     experiment: &Experiment,
     seeds: u64,
     calibrate_on: Option<&Experiment>,
+    progress: &dyn Progress,
 ) -> Result<Study> {
     if seeds == 0 {
         return Err(Error::setting("--seeds", "at least one seed"));
@@ -122,8 +130,8 @@ pub fn study(
         ));
     }
     if experiment.scenario().mapping.is_some() {
-        mapping_study(experiment, seeds, calibrate_on).map(Study::Mapping)
+        mapping_study(experiment, seeds, calibrate_on, progress).map(Study::Mapping)
     } else {
-        seed_study(experiment, seeds, calibrate_on).map(|s| Study::Sensing(Box::new(s)))
+        seed_study(experiment, seeds, calibrate_on, progress).map(|s| Study::Sensing(Box::new(s)))
     }
 }

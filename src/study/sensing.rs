@@ -6,10 +6,11 @@
 use std::fmt::Write;
 
 use super::Spread;
-use super::{calibrated, calibrated_title, seed_range, seeds_from};
+use super::{calibrated, calibrated_title, seed_range, seeds_from, seeds_task};
 use crate::error::{Error, Result};
 use crate::experiment::Experiment;
 use crate::formats::report::{Reading, ReferenceResult};
+use crate::progress::Progress;
 
 /// One way of reading a point, over the seeds.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
@@ -155,11 +156,13 @@ impl PointValues {
 }
 
 /// Runs `experiment` on the twin with `seeds` seeds from its own (`0..seeds` for seed 0) and summarises its reference points.
-/// With `calibrate_on`, each seed's robot is calibrated on that sensing experiment first.
+/// With `calibrate_on`, each seed's robot is calibrated on that sensing experiment first;
+/// `progress` is told of each seed as it is done.
 pub fn seed_study(
     experiment: &Experiment,
     seeds: u64,
     calibrate_on: Option<&Experiment>,
+    progress: &dyn Progress,
 ) -> Result<SeedStudy> {
     if seeds == 0 {
         return Err(Error::setting("--seeds", "at least one seed"));
@@ -172,7 +175,9 @@ pub fn seed_study(
     let mut worst = Vec::new();
     let mut paper = (None, None);
     let first_seed = experiment.seed();
-    for seed in seed_range(first_seed, seeds)? {
+    let seed_range = seed_range(first_seed, seeds)?;
+    let mut task = seeds_task(progress, experiment, seeds);
+    for seed in seed_range {
         let outcome = calibrated::seeded(experiment, seed, calibrate_on)?.run_twin()?;
         let report = outcome
             .report
@@ -199,7 +204,9 @@ pub fn seed_study(
             }
         }
         worst.push(worst_here.0);
+        task.advance();
     }
+    drop(task);
     let points = names
         .iter()
         .zip(&per_point)

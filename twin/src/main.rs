@@ -24,17 +24,19 @@ macro_rules! out {
 }
 
 mod args;
+mod progress;
 
 use std::path::PathBuf;
 use std::process::ExitCode;
 
 use args::{ExperimentArgs, RecordArgs};
+use progress::Reporter;
 
 use clap::{Parser, Subcommand};
 use crawler_outputs::{CompareRecording, Outputs, RecordOptions};
 use crawler_robot::kinematics::ArmCalibration;
-use crawler_twin::experiment::{Backend, Experiment};
-use crawler_twin::{RunOutcome, RunReport, bench, check};
+use crawler_twin::experiment::{Backend, Experiment, ProgressSink};
+use crawler_twin::{Progress as _, RunOutcome, RunReport, bench, check};
 use crawler_virtual_hw as serve;
 
 /// The digital twin of a tracked rescue robot with an arm-mounted Hokuyo URG-04LX.
@@ -556,9 +558,11 @@ fn main() -> ExitCode {
                     ))
                 }
             }),
-        Command::Bench { what } => bench::run(&what.to_bench(), &|experiment, out| {
-            what.open_sinks(experiment, out)
-        })
+        Command::Bench { what } => bench::run(
+            &what.to_bench(),
+            &|experiment, out| what.open_sinks(experiment, out),
+            &Reporter::on_stderr(),
+        )
         .map(|lines| outln!("{lines}"))
         .map_err(anyhow::Error::from),
     };
@@ -576,7 +580,7 @@ const RUN_FAILED: u8 = 3;
 
 /// `twin campaign run` / `merge`, with their exit statuses.
 fn campaign(what: CampaignCommand) -> ExitCode {
-    use crawler_campaign::{self as campaign, CampaignOptions, RunStatus, Shard};
+    use crawler_campaign::{self as campaign, CampaignEvent, CampaignOptions, RunStatus, Shard};
     let outcome = match what {
         CampaignCommand::Run {
             campaign,
@@ -593,11 +597,17 @@ fn campaign(what: CampaignCommand) -> ExitCode {
                     shard,
                     resume,
                 };
-                let progress = |run: &campaign::RunEntry, status: &RunStatus| match status {
-                    RunStatus::Done => outln!("done {} {}", run.id, run.cell),
-                    RunStatus::Failed { error } => {
-                        eprintln!("failed {} {}: {error}", run.id, run.cell);
+                let reporter = Reporter::on_stderr();
+                let progress = |event: &CampaignEvent<'_>| {
+                    if let CampaignEvent::RunEnded {
+                        run,
+                        status: RunStatus::Failed { error },
+                        ..
+                    } = event
+                    {
+                        reporter.line(&format!("failed {} {}: {error}", run.id, run.cell));
                     }
+                    reporter.report(&event.progress());
                 };
                 campaign::run_campaign(&campaign, &options, &progress).map(|tally| {
                     outln!(
@@ -702,7 +712,12 @@ fn study(
 ) -> anyhow::Result<()> {
     let experiment = experiment.load()?;
     let calibrate_on = calibrate_on.map(Experiment::load).transpose()?;
-    let study = crawler_twin::study::study(&experiment, seeds, calibrate_on.as_ref())?;
+    let study = crawler_twin::study::study(
+        &experiment,
+        seeds,
+        calibrate_on.as_ref(),
+        &Reporter::on_stderr(),
+    )?;
     out!("{}", study.table());
     if let Some(path) = json {
         let text = serde_json::to_string_pretty(&study)?;
@@ -735,7 +750,8 @@ fn compare(
             .collect::<crawler_twin::Result<Vec<_>>>()?
     };
     let mut recording = CompareRecording::open(record, &experiment.loaded().scenario)?;
-    let comparison = crawler_twin::compare::compare(&experiment, &rigs, &mut recording)?;
+    let comparison =
+        crawler_twin::compare::compare(&experiment, &rigs, &mut recording, &Reporter::on_stderr())?;
     out!("{}", comparison.table());
     let dir = out.unwrap_or_else(|| experiment.default_out_dir());
     let path = comparison.write(&dir)?;
@@ -768,7 +784,12 @@ fn run(
         link_summary,
         warnings,
         ..
-    } = experiment.run(&backend, outputs.sinks(experiment.loaded())?)?;
+    } = experiment.run(&backend, {
+        let mut sinks = outputs.sinks(experiment.loaded())?;
+        let progress = std::sync::Arc::new(Reporter::on_stderr());
+        sinks.push(Box::new(ProgressSink::new(experiment.loaded(), progress)));
+        sinks
+    })?;
     for warning in &warnings {
         eprintln!("warning: {warning}");
     }

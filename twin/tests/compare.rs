@@ -49,7 +49,7 @@ fn wall() -> Experiment {
 }
 
 fn run(experiment: &Experiment, rigs: &[Rig]) -> Comparison {
-    compare(experiment, rigs, &mut ()).unwrap_or_else(|err| panic!("{err}"))
+    compare(experiment, rigs, &mut (), &()).unwrap_or_else(|err| panic!("{err}"))
 }
 
 /// Where each beam of each planned scan meets the wall plane, by the ray's own equation
@@ -278,7 +278,7 @@ fn the_planned_arm_is_a_rig_whose_coverage_is_followed_in_time() {
     let unplanned =
         Experiment::from_toml_str(&unplanned, &path).unwrap_or_else(|err| panic!("{err}"));
     assert!(unplanned.scenario().planner.is_none());
-    let err = compare(&unplanned, &[Rig::Planned], &mut ()).expect_err("no [planner]");
+    let err = compare(&unplanned, &[Rig::Planned], &mut (), &()).expect_err("no [planner]");
     assert!(err.to_string().contains("[planner]"), "{err}");
 }
 

@@ -131,7 +131,7 @@ fn planned_views_cover_the_valley_in_at_most_60_percent_of_the_paper_s_time() {
 /// Point e's mean signed error on the far wall (the paper's reading there, its most
 /// grazing face), mm, over `seeds` robots of `experiment`.
 fn e_on_far_wall_mm(experiment: &Experiment, seeds: u64) -> f64 {
-    let study = crawler_twin::study::seed_study(experiment, seeds, None)
+    let study = crawler_twin::study::seed_study(experiment, seeds, None, &())
         .unwrap_or_else(|err| panic!("{err}"));
     study
         .points

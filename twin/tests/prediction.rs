@@ -19,7 +19,7 @@ const SEEDS: u64 = 8;
 fn study(scenario: &str) -> SeedStudy {
     let experiment =
         Experiment::load(common::root().join(scenario)).unwrap_or_else(|err| panic!("{err}"));
-    let study = seed_study(&experiment, SEEDS, None).unwrap_or_else(|err| panic!("{err}"));
+    let study = seed_study(&experiment, SEEDS, None, &()).unwrap_or_else(|err| panic!("{err}"));
     println!("{}", study.table());
     study
 }

@@ -418,7 +418,7 @@ fn a_compare_recording_holds_each_rigs_cloud_and_coverage_grid() {
     let mut recording =
         crawler_outputs::CompareRecording::open(&options, &experiment.loaded().scenario)
             .unwrap_or_else(|err| panic!("{err}"));
-    let comparison = crawler_twin::compare::compare(&experiment, &rigs, &mut recording)
+    let comparison = crawler_twin::compare::compare(&experiment, &rigs, &mut recording, &())
         .unwrap_or_else(|err| panic!("{err}"));
     let (entities, _) = read_recording(&rrd);
     let grid_points: f64 = comparison.rigs[0]
