@@ -303,7 +303,7 @@ mod tests {
         println!("{at_once}");
         assert_eq!(
             at_once,
-            "campaign smoke: 1000/1000 runs in 0.0s, - runs/s, 10 failed\n"
+            "campaign smoke: 1000/1000 runs in 0.00s, - runs/s, 10 failed\n"
         );
         let (lines, _) = lines();
         lines.report(&ProgressEvent::Started {
@@ -313,7 +313,7 @@ mod tests {
         });
         lines.report(&ProgressEvent::Advanced { done: 0, failed: 0 });
         lines.report(&ProgressEvent::Finished);
-        assert_eq!(text(lines), "empty: 0/0 runs in 0.0s, - runs/s\n");
+        assert_eq!(text(lines), "empty: 0/0 runs in 0.00s, - runs/s\n");
     }
 
     #[test]

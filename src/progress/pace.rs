@@ -48,10 +48,13 @@ impl Pace {
     }
 }
 
-/// A duration as a progress line gives it: `3.2s` under ten seconds, then `42s`, `4m05s`,
-/// `1h07m`.
+/// A duration as a progress line gives it: `0.04s` under a second, `3.2s` under ten, then
+/// `42s`, `4m05s`, `1h07m`.
 pub fn duration_text(duration: Duration) -> String {
     let seconds = duration.as_secs_f64();
+    if seconds < 1.0 {
+        return format!("{seconds:.2}s");
+    }
     if seconds < 10.0 {
         return format!("{seconds:.1}s");
     }
@@ -97,13 +100,15 @@ mod tests {
             (pace(250, Some(1000), 60.0), "4.2 runs/s", "3m00s left"),
             (pace(760, Some(1000), 20.0), "38 runs/s", "6.3s left"),
             (pace(3, Some(100), 120.0), "1.5 runs/min", "1h04m left"),
-            (pace(1000, Some(1000), 240.0), "4.2 runs/s", "0.0s left"),
+            (pace(1000, Some(1000), 240.0), "4.2 runs/s", "0.00s left"),
         ];
         for (pace, rate, left) in cases {
             let text = (pace.rate_text("runs"), pace.left_text());
             println!("{pace:?}: {text:?}");
             assert_eq!(text, (rate.to_owned(), left.to_owned()));
         }
+        assert_eq!(duration_text(Duration::from_millis(40)), "0.04s");
+        assert_eq!(duration_text(Duration::from_millis(3240)), "3.2s");
         assert_eq!(duration_text(Duration::from_secs(42)), "42s");
         assert_eq!(duration_text(Duration::from_millis(59_600)), "1m00s");
     }
