@@ -45,6 +45,12 @@ impl Timestamp {
     pub fn saturating_since(self, earlier: Self) -> Duration {
         Duration::from_nanos(self.nanos.saturating_sub(earlier.nanos))
     }
+
+    /// `span` before `self`, the clock's start if that is earlier.
+    pub fn saturating_sub(self, span: Duration) -> Self {
+        let span_nanos = u64::try_from(span.as_nanos()).unwrap_or(u64::MAX);
+        Self::from_nanos(self.nanos.saturating_sub(span_nanos))
+    }
 }
 
 impl Add<Duration> for Timestamp {

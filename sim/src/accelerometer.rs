@@ -17,6 +17,8 @@ use crate::world::SimWorld;
 
 /// ChaCha stream of the accelerometer's bias and noise (the range finder uses stream 1).
 const NOISE_STREAM: u64 = 2;
+/// ChaCha stream of the monitoring copy's noise ([`AccelerometerEmulator::monitor`]).
+const MONITOR_STREAM: u64 = 3;
 
 /// One emulated accelerometer.
 #[derive(Debug, Clone)]
@@ -62,6 +64,21 @@ impl AccelerometerEmulator {
         let [roll, pitch, yaw] = rpy_rad;
         self.imu_from_sensor = nalgebra::UnitQuaternion::from_euler_angles(roll, pitch, yaw);
         self
+    }
+
+    /// The same unit (bias, axes, noise level) drawing its noise from a stream of its own
+    /// seeded by `seed`: what the outputs sample the accelerometer with between the
+    /// controller's reads, so that watching a run never changes the readings it acts on.
+    pub fn monitor(&self, seed: u64) -> Self {
+        let noise = self.noise.as_ref().map(|_| {
+            let mut rng = ChaCha8Rng::seed_from_u64(seed);
+            rng.set_stream(MONITOR_STREAM);
+            rng
+        });
+        Self {
+            noise,
+            ..self.clone()
+        }
     }
 
     /// The bias this unit was given, m/s^2 per axis of imu_link.

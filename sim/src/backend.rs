@@ -26,6 +26,8 @@ pub struct SimBackend {
     world: SimWorld,
     lrf: LrfEmulator,
     accelerometer: AccelerometerEmulator,
+    /// The accelerometer as the outputs sample it, on a noise stream of its own.
+    monitor: AccelerometerEmulator,
     /// Ground truth of every scan taken through [`RangeFinder::scan`], in order.
     scan_truths: Vec<ScanTruth>,
     /// What this robot errs by (none for the ideal twin).
@@ -62,6 +64,9 @@ impl SimBackend {
         if world.world_from_link(IMU_LINK).is_none() {
             return Err(missing_imu_link());
         }
+        let accelerometer =
+            AccelerometerEmulator::new(&scenario.sensors.accelerometer, seed, noise)
+                .with_misalignment(errors.accelerometer_misalignment_rad);
         Ok(Self {
             lrf: LrfEmulator::with_errors(
                 &scenario.scene,
@@ -70,8 +75,8 @@ impl SimBackend {
                 noise,
                 errors,
             ),
-            accelerometer: AccelerometerEmulator::new(&scenario.sensors.accelerometer, seed, noise)
-                .with_misalignment(errors.accelerometer_misalignment_rad),
+            monitor: accelerometer.monitor(seed),
+            accelerometer,
             world,
             scan_truths: Vec::new(),
             errors: errors.clone(),
@@ -109,9 +114,17 @@ impl SimBackend {
     }
 
     /// Ground truth of every scan taken so far through [`RangeFinder::scan`], in the order
-    /// taken: the robot's and the sensor's poses when the front step passed.
+    /// taken: the robot's and the sensor's poses when the first beam was taken.
     pub fn scan_truths(&self) -> &[ScanTruth] {
         &self.scan_truths
+    }
+
+    /// An accelerometer sample for the outputs, from the same unit on a noise stream of its
+    /// own: never changes what the controller's own reads return.
+    pub fn monitor_acceleration(&mut self) -> Result<AccelSample, DeviceError> {
+        self.monitor
+            .sample(&self.world)
+            .map_err(|err| Self::backend_error("accelerometer", err))
     }
 
     /// The emulated accelerometer (its bias, for ground truth).

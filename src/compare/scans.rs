@@ -87,7 +87,9 @@ pub fn still_line(
         index: u32::try_from(index).unwrap_or(u32::MAX),
         sweep: planned.sweep,
         target: planned.target,
-        stamp_ns: (time_s * 1e9).round() as u64,
+        // `time_s` is the sweep's start (step 0); the line's time is its first beam.
+        first_beam_ns: ((time_s + geometry.time_of_step(geometry.first_step).as_secs_f64()) * 1e9)
+            .round() as u64,
         device_stamp_ms: None,
         first_step: geometry.first_step,
         last_step: geometry.last_step,
@@ -133,7 +135,7 @@ pub fn coverage_by_time(
                 }
             }
         }
-        let end_s = line.stamp_ns as f64 * 1e-9 + SCAN_PERIOD_S;
+        let end_s = line.step0_stamp().as_secs_f64() + SCAN_PERIOD_S;
         let fraction = if total_m2 > 0.0 {
             covered_m2 / total_m2
         } else {

@@ -7,6 +7,7 @@ use std::collections::BTreeMap;
 
 use crawler_robot::evaluation::Face;
 use crawler_robot::mapper::{MapResult, MappingMethod, ModelUsed, map_scans};
+use crawler_robot::sensing::RecordedScan;
 use crawler_robot::time::Timestamp;
 use crawler_sim::SceneDistance;
 use crawler_sim::scenario::{MappingSpec, Scenario};
@@ -34,7 +35,7 @@ pub struct MappingEvaluation {
     pub report: MappingReport,
     /// Each method's map, in [`MappingMethod::ALL`] order.
     pub maps: Vec<MethodMap>,
-    /// Each scan's stamp.
+    /// Each scan's time (its first beam's), at which its poses hold.
     pub stamps: Vec<Timestamp>,
     /// Each scan's true base_link pose, map frame; `None` for a run without the truth.
     pub true_map_from_base: Option<Vec<Isometry3<f64>>>,
@@ -68,7 +69,7 @@ pub fn evaluate_mapping(
         .map(ScanLine::to_recorded)
         .collect::<Result<Vec<_>>>()?;
     let true_map_from_base = true_poses(lines, world_from_map)?;
-    let stamps: Vec<Timestamp> = scans.iter().map(|s| s.scan.stamp).collect();
+    let stamps: Vec<Timestamp> = scans.iter().map(RecordedScan::stamp).collect();
     let judge = true_map_from_base
         .as_deref()
         .map(|poses| TruthJudge::new(scenario, spec, world_from_map, poses))

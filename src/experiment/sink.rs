@@ -106,6 +106,10 @@ impl RunObserver for Sinks {
         self.0.iter().filter_map(|sink| sink.pose_period()).min()
     }
 
+    fn imu_period(&self) -> Option<Duration> {
+        self.0.iter().filter_map(|sink| sink.imu_period()).min()
+    }
+
     fn scans_kept_in(&self) -> Option<PathBuf> {
         self.0.iter().find_map(|sink| sink.scans_kept_in())
     }

@@ -6,6 +6,7 @@ mod noise;
 mod pose;
 pub mod report;
 mod scan_log;
+mod scan_log_legacy;
 mod truth_log;
 mod tum;
 

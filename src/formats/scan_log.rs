@@ -32,8 +32,9 @@ pub struct ScanLine {
     pub sweep: usize,
     /// The arm target the scan was taken at.
     pub target: ScanTarget,
-    /// Time of step 0, ns of simulated (or robot) time.
-    pub stamp_ns: u64,
+    /// The scan's time, ns of simulated (or robot) time: when its first beam (`first_step`)
+    /// was taken, as ROS stamps a LaserScan. Every pose of the line holds at this time.
+    pub first_beam_ns: u64,
     /// The device's own 24-bit millisecond timestamp of the scan, when it gave one.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub device_stamp_ms: Option<u32>,
@@ -69,7 +70,7 @@ impl ScanLine {
             index: scan.index,
             sweep: scan.sweep,
             target: scan.target,
-            stamp_ns: scan.scan.stamp.as_nanos(),
+            first_beam_ns: scan.stamp().as_nanos(),
             device_stamp_ms: scan.scan.device_stamp_ms,
             first_step: scan.scan.geometry.first_step,
             last_step: scan.scan.geometry.last_step,
@@ -84,14 +85,29 @@ impl ScanLine {
         }
     }
 
-    /// The recorded scan this line holds; the geometry is the URG-04LX's, with the stored
-    /// step range. An error if the readings do not fill the step range.
-    pub fn to_recorded(&self) -> Result<RecordedScan> {
-        let geometry = ScanGeometry {
+    /// The device's geometry with this line's step range (the URG-04LX's otherwise).
+    pub fn geometry(&self) -> ScanGeometry {
+        ScanGeometry {
             first_step: self.first_step,
             last_step: self.last_step,
             ..ScanGeometry::URG_04LX
-        };
+        }
+    }
+
+    /// The scan's time: its first beam's.
+    pub fn first_beam(&self) -> Timestamp {
+        Timestamp::from_nanos(self.first_beam_ns)
+    }
+
+    /// When the scan's mirror passed step 0 (the device's own stamp is of this moment).
+    pub fn step0_stamp(&self) -> Timestamp {
+        LaserScan::stamp_of_first_beam(self.first_beam(), &self.geometry())
+    }
+
+    /// The recorded scan this line holds; the geometry is the URG-04LX's, with the stored
+    /// step range. An error if the readings do not fill the step range.
+    pub fn to_recorded(&self) -> Result<RecordedScan> {
+        let geometry = self.geometry();
         if self.last_step < self.first_step || geometry.beam_count() != self.ranges_mm.len() {
             return Err(Error::format(
                 format!("scan {}", self.index),
@@ -108,7 +124,7 @@ impl ScanLine {
             sweep: self.sweep,
             target: self.target,
             scan: LaserScan {
-                stamp: Timestamp::from_nanos(self.stamp_ns),
+                stamp: self.step0_stamp(),
                 device_stamp_ms: self.device_stamp_ms,
                 geometry,
                 ranges_mm: self.ranges_mm.clone(),
@@ -139,8 +155,12 @@ pub fn read(reader: impl BufRead, source: &str) -> Result<Vec<ScanLine>> {
         if text.trim().is_empty() {
             continue;
         }
-        let line: ScanLine = serde_json::from_str(&text)
-            .map_err(|err| Error::format(&location, format!("not a scan record: {err}")))?;
+        let line = if super::scan_log_legacy::is_legacy(&text) {
+            super::scan_log_legacy::read_line(&text)
+        } else {
+            serde_json::from_str(&text)
+        }
+        .map_err(|err| Error::format(&location, format!("not a scan record: {err}")))?;
         lines.push(line);
     }
     Ok(lines)

@@ -56,7 +56,7 @@ fn line(index: u32, with_truth: bool) -> ScanLine {
         target: ScanTarget::Pitch {
             pitch_rad: 0.1 * f64::from(index),
         },
-        stamp_ns: 1_234_567_891,
+        first_beam_ns: 1_234_567_891,
         device_stamp_ms: Some(16_777_215),
         first_step: 44,
         last_step: 47,
@@ -596,4 +596,49 @@ fn a_pose_read_back_and_stored_again_keeps_every_bit() {
         (unit - 1.0).abs() < 1e-15,
         "a scaled quaternion is normalised: {unit}"
     );
+}
+
+#[test]
+fn a_scan_line_of_the_old_layout_reads_with_its_beams_where_they_were() {
+    // The old layout: `stamp_ns` of step 0 and poses at the front step, each beam placed
+    // from there by the motion.
+    let old = line(1, true);
+    assert!(!old.motion.is_still());
+    let text = serde_json::to_string(&old)
+        .expect("json")
+        .replace("\"first_beam_ns\"", "\"stamp_ns\"");
+    let read = read_scan_log(text.as_bytes(), "old.jsonl").expect("an old line reads");
+    let geometry = old.geometry();
+    let step_ns = |step: u16| geometry.time_of_step(step).as_nanos() as u64;
+    assert_eq!(read[0].first_beam_ns, old.first_beam_ns + step_ns(44));
+    let front_s = geometry.time_of_step(geometry.front_step).as_secs_f64();
+    let old_laser = old.base_from_laser.to_isometry();
+    let old_points: Vec<_> = crawler_robot::sensing::laser_points(
+        &old.to_recorded().expect("old scan").scan,
+        old.range_offset_m,
+    )
+    .map(|(step, point)| {
+        let dt_s = geometry.time_of_step(step).as_secs_f64() - front_s;
+        old.map_from_base.to_isometry()
+            * old_laser
+            * old.motion.laser_ref_from_laser(&old_laser, dt_s)
+            * point
+    })
+    .collect();
+    let recorded = read[0].to_recorded().expect("new scan");
+    let (new_points, _) = crawler_robot::sensing::scan_points(&recorded, &recorded.map_from_base);
+    assert_eq!(new_points.len(), old_points.len());
+    for (new, old) in new_points.iter().zip(&old_points) {
+        let moved_m = (new.position_m - old).norm();
+        // Exact but for the yaw: two turns by the yaw rate compose to nearly one (2.6e-9 m).
+        assert!(moved_m < 1e-8, "a beam moved {moved_m} m in the conversion");
+    }
+    // A standing line's poses are unchanged.
+    let still = line(0, true);
+    let text = serde_json::to_string(&still)
+        .expect("json")
+        .replace("\"first_beam_ns\"", "\"stamp_ns\"");
+    let read = read_scan_log(text.as_bytes(), "old.jsonl").expect("an old line reads");
+    assert_eq!(read[0].map_from_base, still.map_from_base);
+    assert_eq!(read[0].truth, still.truth);
 }

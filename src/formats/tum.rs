@@ -13,7 +13,7 @@ pub fn write_tum(
 ) -> std::io::Result<()> {
     writeln!(
         writer,
-        "# t x y z qx qy qz qw (s, m; base_link in the map frame)"
+        "# t x y z qx qy qz qw (s at each scan's first beam, m; base_link in the map frame)"
     )?;
     for (stamp, pose) in poses {
         let t = pose.translation.vector;

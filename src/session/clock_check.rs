@@ -43,7 +43,7 @@ impl ClockCheck {
             .filter_map(|line| {
                 let truth_ns = log.step0_monotonic_ns(line.device_stamp_ms?)? as f64;
                 let true_robot_ms = (truth_ns - start_ns) * clock.scale * 1e-6;
-                Some(line.stamp_ns as f64 * 1e-6 - true_robot_ms)
+                Some(line.step0_stamp().as_nanos() as f64 * 1e-6 - true_robot_ms)
             })
             .collect();
         if errors_ms.is_empty() {

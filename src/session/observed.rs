@@ -1,6 +1,7 @@
 //! A robot seen by an observer: a pass-through of the device traits that reports every
 //! command and reading, and, on a robot that knows its true pose, that pose at the
-//! observer's period of robot time and at every scan.
+//! observer's period of robot time and at every scan; on a robot that can sample its
+//! accelerometer aside (the twin), such samples at the observer's IMU period.
 
 use std::cell::RefCell;
 use std::time::Duration;
@@ -12,6 +13,7 @@ use crawler_robot::devices::{
 use crawler_robot::kinematics::ArmJoints;
 use crawler_robot::time::Timestamp;
 
+use super::observer::shorter;
 use super::{RobotEvent, RunObserver, SessionRobot};
 
 /// `robot` reporting to `observer`.
@@ -21,6 +23,9 @@ pub(super) struct Observed<'a, R: SessionRobot, O: RunObserver + ?Sized> {
     /// The period of true poses, when the observer wants them and the robot knows them.
     pose_period: Option<Duration>,
     last_pose_at: Option<Timestamp>,
+    /// The period of accelerometer samples of the observer's own, when it wants them.
+    imu_period: Option<Duration>,
+    last_imu_at: Option<Timestamp>,
     scans: u32,
 }
 
@@ -31,14 +36,18 @@ impl<'a, R: SessionRobot, O: RunObserver + ?Sized> Observed<'a, R, O> {
             .borrow()
             .pose_period()
             .filter(|_| robot.true_world_from_base().is_some());
+        let imu_period = observer.borrow().imu_period();
         let mut observed = Self {
             robot,
             observer,
             pose_period,
             last_pose_at: None,
+            imu_period,
+            last_imu_at: None,
             scans: 0,
         };
         observed.report_pose(None);
+        observed.report_imu();
         observed
     }
 
@@ -76,6 +85,30 @@ impl<'a, R: SessionRobot, O: RunObserver + ?Sized> Observed<'a, R, O> {
         );
         self.last_pose_at = Some(now);
     }
+
+    /// Reports an accelerometer sample of the observer's own now, when one is wanted and
+    /// the robot can take one aside; stops asking once the robot cannot (a device). A
+    /// failed sample is skipped: the controller's next request meets the same failure.
+    fn report_imu(&mut self) {
+        if self.imu_period.is_none() {
+            return;
+        }
+        match self.robot.monitor_acceleration() {
+            Some(Ok(sample)) => {
+                self.report(sample.stamp, &RobotEvent::Acceleration(sample));
+                self.last_imu_at = Some(self.robot.now());
+            }
+            Some(Err(_)) => {}
+            None => self.imu_period = None,
+        }
+    }
+
+    /// Whether `period` has passed since `last` (always, before the first).
+    fn due(&self, last: Option<Timestamp>, period: Duration) -> bool {
+        last.is_none_or(|last| {
+            self.robot.now().as_secs_f64() - last.as_secs_f64() >= period.as_secs_f64()
+        })
+    }
 }
 
 impl<R: SessionRobot, O: RunObserver + ?Sized> TrackDrive for Observed<'_, R, O> {
@@ -111,11 +144,11 @@ impl<R: SessionRobot, O: RunObserver + ?Sized> Clock for Observed<'_, R, O> {
         self.robot.now()
     }
 
-    /// Waits in pieces of at most the pose period when true poses are wanted, reporting
-    /// them between the pieces (the twin's clock accumulates short waits exactly, so the
-    /// physics is the same either way).
+    /// Waits in pieces of at most the pose and IMU periods when true poses or samples are
+    /// wanted, reporting them between the pieces (the twin's clock accumulates short waits
+    /// exactly, so the physics is the same either way).
     fn wait(&mut self, span: Duration) -> Result<(), DeviceError> {
-        let Some(period) = self.pose_period else {
+        let Some(period) = shorter(self.pose_period, self.imu_period) else {
             return self.robot.wait(span);
         };
         let mut left = span;
@@ -123,11 +156,15 @@ impl<R: SessionRobot, O: RunObserver + ?Sized> Clock for Observed<'_, R, O> {
             let piece = left.min(period);
             self.robot.wait(piece)?;
             left -= piece;
-            let due = self.last_pose_at.is_none_or(|last| {
-                self.robot.now().as_secs_f64() - last.as_secs_f64() >= period.as_secs_f64()
-            });
-            if due {
+            if let Some(pose_period) = self.pose_period
+                && self.due(self.last_pose_at, pose_period)
+            {
                 self.report_pose(None);
+            }
+            if let Some(imu_period) = self.imu_period
+                && self.due(self.last_imu_at, imu_period)
+            {
+                self.report_imu();
             }
         }
         Ok(())
@@ -140,6 +177,12 @@ impl<R: SessionRobot, O: RunObserver + ?Sized> RangeFinder for Observed<'_, R, O
         // The controller numbers its scans in order from 0, as they are taken.
         self.report_pose(Some(self.scans));
         self.scans += 1;
+        // A sweep waits on no clock of ours: a sample after it keeps the IMU's period.
+        if let Some(imu_period) = self.imu_period
+            && self.due(self.last_imu_at, imu_period)
+        {
+            self.report_imu();
+        }
         Ok(scan)
     }
 }

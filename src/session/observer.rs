@@ -70,6 +70,13 @@ pub trait RunObserver {
         None
     }
 
+    /// How often (robot time) this observer wants an accelerometer sample of its own
+    /// between the controller's reads, where the robot can take one without changing
+    /// them ([`RobotEvent::Acceleration`]); `None` for never.
+    fn imu_period(&self) -> Option<Duration> {
+        None
+    }
+
     /// Where this observer keeps the scans, if it writes them somewhere.
     fn scans_kept_in(&self) -> Option<PathBuf> {
         None
@@ -78,6 +85,14 @@ pub trait RunObserver {
 
 /// Observes nothing.
 impl RunObserver for () {}
+
+/// The shorter of two wanted periods; either alone if the other is not wanted.
+pub(super) fn shorter(a: Option<Duration>, b: Option<Duration>) -> Option<Duration> {
+    match (a, b) {
+        (Some(a), Some(b)) => Some(a.min(b)),
+        (a, b) => a.or(b),
+    }
+}
 
 /// Both observers see everything, the first first.
 impl<A: RunObserver, B: RunObserver> RunObserver for (A, B) {
@@ -102,10 +117,11 @@ impl<A: RunObserver, B: RunObserver> RunObserver for (A, B) {
     }
 
     fn pose_period(&self) -> Option<Duration> {
-        match (self.0.pose_period(), self.1.pose_period()) {
-            (Some(a), Some(b)) => Some(a.min(b)),
-            (a, b) => a.or(b),
-        }
+        shorter(self.0.pose_period(), self.1.pose_period())
+    }
+
+    fn imu_period(&self) -> Option<Duration> {
+        shorter(self.0.imu_period(), self.1.imu_period())
     }
 
     fn scans_kept_in(&self) -> Option<PathBuf> {
@@ -132,6 +148,10 @@ impl<T: RunObserver + ?Sized> RunObserver for &mut T {
 
     fn pose_period(&self) -> Option<Duration> {
         (**self).pose_period()
+    }
+
+    fn imu_period(&self) -> Option<Duration> {
+        (**self).imu_period()
     }
 
     fn scans_kept_in(&self) -> Option<PathBuf> {
@@ -167,6 +187,10 @@ impl<T: RunObserver> RunObserver for Option<T> {
 
     fn pose_period(&self) -> Option<Duration> {
         self.as_ref().and_then(RunObserver::pose_period)
+    }
+
+    fn imu_period(&self) -> Option<Duration> {
+        self.as_ref().and_then(RunObserver::imu_period)
     }
 
     fn scans_kept_in(&self) -> Option<PathBuf> {

@@ -4,7 +4,7 @@
 
 use std::time::Duration;
 
-use crawler_robot::devices::Robot;
+use crawler_robot::devices::{AccelSample, DeviceError, Robot};
 use crawler_robot::sensing::SensingController;
 use crawler_sim::SimBackend;
 use nalgebra::Isometry3;
@@ -44,6 +44,13 @@ pub trait SessionRobot: Robot {
     /// Every link's true pose in the world now; empty if unknown.
     fn true_link_poses(&self) -> Vec<(String, Isometry3<f64>)> {
         Vec::new()
+    }
+
+    /// An accelerometer sample for the outputs alone, where the robot can take one without
+    /// touching what the controller reads (the twin, from a noise stream of its own);
+    /// `None` on a device, whose link carries only the controller's own requests.
+    fn monitor_acceleration(&mut self) -> Option<Result<AccelSample, DeviceError>> {
+        None
     }
 
     /// Checks, before the arm moves, that every sweep target of `loaded`'s plan is safe
@@ -101,6 +108,10 @@ impl SessionRobot for SimBackend {
 
     fn true_world_from_base(&self) -> Option<Isometry3<f64>> {
         Some(self.world().world_from_base())
+    }
+
+    fn monitor_acceleration(&mut self) -> Option<Result<AccelSample, DeviceError>> {
+        Some(SimBackend::monitor_acceleration(self))
     }
 
     fn true_link_poses(&self) -> Vec<(String, Isometry3<f64>)> {

@@ -265,12 +265,14 @@ fn a_moving_scan_is_posed_by_the_odometry_at_its_own_time() {
     // Straight along the corridor on tracks that roll true: the odometry is exact, so the
     // only pose error left is when the pose is taken. A scan waits for its sweep to start
     // and takes 71 ms; at 0.2 m/s the mean of the poses read before and after it lands
-    // 5.2..5.4 mm from where the robot was at the scan's front step (measured); the pose
-    // interpolated to that time, 0.2..1.5 mm.
+    // 5.2..5.4 mm from where the robot was at the scan's own time (measured); the pose
+    // interpolated to that time (its first beam), 0.75..0.78 mm. The first scan is taken
+    // as the tracks start: across their start-up the travel is not linear in time, and
+    // the interpolation misses by 3.6 mm.
     let outcome = straight_corridor_drive();
     let report = outcome.report.as_mapping().expect("a mapping run");
     let map_from_world = report.map_origin_in_world.to_isometry().inverse();
-    let mut worst_mm: f64 = 0.0;
+    let mut errors_mm = Vec::new();
     for line in &outcome.lines {
         let truth = line.truth.as_ref().expect("the twin knows its poses");
         let true_xy = (map_from_world * truth.world_from_base.to_isometry())
@@ -282,12 +284,16 @@ fn a_moving_scan_is_posed_by_the_odometry_at_its_own_time() {
             "scan {}: odometry {error_mm:.2} mm from the truth",
             line.index
         );
-        worst_mm = worst_mm.max(error_mm);
+        errors_mm.push(error_mm);
     }
-    assert!(outcome.lines.len() >= 6, "{} scans", outcome.lines.len());
-    assert!(
-        worst_mm < 3.0,
-        "a scan's pose {worst_mm:.2} mm off its own time's"
+    assert!(errors_mm.len() >= 6, "{} scans", errors_mm.len());
+    assert_within("the first scan's pose error, mm", errors_mm[0], 0.0, 4.5);
+    let worst_mm = errors_mm[1..].iter().copied().fold(0.0, f64::max);
+    assert_within(
+        "the later scans' largest pose error, mm",
+        worst_mm,
+        0.0,
+        1.5,
     );
 }
 
@@ -557,9 +563,10 @@ fn true_laser_height(
 /// Each beam of a moving scan is placed at its own time with the laser's velocity on the
 /// arm. Without angle feedback the host has only its setpoints, and it sends none while it
 /// waits on a scan: the arm comes to the last one and stays. The recorded velocity used to
-/// be the wave's rate (0.187 m/s) while the arm all but stood: from the scan's front step
-/// (its truth, mid-sweep) to its end the laser moved 0.4 mm at most and was recorded
-/// moving 7.2 mm. The mount is left true so that the truth's scan frame is the laser's.
+/// be the wave's rate (0.187 m/s) while the arm all but stood: from the scan's first beam
+/// (its time and its truth's) to its end, 72 ms, the laser moves 1.0 mm at most (a
+/// velocity of 0.187 m/s would say 13.5 mm). The mount is left true so that the truth's
+/// scan frame is the laser's.
 #[test]
 fn a_moving_scan_s_arm_motion_is_what_the_arm_did_while_it_was_taken() {
     let experiment = crawler_twin::Experiment::load(common::root().join("scenarios/corridor.toml"))
@@ -578,25 +585,24 @@ fn a_moving_scan_s_arm_motion_is_what_the_arm_did_while_it_was_taken() {
         )
         .unwrap_or_else(|err| panic!("{err}"));
     let heights = heights.seen.borrow();
-    // The front step, 384, passes 384 / 1024 of a 100 ms rotation after step 0.
-    let front_after_stamp_s = 384.0 / 1024.0 * 0.1;
     let mut worst_mm: f64 = 0.0;
     for line in &outcome.lines {
         let truth = line.truth.as_ref().expect("the twin knows its poses");
-        let front =
+        // The truth holds at the scan's time, its first beam.
+        let first =
             truth.world_from_base.to_isometry().inverse() * truth.world_from_laser.to_isometry();
-        let front_s = line.stamp_ns as f64 * 1e-9 + front_after_stamp_s;
+        let first_s = line.first_beam().as_secs_f64();
         let &(end_s, _, end_z_m) = heights
             .iter()
             .find(|(_, scan, _)| *scan == Some(line.index))
             .expect("a true pose at the end of every scan");
-        let moved_mm = (end_z_m - front.translation.z) * 1e3;
-        let recorded_mm = line.motion.laser_velocity_mps[2] * (end_s - front_s) * 1e3;
+        let moved_mm = (end_z_m - first.translation.z) * 1e3;
+        let recorded_mm = line.motion.laser_velocity_mps[2] * (end_s - first_s) * 1e3;
         println!(
-            "scan {}: over the {:.0} ms from its front step to its end the laser rose \
+            "scan {}: over the {:.0} ms from its first beam to its end the laser rose \
              {moved_mm:.1} mm, recorded {recorded_mm:.1} mm",
             line.index,
-            (end_s - front_s) * 1e3
+            (end_s - first_s) * 1e3
         );
         worst_mm = worst_mm.max((recorded_mm - moved_mm).abs());
     }

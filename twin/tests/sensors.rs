@@ -247,10 +247,11 @@ fn backing_toward_a_wall_at_0_3_m_per_s_distorts_a_scan_by_the_motion_between_it
     let (first, last) = (GEOMETRY.first_step, GEOMETRY.last_step);
     let face_x_m = -1.2;
     let scenario = scenario_with(&wall(face_x_m, Surface::Matte));
-    // Seconds from the front step (where the scan's ground truth is taken) to `step`.
-    let since_front_s = |step: u16| {
+    // Seconds from the first beam (the scan's time, where its ground truth is taken) to
+    // `step`.
+    let since_first_s = |step: u16| {
         GEOMETRY.time_of_step(step).as_secs_f64()
-            - GEOMETRY.time_of_step(GEOMETRY.front_step).as_secs_f64()
+            - GEOMETRY.time_of_step(GEOMETRY.first_step).as_secs_f64()
     };
 
     let mut still = backend_with(&scenario, 0, NoiseMode::None);
@@ -281,19 +282,19 @@ fn backing_toward_a_wall_at_0_3_m_per_s_distorts_a_scan_by_the_motion_between_it
         .scan_truths()
         .last()
         .expect("the scan's ground truth");
-    // Readings from the one pose at the front step, and from the pose moved on at the
+    // Readings from the one pose at the first beam, and from the pose moved on at the
     // measured velocity to each beam's own time.
     let from_one_pose = |step: u16| range_to_plane_x_mm(&truth.world_from_laser, step, face_x_m);
     let from_moving_pose = |step: u16| {
         let mut pose = truth.world_from_laser;
-        pose.translation.vector += velocity_mps * since_front_s(step);
+        pose.translation.vector += velocity_mps * since_first_s(step);
         range_to_plane_x_mm(&pose, step, face_x_m)
     };
     let read = |step: u16| f64::from(raw_at(&moving_scan, step));
     let one_pose_diff_mm = from_one_pose(last) - from_one_pose(first);
     let measured_mm = read(last) - read(first) - one_pose_diff_mm;
     let predicted_mm = from_moving_pose(last) - from_moving_pose(first) - one_pose_diff_mm;
-    let dt_s = since_front_s(last) - since_front_s(first);
+    let dt_s = since_first_s(last) - since_first_s(first);
     let rough_mm = -0.3 * dt_s / GEOMETRY.angle_rad(last).cos().abs() * 1e3;
     println!(
         "backing at {:.4} m/s: beams {first} and {last} ({:.2} ms apart) read {} and {} mm; \

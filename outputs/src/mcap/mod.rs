@@ -10,5 +10,5 @@ mod msg_types;
 mod ros_msgs;
 mod sink;
 
-pub use ros_msgs::{laser_scan_stamp, ros_range_m};
+pub use ros_msgs::ros_range_m;
 pub use sink::{McapSink, frames, topics};

@@ -61,12 +61,6 @@ pub fn ros_range_m(raw_mm: u16, geometry: &ScanGeometry) -> f32 {
     }
 }
 
-/// When a ROS LaserScan of `scan` is stamped: its first beam's time (the stamp is the
-/// mirror at step 0), as `laser_geometry` and `urg_node` take it.
-pub fn laser_scan_stamp(scan: &LaserScan) -> Timestamp {
-    scan.time_of_step(scan.geometry.first_step)
-}
-
 /// `sensor_msgs/LaserScan` of `scan` in `frame_id`: the device's step geometry (its
 /// angles, one step's time as `time_increment`, the sweep's period as `scan_time`, its
 /// range limits) and every reading, no intensities.
@@ -74,7 +68,8 @@ pub fn laser_scan(scan: &LaserScan, frame_id: &str) -> Vec<u8> {
     let geometry = &scan.geometry;
     let steps = f64::from(geometry.steps_per_turn);
     let mut cdr = CdrWriter::new();
-    header(&mut cdr, laser_scan_stamp(scan), frame_id);
+    // Stamped at the first beam, as `laser_geometry` and `urg_node` take it.
+    header(&mut cdr, scan.first_beam_stamp(), frame_id);
     cdr.f32(geometry.angle_rad(geometry.first_step) as f32);
     cdr.f32(geometry.angle_rad(geometry.last_step) as f32);
     cdr.f32((std::f64::consts::TAU / steps) as f32);

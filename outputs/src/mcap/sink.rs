@@ -6,6 +6,16 @@
 //! `odom -> base_link` is the robot's own estimate at each scan (standing, or odometry
 //! while driving); `map -> odom` is the paper's ICP correction in a mapping run and the
 //! identity otherwise.
+//!
+//! Time: every message that belongs to a scan carries the scan's one time, its first
+//! beam's (ROS's LaserScan stamp), as `scans.jsonl` and the TUM files do. The estimate
+//! (`odom -> base_link` and the arm's joints) is on `/tf` at each scan's time and at a
+//! steady [`ESTIMATE_PERIOD`] from the run's start: held at the first scan's before it,
+//! linear between scans, and held after the last one to the end of a run taken standing
+//! (a drive's estimate past its last scan is not recorded, so it stops there). A tf2
+//! lookup at any scan's stamp thus interpolates and never extrapolates. `/imu/data_raw`
+//! holds the controller's own reads and, on the twin, samples at [`IMU_PERIOD`] through
+//! the whole run from a noise stream of their own.
 
 use std::collections::BTreeMap;
 use std::path::Path;
@@ -31,6 +41,45 @@ use crawler_twin::{Error, Result};
 
 /// Robot time between two true poses and two `/clock` messages: 25 Hz.
 const TRUTH_PERIOD: Duration = Duration::from_millis(40);
+/// Robot time between two steady samples of the robot's estimate on `/tf`: 25 Hz.
+pub const ESTIMATE_PERIOD: Duration = Duration::from_millis(40);
+/// Robot time between two accelerometer samples of the bag's own: 100 Hz.
+pub const IMU_PERIOD: Duration = Duration::from_millis(10);
+
+/// The robot's estimate at one time: base_link in odom and the arm's joint angles.
+#[derive(Debug, Clone, Copy)]
+struct Estimate {
+    stamp: Timestamp,
+    odom_from_base: Isometry3<f64>,
+    joints: ArmJoints,
+    /// Whether the robot stood still then (a scan without motion).
+    still: bool,
+}
+
+impl Estimate {
+    /// The estimate at `stamp`, linearly between `self` and the later `next`.
+    fn toward(&self, next: &Self, stamp: Timestamp) -> Self {
+        let span_s = next.stamp.as_secs_f64() - self.stamp.as_secs_f64();
+        let t = if span_s > 0.0 {
+            ((stamp.as_secs_f64() - self.stamp.as_secs_f64()) / span_s).clamp(0.0, 1.0)
+        } else {
+            1.0
+        };
+        let (a, b) = (&self.odom_from_base, &next.odom_from_base);
+        let translation = a.translation.vector.lerp(&b.translation.vector, t);
+        let rotation = a
+            .rotation
+            .try_slerp(&b.rotation, t, 1e-9)
+            .unwrap_or(b.rotation);
+        let (ja, jb) = (self.joints.to_array(), next.joints.to_array());
+        Self {
+            stamp,
+            odom_from_base: Isometry3::from_parts(translation.into(), rotation),
+            joints: ArmJoints::from_array(std::array::from_fn(|i| ja[i] + (jb[i] - ja[i]) * t)),
+            still: self.still && next.still,
+        }
+    }
+}
 
 /// The frames the bag names.
 pub mod frames {
@@ -116,6 +165,10 @@ pub struct McapSink {
     last_clock: Option<Timestamp>,
     /// Each scan's index, the time its pose holds and base_link in odom then.
     scan_poses: Vec<(u32, Timestamp, Isometry3<f64>)>,
+    /// The estimate at the last scan.
+    last_estimate: Option<Estimate>,
+    /// The next time of the estimate's steady grid not yet written.
+    next_grid: Timestamp,
     end: Timestamp,
 }
 
@@ -154,6 +207,8 @@ impl McapSink {
             has_truth: false,
             last_clock: None,
             scan_poses: Vec::new(),
+            last_estimate: None,
+            next_grid: Timestamp::ZERO,
             end: Timestamp::ZERO,
         })
     }
@@ -167,6 +222,7 @@ impl McapSink {
         end: Timestamp,
     ) -> Result<()> {
         self.end = self.end.max(end);
+        self.hold_estimate_to_end();
         self.write_line_truth(lines);
         if let Some(evaluation) = mapping {
             self.write_mapping(evaluation);
@@ -210,15 +266,55 @@ impl McapSink {
         }
     }
 
-    /// The arm as the robot knows it at `stamp`: `/joint_states` and the moving joints.
-    fn write_joints(&mut self, stamp: Timestamp, joints: ArmJoints) {
+    /// The arm as the robot read it at `stamp`, on `/joint_states`.
+    fn write_joint_state(&mut self, stamp: Timestamp, joints: ArmJoints) {
         self.bag.write(
             topic(topics::JOINT_STATES, &JOINT_STATE),
             stamp,
             &ros_msgs::joint_state(stamp, &ArmJoints::NAMES, &joints.to_array()),
         );
-        let transforms = self.joint_transforms(stamp, joints, true);
-        self.write_tf(&transforms, stamp);
+    }
+
+    /// The estimate on `/tf`: `odom -> base_link` and the moving joints, at its stamp.
+    fn write_estimate(&mut self, estimate: &Estimate) {
+        let mut transforms = vec![StampedTransform {
+            stamp: estimate.stamp,
+            parent: frames::ODOM.to_owned(),
+            child: frames::BASE_LINK.to_owned(),
+            parent_from_child: estimate.odom_from_base,
+        }];
+        transforms.extend(self.joint_transforms(estimate.stamp, estimate.joints, true));
+        self.write_tf(&transforms, estimate.stamp);
+    }
+
+    /// The steady grid's samples before `next`'s stamp: `next` held before the first
+    /// scan, linear from the last scan's estimate after it.
+    fn fill_grid_before(&mut self, next: &Estimate) {
+        while self.next_grid < next.stamp {
+            let sample = match &self.last_estimate {
+                None => Estimate {
+                    stamp: self.next_grid,
+                    ..*next
+                },
+                Some(last) => last.toward(next, self.next_grid),
+            };
+            self.write_estimate(&sample);
+            self.next_grid = self.next_grid + ESTIMATE_PERIOD;
+        }
+    }
+
+    /// A standing run's last estimate held on the grid to the run's end.
+    fn hold_estimate_to_end(&mut self) {
+        let Some(last) = self.last_estimate.filter(|last| last.still) else {
+            return;
+        };
+        while self.next_grid <= self.end {
+            self.write_estimate(&Estimate {
+                stamp: self.next_grid,
+                ..last
+            });
+            self.next_grid = self.next_grid + ESTIMATE_PERIOD;
+        }
     }
 
     /// `/clock` at `stamp`, at most every [`TRUTH_PERIOD`].
@@ -264,11 +360,7 @@ impl McapSink {
     fn write_line_truth(&mut self, lines: &[ScanLine]) {
         for line in lines {
             let Some(truth) = line.truth else { continue };
-            let stamp = self
-                .scan_poses
-                .iter()
-                .find(|(index, ..)| *index == line.index)
-                .map_or(Timestamp::from_nanos(line.stamp_ns), |(_, stamp, _)| *stamp);
+            let stamp = line.first_beam();
             let world_from_base = truth.world_from_base.to_isometry();
             if !self.has_truth {
                 let world_from_laser = truth.world_from_laser.to_isometry();
@@ -398,7 +490,7 @@ impl RunObserver for McapSink {
     fn event(&mut self, at: Timestamp, event: &RobotEvent<'_>) {
         self.tick_clock(at);
         match *event {
-            RobotEvent::JointAngles(angles) => self.write_joints(at, angles),
+            RobotEvent::JointAngles(angles) => self.write_joint_state(at, angles),
             RobotEvent::Acceleration(sample) => {
                 let force = self.imu_link_from_sensor * sample.specific_force_mps2;
                 self.bag.write(
@@ -426,7 +518,7 @@ impl RunObserver for McapSink {
 
     fn scan(&mut self, scan: &RecordedScan) {
         let laser = &scan.scan;
-        let stamp = ros_msgs::laser_scan_stamp(laser);
+        let stamp = scan.stamp();
         self.tick_clock(laser.time_of_step(laser.geometry.last_step));
         self.bag.write(
             topic(topics::SCAN, &LASER_SCAN),
@@ -440,31 +532,42 @@ impl RunObserver for McapSink {
             stamp,
             &ros_msgs::point_cloud(stamp, frames::MAP, &positions),
         );
-        // The estimate is the pose at the sweep's middle (its front step).
-        let pose_stamp = laser.time_of_step(laser.geometry.front_step);
         // In a standing run odom is the map; in a driving one it is where odometry began.
-        let odom_from_base = scan.map_from_base;
-        self.scan_poses
-            .push((scan.index, pose_stamp, odom_from_base));
-        let transform = StampedTransform {
-            stamp: pose_stamp,
-            parent: frames::ODOM.to_owned(),
-            child: frames::BASE_LINK.to_owned(),
-            parent_from_child: odom_from_base,
-        };
-        self.write_tf(&[transform], pose_stamp);
-        self.bag.write(
-            topic(topics::ODOM, &ODOMETRY),
-            pose_stamp,
-            &ros_msgs::odometry(pose_stamp, frames::ODOM, frames::BASE_LINK, &odom_from_base),
-        );
         // The joints eq. (1) used: measured, or the commanded ones of a robot without
         // servo feedback, whose JointState is known only this way.
-        self.write_joints(pose_stamp, scan.joints);
+        let estimate = Estimate {
+            stamp,
+            odom_from_base: scan.map_from_base,
+            joints: scan.joints,
+            still: scan.motion.is_still(),
+        };
+        self.scan_poses
+            .push((scan.index, stamp, estimate.odom_from_base));
+        self.fill_grid_before(&estimate);
+        self.write_estimate(&estimate);
+        if self.next_grid <= stamp {
+            self.next_grid = self.next_grid + ESTIMATE_PERIOD;
+        }
+        self.last_estimate = Some(estimate);
+        self.bag.write(
+            topic(topics::ODOM, &ODOMETRY),
+            stamp,
+            &ros_msgs::odometry(
+                stamp,
+                frames::ODOM,
+                frames::BASE_LINK,
+                &estimate.odom_from_base,
+            ),
+        );
+        self.write_joint_state(stamp, scan.joints);
     }
 
     fn pose_period(&self) -> Option<Duration> {
         Some(TRUTH_PERIOD)
+    }
+
+    fn imu_period(&self) -> Option<Duration> {
+        Some(IMU_PERIOD)
     }
 }
 

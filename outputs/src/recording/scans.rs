@@ -71,7 +71,7 @@ impl ScanRecorder {
                 codes.push(rr::components::ClassId::from(code));
             }
         }
-        recording.at_scan(scan.scan.stamp, scan.index);
+        recording.at_scan(scan.stamp(), scan.index);
         recording.log(
             SCAN_ENTITY,
             &rr::Points3D::new(positions.iter().copied())

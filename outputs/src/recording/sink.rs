@@ -175,13 +175,13 @@ impl RunObserver for RecordingSink {
     }
 
     fn scan(&mut self, scan: &RecordedScan) {
-        self.last_scan = Some((scan.scan.stamp, scan.index, scan.map_from_base));
+        self.last_scan = Some((scan.stamp(), scan.index, scan.map_from_base));
         if let Some(scans) = &mut self.scans {
             scans.record(&self.recording, scan);
         }
         if !self.has_truth && self.recording.is_enabled() {
             self.estimated_map_from_base = scan.map_from_base;
-            self.recording.at_scan(scan.scan.stamp, scan.index);
+            self.recording.at_scan(scan.stamp(), scan.index);
             self.log_estimated_links(scan.joints);
             let (roll, pitch, _) = scan.map_from_base.rotation.euler_angles();
             self.recording

@@ -103,6 +103,19 @@ impl LaserScan {
     pub fn time_of_step(&self, step: u16) -> Timestamp {
         self.stamp + self.geometry.time_of_step(step)
     }
+
+    /// The scan's one time everywhere past the device: when its first beam was taken (step
+    /// `first_step`, 4.3 ms after `stamp` on the URG-04LX), ROS's stamp of a LaserScan.
+    /// The poses recorded with a scan hold at this time.
+    pub fn first_beam_stamp(&self) -> Timestamp {
+        self.time_of_step(self.geometry.first_step)
+    }
+
+    /// The `stamp` (step 0) of a scan whose first beam was taken at `first_beam` with
+    /// `geometry`: the inverse of [`Self::first_beam_stamp`].
+    pub fn stamp_of_first_beam(first_beam: Timestamp, geometry: &ScanGeometry) -> Timestamp {
+        first_beam.saturating_sub(geometry.time_of_step(geometry.first_step))
+    }
 }
 
 /// A scanning laser range finder.

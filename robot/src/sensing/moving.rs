@@ -25,7 +25,7 @@ use crate::odometry::{OdometryConfig, Pose2, SkidSteerOdometry};
 pub struct MovingRun {
     /// The scans in order; `map_from_base` is the odometry pose with the tilt estimate.
     pub scans: Vec<RecordedScan>,
-    /// The odometry pose of each scan, interpolated to the time of its front step.
+    /// The odometry pose of each scan, interpolated to the scan's time (its first beam).
     pub odometry: Vec<Pose2>,
     /// The wave's heights the arm could not hold the sensor flat at (held at the nearest
     /// it could), if any.
@@ -146,13 +146,12 @@ fn drive(
             let after_joints = read_if_measured(feedback, robot)?;
             let after_travel = robot.track_travel()?;
             let after_pose = odometry.update(after_travel);
-            // The pose at the scan's own time (its front step, the middle of the sweep),
-            // not at the mean of the readings around `scan()`, which include the wait for
-            // the sweep to start.
+            // The pose at the scan's own time (its first beam), not at the mean of the
+            // readings around `scan()`, which include the wait for the sweep to start.
             let scan_pose = pose_at(
                 (travel.stamp, before_pose),
                 (after_travel.stamp, after_pose),
-                scan.time_of_step(scan.geometry.front_step),
+                scan.first_beam_stamp(),
             );
             let joints = angles_for_scan(feedback, last_joints, before_joints, after_joints);
             let base_from_laser = arm.base_from_laser(joints);

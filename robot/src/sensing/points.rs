@@ -39,19 +39,19 @@ pub fn laser_points(
 }
 
 impl RecordedScan {
-    /// The scan's valid beams as points in the laser frame at the front step's time, with
-    /// their steps ([`laser_points`], less the calibrated range offset): each beam moved
-    /// from where the sensor was when the mirror passed it by the scan's [`ScanMotion`]
-    /// (nothing moves for a scan taken still).
+    /// The scan's valid beams as points in the laser frame at the scan's time (its first
+    /// beam's, [`RecordedScan::stamp`]), with their steps ([`laser_points`], less the
+    /// calibrated range offset): each beam moved from where the sensor was when the mirror
+    /// passed it by the scan's [`ScanMotion`] (nothing moves for a scan taken still).
     pub fn laser_points(&self) -> impl Iterator<Item = (u16, Point3<f64>)> + '_ {
         let geometry = self.scan.geometry;
-        let front_s = geometry.time_of_step(geometry.front_step).as_secs_f64();
+        let first_s = geometry.time_of_step(geometry.first_step).as_secs_f64();
         let still = self.motion.is_still();
         laser_points(&self.scan, self.range_offset_m).map(move |(step, point)| {
             if still {
                 return (step, point);
             }
-            let dt_s = geometry.time_of_step(step).as_secs_f64() - front_s;
+            let dt_s = geometry.time_of_step(step).as_secs_f64() - first_s;
             let then = self
                 .motion
                 .laser_ref_from_laser(&self.base_from_laser, dt_s);
@@ -169,12 +169,12 @@ mod tests {
 
     #[test]
     fn a_moving_scan_places_each_beam_where_the_sensor_was_when_the_mirror_passed_it() {
-        // Driving forward at 0.2 m/s: a beam after the front step was taken from further
-        // ahead, so in the laser frame at the front step's time it lies ahead by v * dt.
+        // Driving forward at 0.2 m/s: a beam after the first was taken from further ahead,
+        // so in the laser frame at the scan's time (its first beam) it lies ahead by v * dt.
         let geometry = ScanGeometry::URG_04LX;
         let left = geometry.front_step + 256; // +90 deg
         let mut ranges_mm = vec![5; geometry.beam_count()];
-        ranges_mm[usize::from(geometry.front_step - geometry.first_step)] = 1000;
+        ranges_mm[0] = 1000;
         ranges_mm[usize::from(left - geometry.first_step)] = 1000;
         let scan = LaserScan {
             stamp: Timestamp::ZERO,
@@ -192,13 +192,13 @@ mod tests {
             ..still.clone()
         };
         let dt_s = geometry.time_of_step(left).as_secs_f64()
-            - geometry.time_of_step(geometry.front_step).as_secs_f64();
+            - geometry.time_of_step(geometry.first_step).as_secs_f64();
         let points = |scan: &RecordedScan| scan.laser_points().collect::<Vec<_>>();
         let (still_points, moving_points) = (points(&still), points(&moving));
         assert_eq!(still_points.len(), 2);
-        let front_shift_m = (moving_points[0].1 - still_points[0].1).norm();
+        let first_shift_m = (moving_points[0].1 - still_points[0].1).norm();
         let left_shift = moving_points[1].1 - still_points[1].1;
-        assert!(front_shift_m < 1e-12, "front beam moved {front_shift_m} m");
+        assert!(first_shift_m < 1e-12, "first beam moved {first_shift_m} m");
         assert!(
             (left_shift - Vector3::new(0.2 * dt_s, 0.0, 0.0)).norm() < 1e-12,
             "left beam moved {left_shift:?}, expected {} m ahead",

@@ -71,12 +71,19 @@ pub struct RecordedScan {
     /// The range finder's calibrated reading offset eq. (1) takes off every reading, m (0
     /// uncalibrated); the scan itself keeps the readings as the device gave them.
     pub range_offset_m: f64,
-    /// How the robot and the arm moved during the sweep; the poses above are at the time of
-    /// the front step, and each beam is placed by this motion at its own time.
+    /// How the robot and the arm moved during the sweep; the poses above hold at the scan's
+    /// time ([`Self::stamp`], its first beam), and each beam is placed by this motion at its
+    /// own time.
     pub motion: ScanMotion,
 }
 
 impl RecordedScan {
+    /// The scan's time, at which its poses hold: its first beam's
+    /// ([`LaserScan::first_beam_stamp`]).
+    pub fn stamp(&self) -> crate::time::Timestamp {
+        self.scan.first_beam_stamp()
+    }
+
     /// The laser in the map frame: 0H_r * rH_s.
     pub fn map_from_laser(&self) -> Isometry3<f64> {
         self.map_from_base * self.base_from_laser

@@ -25,6 +25,29 @@ impl ScanMotion {
         *self == Self::default()
     }
 
+    /// base_link at `dt_s` after the scan's reference time, in base_link at that time.
+    pub fn base_ref_from_base(&self, dt_s: f64) -> Isometry3<f64> {
+        Isometry3::from_parts(
+            Translation3::from(Vector3::from(self.base_velocity_mps) * dt_s),
+            UnitQuaternion::from_axis_angle(&Vector3::z_axis(), self.base_yaw_rate_radps * dt_s),
+        )
+    }
+
+    /// The laser in base_link `dt_s` after the reference time, for the laser at
+    /// `base_from_laser` then (the arm moves the origin; its rotation is held).
+    pub fn base_from_laser_after(
+        &self,
+        base_from_laser: &Isometry3<f64>,
+        dt_s: f64,
+    ) -> Isometry3<f64> {
+        Isometry3::from_parts(
+            Translation3::from(
+                base_from_laser.translation.vector + Vector3::from(self.laser_velocity_mps) * dt_s,
+            ),
+            base_from_laser.rotation,
+        )
+    }
+
     /// The laser at `dt_s` after the scan's reference time in the laser frame at that time:
     /// `laser_ref_from_laser(dt)`, for the laser at `base_from_laser` at the reference time.
     pub fn laser_ref_from_laser(
@@ -32,17 +55,9 @@ impl ScanMotion {
         base_from_laser: &Isometry3<f64>,
         dt_s: f64,
     ) -> Isometry3<f64> {
-        let base_ref_from_base = Isometry3::from_parts(
-            Translation3::from(Vector3::from(self.base_velocity_mps) * dt_s),
-            UnitQuaternion::from_axis_angle(&Vector3::z_axis(), self.base_yaw_rate_radps * dt_s),
-        );
-        let base_from_laser_then = Isometry3::from_parts(
-            Translation3::from(
-                base_from_laser.translation.vector + Vector3::from(self.laser_velocity_mps) * dt_s,
-            ),
-            base_from_laser.rotation,
-        );
-        base_from_laser.inverse() * base_ref_from_base * base_from_laser_then
+        base_from_laser.inverse()
+            * self.base_ref_from_base(dt_s)
+            * self.base_from_laser_after(base_from_laser, dt_s)
     }
 }
 

@@ -212,7 +212,7 @@ impl LrfEmulator {
     pub fn scan(&mut self, world: &mut SimWorld) -> Result<(LaserScan, ScanTruth)> {
         let stamp = self.timing.next_scan_start(world.time());
         let beam_times = self.timing.beam_times(stamp);
-        let front_time = stamp + self.geometry.time_of_step(self.geometry.front_step);
+        let first_beam_time = stamp + self.geometry.time_of_step(self.geometry.first_step);
         let limit_m = self.model.cast_limit_m();
         let mut beams = beam_times.iter().enumerate().peekable();
         let mut ranges_mm = Vec::with_capacity(beam_times.len());
@@ -225,23 +225,23 @@ impl LrfEmulator {
             let end_time = world.time();
             let end_pose = laser_pose(world)? * self.laser_from_scan;
             let end_base = world.world_from_base();
-            if truth.is_none() && front_time < end_time {
+            if truth.is_none() && first_beam_time < end_time {
                 truth = Some(ScanTruth {
                     stamp,
-                    front_time,
+                    first_beam_time,
                     world_from_base: interpolate_pose(
                         &start_base,
                         start_time,
                         &end_base,
                         end_time,
-                        front_time,
+                        first_beam_time,
                     ),
                     world_from_laser: interpolate_pose(
                         &start_pose,
                         start_time,
                         &end_pose,
                         end_time,
-                        front_time,
+                        first_beam_time,
                     ),
                 });
             }
@@ -268,11 +268,11 @@ impl LrfEmulator {
             ranges_mm,
             device_stamp_ms: Some(self.clock.reading_ms(stamp)),
         };
-        // The front step lies inside the measurable range, so the loop recorded it; the
-        // fallback is the pose at the end of the sweep.
+        // The first beam's time lies inside the sweep, so the loop recorded it; the fallback
+        // is the pose at the end of the sweep.
         let truth = truth.unwrap_or(ScanTruth {
             stamp,
-            front_time,
+            first_beam_time,
             world_from_base: start_base,
             world_from_laser: start_pose,
         });

@@ -4,15 +4,15 @@
 use crawler_robot::time::Timestamp;
 use nalgebra::Isometry3;
 
-/// Where the robot and the sensor were when the mirror passed the front step (384, the
-/// middle of the measurable sweep, 37.5 ms after the stamp): the one pose that best
-/// stands for a scan taken while moving, and the exact pose of a scan taken at rest.
+/// Where the robot and the sensor were when the mirror passed the first measurable step
+/// (44, 4.3 ms after the stamp): the scan's time in every output (ROS's LaserScan stamp),
+/// at which the robot's own estimate is recorded too.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ScanTruth {
     /// The scan's timestamp (step 0).
     pub stamp: Timestamp,
-    /// When the front step passed.
-    pub front_time: Timestamp,
+    /// When the first measurable step passed: the time the poses hold at.
+    pub first_beam_time: Timestamp,
     /// base_link in the world then.
     pub world_from_base: Isometry3<f64>,
     /// The laser frame in the world then.

@@ -23,6 +23,8 @@ from mcap_ros2.decoder import DecoderFactory
 from rosbags.highlevel import AnyReader
 from rosbags.typesys import Stores, get_typestore
 
+from tf_buffer import ExtrapolationError, TfBuffer, TfLookupError, compose, pose_of
+
 URG_FRONT_STEP = 384
 URG_STEPS_PER_TURN = 1024
 URG_SCAN_PERIOD_S = 0.1
@@ -44,6 +46,88 @@ def f32(value):
 
 def stamp_ns(header_stamp):
     return header_stamp.sec * 1_000_000_000 + header_stamp.nanosec
+
+
+def stored(pose):
+    """A scans.jsonl pose as a pose tuple."""
+    return (tuple(pose["xyz_m"]), tuple(pose["quat_xyzw"]))
+
+
+def pose_distance(a, b):
+    """Translation difference, m, and rotation difference, rad, of two poses."""
+    dt = math.dist(a[0], b[0])
+    dot = abs(sum(x * y for x, y in zip(a[1], b[1])))
+    return dt, 2.0 * math.acos(min(1.0, dot))
+
+
+def largest_gap_ns(stamps):
+    return max((b - a for a, b in zip(stamps, stamps[1:])), default=0)
+
+
+def check_time(by_topic, lines, run_dir, mapping, with_truth, hardware):
+    """One time per scan, and tf2 lookups at it: every scan's laser is looked up in odom,
+    map and world at the scan's stamp, interpolated and never extrapolated, and equals
+    eq. (1)'s pose in scans.jsonl; the estimate is on /tf at a steady rate from the start;
+    the TUM files are stamped as the scans; the IMU spans the run."""
+    buffer = TfBuffer()
+    for topic in ("/tf_static", "/tf"):
+        for _, message, _ in by_topic[topic]:
+            for transform in message.transforms:
+                buffer.add(
+                    transform.header.frame_id,
+                    transform.child_frame_id,
+                    stamp_ns(transform.header.stamp),
+                    pose_of(transform.transform),
+                    static=topic == "/tf_static",
+                )
+    scan_stamps = [line["first_beam_ns"] for line in lines]
+    check([t for t, _, _ in by_topic["/scan"]] == scan_stamps, "/scan at each line's first_beam_ns", scan_stamps[:3])
+    check([t for t, _, _ in by_topic["/odom"]] == scan_stamps, "/odom at each scan's stamp", scan_stamps[:3])
+    worst_m, worst_rad = 0.0, 0.0
+    for line, stamp in zip(lines, scan_stamps):
+        try:
+            odom_from_laser = buffer.lookup("odom", "laser", stamp)
+            buffer.lookup("map", "laser", stamp)
+            buffer.lookup("world", "laser", stamp)
+            if with_truth and not hardware:
+                buffer.lookup("world", "laser_truth", stamp)
+        except (ExtrapolationError, TfLookupError) as err:
+            check(False, f"scan {line['index']}: a tf2 lookup at its stamp", err)
+        expected = compose(stored(line["map_from_base"]), stored(line["base_from_laser"]))
+        dt, dr = pose_distance(odom_from_laser, expected)
+        worst_m, worst_rad = max(worst_m, dt), max(worst_rad, dr)
+    check(worst_m < 1e-5 and worst_rad < 1e-5, "tf's laser at each scan's stamp is scans.jsonl's", f"{worst_m} m, {worst_rad} rad")
+    print(f"tf2 lookups: laser in odom, map and world at all {len(lines)} scan stamps, none extrapolated; laser in odom equals scans.jsonl's within {worst_m:.1e} m, {worst_rad:.1e} rad")
+
+    base = sorted(
+        stamp_ns(t.header.stamp)
+        for _, message, _ in by_topic["/tf"]
+        for t in message.transforms
+        if t.child_frame_id == "base_link"
+    )
+    gap = largest_gap_ns([t for t in base if t <= scan_stamps[-1]])
+    check(base[0] == 0, "odom -> base_link from the run's start", base[0])
+    check(gap <= 40_000_000, "odom -> base_link at least every 40 ms up to the last scan", f"{gap} ns")
+    print(f"odom -> base_link: {len(base)} samples from 0 s, largest gap {gap / 1e6:.1f} ms")
+
+    if mapping:
+        names = list(METHODS) + (["ground_truth"] if with_truth else [])
+        for name in names:
+            rows = [
+                float(row.split()[0])
+                for row in (run_dir / f"trajectory_{name}.tum").read_text().splitlines()
+                if row and not row.startswith("#")
+            ]
+            off = max(abs(t * 1e9 - s) for t, s in zip(rows, scan_stamps))
+            check(len(rows) == len(scan_stamps) and off <= 1000, f"trajectory_{name}.tum at the scans' stamps", f"{off} ns")
+        print(f"TUM files ({', '.join(names)}): stamped at the scans' first beams")
+
+    imu = [t for t, _, _ in by_topic["/imu/data_raw"]]
+    if not hardware:
+        gap = largest_gap_ns(imu)
+        check(imu[0] <= scan_stamps[0] and imu[-1] >= scan_stamps[-1], "the IMU spans every scan", (imu[0], imu[-1]))
+        check(gap <= 250_000_000, "the IMU at least every 250 ms", f"{gap} ns")
+        print(f"IMU: {len(imu)} samples over {imu[0] / 1e9:.3f}..{imu[-1] / 1e9:.3f} s, largest gap {gap / 1e6:.1f} ms")
 
 
 def read_bag(path):
@@ -171,8 +255,7 @@ def main():
         check(abs(scan.time_increment - f32(URG_SCAN_PERIOD_S / URG_STEPS_PER_TURN)) < 1e-12, "time_increment", scan.time_increment)
         check(abs(scan.scan_time - f32(URG_SCAN_PERIOD_S)) < 1e-9, "scan_time", scan.scan_time)
         check((f32(scan.range_min), f32(scan.range_max)) == (f32(0.02), f32(5.6)), "range limits", (scan.range_min, scan.range_max))
-        first_beam_ns = line["stamp_ns"] + URG_SCAN_PERIOD_S * 1e9 * first / URG_STEPS_PER_TURN
-        check(abs(log_time - first_beam_ns) <= 1, "stamped at the first beam", f"{log_time} vs {first_beam_ns}")
+        check(log_time == line["first_beam_ns"], "stamped at the first beam", f"{log_time} vs {line['first_beam_ns']}")
         check(len(scan.ranges) == len(line["ranges_mm"]), "one range per reading", len(scan.ranges))
         for raw_mm, range_m in zip(line["ranges_mm"], scan.ranges):
             if raw_mm >= 20:
@@ -215,6 +298,8 @@ def main():
     if with_truth and not hardware:
         check(parent_of.get("base_link_truth") == "world", "world -> base_link_truth", parent_of.get("base_link_truth"))
     print(f"TF: {len(parent_of)} frames in one tree, all {len(links)} URDF links below base_link")
+
+    check_time(by_topic, lines, run_dir, mapping, with_truth, hardware)
 
     joints = by_topic["/joint_states"][0][1]
     check(list(joints.name) == ["shoulder_pitch", "elbow_pitch", "wrist_pitch"], "joint names", joints.name)
