@@ -1,7 +1,8 @@
 //! The figures of one run that a campaign summarises, read off its report: for a mapping
 //! run each method's trajectory and map errors, for a sensing run its summary and each
 //! reference point's errors, for both the scans and the robot time. Wall time is left out:
-//! a summary must not depend on the machine or on how many runs shared it.
+//! a summary must not depend on the machine or on how many runs shared it. Beside them, the
+//! paper's value of each figure that has one, for the plots' reference line.
 
 use std::collections::BTreeMap;
 
@@ -80,6 +81,47 @@ pub fn figures(report: &Value) -> BTreeMap<String, f64> {
     out
 }
 
+/// The paper's value of each figure of `report` that has one, by the figure's name: the
+/// summary's `paper_<stat>` for every `summary.*<stat>` figure (the largest and mean error
+/// ratio, however the points were read), and each reference point's `paper` row for its
+/// `error_mm` (|measured - actual|) and `error_ratio_pct`.
+pub fn paper_figures(report: &Value) -> BTreeMap<String, f64> {
+    let mut out = BTreeMap::new();
+    if let Some(summary) = report["summary"].as_object() {
+        for (key, value) in summary {
+            let (Some(stat), Some(paper)) = (key.strip_prefix("paper_"), value.as_f64()) else {
+                continue;
+            };
+            for (figure, ours) in summary {
+                let reads_stat = figure == stat || figure.ends_with(&format!("_{stat}"));
+                if reads_stat && !figure.starts_with("paper_") && ours.as_f64().is_some() {
+                    out.insert(format!("summary.{figure}"), paper);
+                }
+            }
+        }
+    }
+    for point in report["reference_points"].as_array().into_iter().flatten() {
+        let (Some(name), Some(paper)) = (point["name"].as_str(), point["paper"].as_object()) else {
+            continue;
+        };
+        let field = |key: &str| paper.get(key).and_then(Value::as_f64);
+        let error_mm = field("measured_mm")
+            .zip(field("actual_mm"))
+            .map(|(measured, actual)| (measured - actual).abs());
+        for (key, value) in [
+            ("error_mm", error_mm),
+            ("error_ratio_pct", field("error_ratio_pct")),
+        ] {
+            if let Some(value) = value
+                && point[key].as_f64().is_some()
+            {
+                out.insert(format!("reference.{name}.{key}"), value);
+            }
+        }
+    }
+    out
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -123,5 +165,34 @@ mod tests {
         assert_eq!(figures["arm_contacts"], 1.0);
         assert_eq!(figures["planned.quality_sum"], 12.5);
         assert_eq!(figures["planned.unsafe_skipped"], 3.0);
+    }
+
+    #[test]
+    fn the_papers_values_are_named_by_the_figures_they_compare_with() {
+        let report = serde_json::json!({
+            "summary": {
+                "max_error_ratio_pct": 1.1, "cloud_point_max_error_ratio_pct": 2.0,
+                "grazing_face_max_error_ratio_pct": null, "mean_error_ratio_pct": 0.5,
+                "paper_max_error_ratio_pct": 7.6, "paper_mean_error_ratio_pct": null,
+            },
+            "reference_points": [
+                {"name": "a", "error_mm": 7.4, "error_ratio_pct": 1.1, "position_error_mm": 9.0,
+                 "paper": {"actual_mm": 1000.0, "measured_mm": 962.0, "error_ratio_pct": 3.8}},
+                {"name": "b", "error_mm": 2.0, "error_ratio_pct": 0.2, "paper": null},
+            ],
+        });
+        let paper = paper_figures(&report);
+        println!("{paper:?}");
+        let expected: BTreeMap<String, f64> = [
+            ("reference.a.error_mm", 38.0),
+            ("reference.a.error_ratio_pct", 3.8),
+            ("summary.cloud_point_max_error_ratio_pct", 7.6),
+            ("summary.max_error_ratio_pct", 7.6),
+        ]
+        .into_iter()
+        .map(|(k, v)| (k.to_owned(), v))
+        .collect();
+        assert_eq!(paper, expected);
+        assert!(paper_figures(&serde_json::json!({"scans": 3})).is_empty());
     }
 }

@@ -20,15 +20,17 @@ mod score_ranks;
 mod seeds;
 mod shard;
 mod spec;
+mod summary;
 
-pub use figures::figures;
+pub use figures::{figures, paper_figures};
 pub use manifest::{Manifest, RunEntry, Setting};
-pub use merge::{CampaignSummary, CellSummary, FigureSummary, merge};
+pub use merge::merge;
 pub use outcome::{RunResult, RunStatus};
 pub use runner::{CampaignOptions, CampaignTally, run_campaign};
 pub use score_ranks::{ALL_METHODS, ScoreRank, score_ranks};
 pub use shard::Shard;
 pub use spec::{CampaignSpec, SampleSpec};
+pub use summary::{CampaignSummary, CellSummary, FigureSummary};
 
 /// The cores this process may use: the scheduler's affinity mask and cgroup quota, as
 /// the standard library reads them; 1 if it cannot tell.

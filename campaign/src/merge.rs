@@ -7,109 +7,12 @@ use std::collections::BTreeMap;
 use std::fmt::Write as _;
 use std::path::Path;
 
-use serde::Serialize;
-
-use super::manifest::{Manifest, Setting};
+use super::manifest::Manifest;
 use super::outcome::{RunResult, RunStatus};
 use super::runner::runs_dir;
 use super::score_ranks::{HEADLINE_SCORE, HEADLINE_TRUTH, ScoreRank, score_ranks};
-use crawler_twin::NoiseMode;
-use crawler_twin::evaluation::percentile;
+use super::summary::{CampaignSummary, CellSummary, FigureSummary};
 use crawler_twin::{Error, Result};
-
-/// A figure over a cell's runs.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
-pub struct FigureSummary {
-    /// Runs that gave it.
-    pub count: usize,
-    /// Mean.
-    pub mean: f64,
-    /// Sample standard deviation (0 for one run).
-    pub std: f64,
-    /// Smallest.
-    pub min: f64,
-    /// 5th percentile.
-    pub p5: f64,
-    /// Median.
-    pub p50: f64,
-    /// 95th percentile.
-    pub p95: f64,
-    /// Largest.
-    pub max: f64,
-}
-
-impl FigureSummary {
-    /// The summary of `values` (at least one).
-    fn of(values: &mut [f64]) -> Self {
-        // Sorted first, so the sums, and the bytes written, do not depend on the order
-        // the runs finished in.
-        values.sort_by(f64::total_cmp);
-        let n = values.len() as f64;
-        let mean = values.iter().sum::<f64>() / n;
-        let var = if values.len() > 1 {
-            values.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / (n - 1.0)
-        } else {
-            0.0
-        };
-        Self {
-            count: values.len(),
-            mean,
-            std: var.sqrt(),
-            min: values[0],
-            p5: percentile(values, 0.05),
-            p50: percentile(values, 0.5),
-            p95: percentile(values, 0.95),
-            max: values[values.len() - 1],
-        }
-    }
-}
-
-/// One cell of the campaign.
-#[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct CellSummary {
-    /// Its canonical name.
-    pub cell: String,
-    /// Its scenario file.
-    pub scenario: String,
-    /// Its settings.
-    pub settings: Vec<Setting>,
-    /// Its noise.
-    pub noise: NoiseMode,
-    /// Runs in the manifest.
-    pub runs: usize,
-    /// Runs done.
-    pub done: usize,
-    /// Runs failed.
-    pub failed: usize,
-    /// Each figure over the done runs.
-    pub figures: BTreeMap<String, FigureSummary>,
-    /// The failed runs' errors, by run id.
-    pub failures: BTreeMap<String, String>,
-    /// How each truth-free map score ranks this cell's maps against their true errors.
-    pub score_ranks: Vec<ScoreRank>,
-}
-
-/// The whole campaign.
-#[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct CampaignSummary {
-    /// The campaign's name.
-    pub campaign: String,
-    /// Its seed.
-    pub seed: u64,
-    /// Runs in the manifest.
-    pub runs: usize,
-    /// Runs done.
-    pub done: usize,
-    /// Runs failed.
-    pub failed: usize,
-    /// Runs not finished (not run yet, or still running), by id.
-    pub missing: Vec<String>,
-    /// The cells, in the manifest's order.
-    pub cells: Vec<CellSummary>,
-    /// How each truth-free map score ranks the maps against their true errors, per
-    /// scenario over all its done runs: per method, and over all methods' maps.
-    pub score_ranks: Vec<ScoreRank>,
-}
 
 /// Summarises the campaign in `dir` and writes `summary.json` and `summary.csv` there.
 pub fn merge(dir: &Path) -> Result<CampaignSummary> {
@@ -117,6 +20,7 @@ pub fn merge(dir: &Path) -> Result<CampaignSummary> {
     let runs = runs_dir(dir);
     let mut cells: Vec<CellSummary> = Vec::new();
     let mut values: Vec<BTreeMap<String, Vec<f64>>> = Vec::new();
+    let mut papers: Vec<BTreeMap<String, Vec<f64>>> = Vec::new();
     let mut missing = Vec::new();
     let mut cell_runs: Vec<Vec<(String, BTreeMap<String, f64>)>> = Vec::new();
     for run in &manifest.runs {
@@ -136,6 +40,7 @@ pub fn merge(dir: &Path) -> Result<CampaignSummary> {
                     score_ranks: Vec::new(),
                 });
                 values.push(BTreeMap::new());
+                papers.push(BTreeMap::new());
                 cell_runs.push(Vec::new());
                 cells.len() - 1
             }
@@ -156,6 +61,9 @@ pub fn merge(dir: &Path) -> Result<CampaignSummary> {
                     for (name, value) in &result.figures {
                         values[index].entry(name.clone()).or_default().push(*value);
                     }
+                    for (name, value) in &result.paper {
+                        papers[index].entry(name.clone()).or_default().push(*value);
+                    }
                     cell_runs[index].push((run.scenario.display().to_string(), result.figures));
                 }
                 RunStatus::Failed { error } => {
@@ -168,10 +76,13 @@ pub fn merge(dir: &Path) -> Result<CampaignSummary> {
     for (cell, runs) in cells.iter_mut().zip(&cell_runs) {
         cell.score_ranks = score_ranks(runs);
     }
-    for (cell, mut figures) in cells.iter_mut().zip(values) {
+    for ((cell, mut figures), papers) in cells.iter_mut().zip(values).zip(&papers) {
         cell.figures = figures
             .iter_mut()
-            .map(|(name, values)| (name.clone(), FigureSummary::of(values)))
+            .map(|(name, values)| {
+                let paper = agreed(papers.get(name).map_or(&[], Vec::as_slice), values.len());
+                (name.clone(), FigureSummary::of(values, paper))
+            })
             .collect();
     }
     missing.sort();
@@ -191,6 +102,14 @@ pub fn merge(dir: &Path) -> Result<CampaignSummary> {
     super::atomic::write_file(&dir.join("summary.csv"), summary.csv().as_bytes())?;
     super::plots::write_plots(&summary, &dir.join("plots"))?;
     Ok(summary)
+}
+
+/// The paper's value of a figure that `runs` runs gave: the one value `papers` holds when
+/// every one of those runs gave it, else none (a line that held for some runs only would
+/// mislead). Independent of the runs' order.
+fn agreed(papers: &[f64], runs: usize) -> Option<f64> {
+    let first = *papers.first()?;
+    (papers.len() == runs && papers.iter().all(|p| p.to_bits() == first.to_bits())).then_some(first)
 }
 
 impl CampaignSummary {
@@ -265,5 +184,23 @@ impl CampaignSummary {
             );
         }
         out
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::agreed;
+
+    #[test]
+    fn the_papers_value_is_kept_only_when_every_run_gave_the_same() {
+        let cases: [(&[f64], usize, Option<f64>); 4] = [
+            (&[7.6, 7.6], 2, Some(7.6)),
+            (&[7.6, 5.2], 2, None),
+            (&[7.6], 2, None),
+            (&[], 2, None),
+        ];
+        for (papers, runs, expected) in cases {
+            assert_eq!(agreed(papers, runs), expected, "{papers:?} of {runs} runs");
+        }
     }
 }

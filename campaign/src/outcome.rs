@@ -20,6 +20,10 @@ pub struct RunResult {
     pub status: RunStatus,
     /// Its figures (none for a failed run).
     pub figures: BTreeMap<String, f64>,
+    /// The paper's value of each figure that has one (results written before these were
+    /// kept read as none).
+    #[serde(default, skip_serializing_if = "BTreeMap::is_empty")]
+    pub paper: BTreeMap<String, f64>,
 }
 
 /// How a run ended.

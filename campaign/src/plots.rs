@@ -6,7 +6,7 @@ use std::collections::BTreeSet;
 use std::fmt::Write as _;
 use std::path::Path;
 
-use super::merge::CampaignSummary;
+use super::summary::CampaignSummary;
 use crawler_twin::{Error, Result};
 
 const WIDTH: f64 = 720.0;
@@ -32,7 +32,7 @@ pub fn write_plots(summary: &CampaignSummary, dir: &Path) -> Result<()> {
 
 /// The SVG of figure `name` over the cells.
 fn plot(summary: &CampaignSummary, name: &str) -> String {
-    let columns: Vec<(usize, &super::merge::FigureSummary)> = summary
+    let columns: Vec<(usize, &super::summary::FigureSummary)> = summary
         .cells
         .iter()
         .enumerate()

@@ -7,7 +7,7 @@ use std::path::{Path, PathBuf};
 use std::sync::Mutex;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
-use super::figures::figures;
+use super::figures::{figures, paper_figures};
 use super::manifest::{Manifest, RunEntry};
 use super::outcome::{RunResult, RunStatus};
 use super::shard::Shard;
@@ -154,18 +154,19 @@ fn run_one(run: &RunEntry, runs_dir: &Path) -> Result<RunStatus> {
         std::fs::remove_dir_all(&temporary).map_err(Error::io("removing", &temporary))?;
     }
     std::fs::create_dir_all(&temporary).map_err(Error::io("creating", &temporary))?;
-    let (status, figures) = match experiment(run)
+    let (status, figures, paper) = match experiment(run)
         .and_then(|experiment| experiment.run(&Backend::Twin, folder_sinks(&temporary)?))
     {
         Ok(outcome) => {
             let report = serde_json::to_value(&outcome.report)
                 .map_err(|err| Error::format(format!("run {}", run.id), err))?;
-            (RunStatus::Done, figures(&report))
+            (RunStatus::Done, figures(&report), paper_figures(&report))
         }
         Err(err) => (
             RunStatus::Failed {
                 error: error_chain(&err),
             },
+            Default::default(),
             Default::default(),
         ),
     };
@@ -174,6 +175,7 @@ fn run_one(run: &RunEntry, runs_dir: &Path) -> Result<RunStatus> {
         cell: run.cell.clone(),
         status: status.clone(),
         figures,
+        paper,
     }
     .write(&temporary)?;
     let dir = runs_dir.join(&run.id);
