@@ -77,11 +77,34 @@ fn the_smoke_campaign_gives_one_summary_with_two_jobs_and_as_two_shards() {
     }
     let csv = std::fs::read_to_string(local.join("summary.csv")).expect("summary.csv");
     assert!(csv.starts_with("cell,figure,count,failures,mean,std,min,p5,p50,p95,max\n"));
-    assert!(
-        local
-            .join("plots/summary.max_error_ratio_pct.svg")
-            .is_file()
-    );
+    // Each figure is plotted twice; the valley's and the cave's columns are named, the
+    // axis has the unit, and the paper's largest error ratio is a dashed line.
+    let plots = local.join("plots");
+    for figure in ["summary.max_error_ratio_pct", "scans"] {
+        for ext in ["svg", "png"] {
+            let path = plots.join(format!("{figure}.{ext}"));
+            let bytes = std::fs::metadata(&path).map(|m| m.len()).unwrap_or(0);
+            println!("{}: {bytes} bytes", path.display());
+            assert!(bytes > 1000, "{}: {bytes} bytes", path.display());
+        }
+    }
+    let svg = std::fs::read_to_string(plots.join("summary.max_error_ratio_pct.svg")).expect("svg");
+    for text in [
+        "valley",
+        "cave",
+        "profile.name=real",
+        "max error ratio (%)",
+        "paper",
+    ] {
+        assert!(svg.contains(text), "{text:?} not in the plot");
+    }
+    let scans = std::fs::read_to_string(plots.join("scans.svg")).expect("svg");
+    assert!(scans.contains("scans (count)") && !scans.contains("paper"));
+    for cell in cells {
+        let ratio = &cell["figures"]["summary.max_error_ratio_pct"];
+        println!("{}: the paper's {}", cell["cell"], ratio["paper"]);
+        assert!(ratio["paper"].as_f64().is_some_and(|p| p > 0.0), "{ratio}");
+    }
     // The replicates of a cell have seeds of their own, from the campaign's seed and the
     // run's id: the two valley runs of one profile differ.
     let manifest: Value = serde_json::from_str(
