@@ -4,6 +4,7 @@
 //! line; under the plot each column's label, laid out by [`Layout`].
 
 use plotters::coord::Shift;
+use plotters::coord::types::RangedCoordf64;
 use plotters::element::DashedPathElement;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
@@ -12,6 +13,7 @@ use super::figure_plot::FigurePlot;
 use super::font::FAMILY;
 use super::layout::{GAP, LEFT, LINE, Layout, RIGHT, TOP};
 use super::range::value_range;
+use crate::summary::FigureSummary;
 
 /// The labels' font size (plotters' size: the line's height).
 pub const LABEL_SIZE: f64 = 14.0;
@@ -103,36 +105,55 @@ pub fn draw<DB: DrawingBackend>(
     } else {
         let half = (BAR_HALF_PX / column_px).min(0.2);
         for (i, column) in plot.columns.iter().enumerate() {
-            let x = i as f64 + 0.5;
-            let f = &column.figure;
-            if f.p5.is_finite() && f.p95.is_finite() {
-                plot_area.draw(&Rectangle::new(
-                    [(x - half, f.p5), (x + half, f.p95)],
-                    BAR.filled(),
-                ))?;
-            }
-            if f.p50.is_finite() {
-                plot_area.draw(&PathElement::new(
-                    [(x - 1.6 * half, f.p50), (x + 1.6 * half, f.p50)],
-                    MEDIAN.stroke_width(2),
-                ))?;
-            }
-            if f.mean.is_finite() {
-                plot_area.draw(&Circle::new((x, f.mean), MEAN_RADIUS, MEAN.filled()))?;
-            }
-            if let Some(paper) = f.paper.filter(|p| p.is_finite()) {
-                plot_area.draw(&DashedPathElement::new(
-                    [(x - 0.46, paper), (x + 0.46, paper)],
-                    6,
-                    4,
-                    PAPER.stroke_width(2),
-                ))?;
-            }
+            draw_column(plot_area, i as f64 + 0.5, &column.figure, half)?;
         }
     }
+    draw_labels(root, layout, (x0, bottom + GAP as i32), column_px)?;
+    root.present()
+}
 
-    let top = bottom + GAP as i32;
-    for (i, lines) in layout.lines.iter().enumerate().take(plot.columns.len()) {
+/// One column's marks at `x` (data units), the bar `half` wide; the marks at values that
+/// are not finite left out.
+fn draw_column<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>,
+    x: f64,
+    f: &FigureSummary,
+    half: f64,
+) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
+    if f.p5.is_finite() && f.p95.is_finite() {
+        area.draw(&Rectangle::new(
+            [(x - half, f.p5), (x + half, f.p95)],
+            BAR.filled(),
+        ))?;
+    }
+    if f.p50.is_finite() {
+        area.draw(&PathElement::new(
+            [(x - 1.6 * half, f.p50), (x + 1.6 * half, f.p50)],
+            MEDIAN.stroke_width(2),
+        ))?;
+    }
+    if f.mean.is_finite() {
+        area.draw(&Circle::new((x, f.mean), MEAN_RADIUS, MEAN.filled()))?;
+    }
+    if let Some(paper) = f.paper.filter(|p| p.is_finite()) {
+        area.draw(&DashedPathElement::new(
+            [(x - 0.46, paper), (x + 0.46, paper)],
+            6,
+            4,
+            PAPER.stroke_width(2),
+        ))?;
+    }
+    Ok(())
+}
+
+/// The columns' labels under the plot, from `(x0, top)` (px), `column_px` a column.
+fn draw_labels<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    layout: &Layout,
+    (x0, top): (f64, i32),
+    column_px: f64,
+) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
+    for (i, lines) in layout.lines.iter().enumerate() {
         let centre = x0 + column_px * (i as f64 + 0.5);
         if layout.upright {
             let first = centre - lines.len() as f64 * LINE / 2.0;
@@ -155,7 +176,7 @@ pub fn draw<DB: DrawingBackend>(
             }
         }
     }
-    root.present()
+    Ok(())
 }
 
 /// The labels' style, anchored at its top and at `h`; upright: turned to read bottom to

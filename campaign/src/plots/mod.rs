@@ -26,8 +26,23 @@ use self::text_bitmap::TextBitmap;
 use crate::summary::CampaignSummary;
 use crawler_twin::{Error, Result};
 
-/// Writes `<figure>.svg` and `<figure>.png` for every figure of `summary` into `dir`.
+/// The most columns a plot draws: past that the picture (36 px a column at least) is
+/// wider than anything shows, and its bitmap tens of megabytes.
+const MAX_COLUMNS: usize = 500;
+
+/// Writes `<figure>.svg` and `<figure>.png` for every figure of `summary` into `dir`;
+/// refuses a campaign of more than [`MAX_COLUMNS`] cells, before writing any.
 pub fn write_plots(summary: &CampaignSummary, dir: &Path) -> Result<()> {
+    if summary.cells.len() > MAX_COLUMNS {
+        return Err(Error::format(
+            dir.display(),
+            format!(
+                "{} cells, more than the {MAX_COLUMNS} a plot draws (summary.json and \
+                 summary.csv have them all)",
+                summary.cells.len()
+            ),
+        ));
+    }
     let face = font::face()?;
     std::fs::create_dir_all(dir).map_err(Error::io("creating", dir))?;
     let names: BTreeSet<&String> = summary

@@ -244,3 +244,15 @@ fn many_cells_with_long_settings_are_labelled_upright_each_in_full() {
         assert!(texts.contains(&noise.as_str()), "{noise} not in {texts:?}");
     }
 }
+
+#[test]
+fn a_campaign_of_more_cells_than_a_plot_draws_is_refused_by_name() {
+    let scratch = Scratch::new("many");
+    let mut summary = summary();
+    let one = summary.cells[0].clone();
+    summary.cells = vec![one; 501];
+    let err = write_plots(&summary, &scratch.0).expect_err("too many columns");
+    println!("{err}");
+    assert!(err.to_string().contains("501 cells"), "{err}");
+    assert!(!scratch.0.exists(), "nothing written");
+}
