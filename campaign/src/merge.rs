@@ -27,18 +27,12 @@ pub fn merge(dir: &Path) -> Result<CampaignSummary> {
         let index = match cells.iter().position(|c| c.cell == run.cell) {
             Some(index) => index,
             None => {
-                cells.push(CellSummary {
-                    cell: run.cell.clone(),
-                    scenario: run.scenario.display().to_string(),
-                    settings: run.settings.clone(),
-                    noise: run.noise,
-                    runs: 0,
-                    done: 0,
-                    failed: 0,
-                    figures: BTreeMap::new(),
-                    failures: BTreeMap::new(),
-                    score_ranks: Vec::new(),
-                });
+                cells.push(CellSummary::empty(
+                    run.cell.clone(),
+                    run.scenario.display().to_string(),
+                    run.settings.clone(),
+                    run.noise,
+                ));
                 values.push(BTreeMap::new());
                 papers.push(BTreeMap::new());
                 cell_runs.push(Vec::new());

@@ -89,6 +89,24 @@ pub struct CellSummary {
     pub score_ranks: Vec<ScoreRank>,
 }
 
+impl CellSummary {
+    /// The cell `cell` of `scenario` with `settings` and `noise`, before any run is counted.
+    pub fn empty(cell: String, scenario: String, settings: Vec<Setting>, noise: NoiseMode) -> Self {
+        Self {
+            cell,
+            scenario,
+            settings,
+            noise,
+            runs: 0,
+            done: 0,
+            failed: 0,
+            figures: BTreeMap::new(),
+            failures: BTreeMap::new(),
+            score_ranks: Vec::new(),
+        }
+    }
+}
+
 /// The whole campaign.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct CampaignSummary {

@@ -30,32 +30,24 @@ pub fn label_parts(cell: &CellSummary) -> Vec<String> {
 
 #[cfg(test)]
 pub(crate) mod tests {
-    use std::collections::BTreeMap;
-
     use super::*;
     use crate::manifest::Setting;
     use crawler_twin::NoiseMode;
 
     /// A cell of `scenario` with `settings`, no runs.
     pub(crate) fn cell(scenario: &str, settings: &[(&str, toml::Value)]) -> CellSummary {
-        CellSummary {
-            cell: format!("scenario={scenario}"),
-            scenario: scenario.to_owned(),
-            settings: settings
+        CellSummary::empty(
+            format!("scenario={scenario}"),
+            scenario.to_owned(),
+            settings
                 .iter()
                 .map(|(field, value)| Setting {
                     field: (*field).to_owned(),
                     value: value.clone(),
                 })
                 .collect(),
-            noise: NoiseMode::Default,
-            runs: 0,
-            done: 0,
-            failed: 0,
-            figures: BTreeMap::new(),
-            failures: BTreeMap::new(),
-            score_ranks: Vec::new(),
-        }
+            NoiseMode::Default,
+        )
     }
 
     #[test]

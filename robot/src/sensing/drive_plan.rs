@@ -109,14 +109,13 @@ impl DrivePlan {
 }
 
 #[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn a_drive_counts_a_scan_at_the_start_and_every_spacing_short_of_its_end() {
-        let plan = |distance_m: f64| DrivePlan {
+impl DrivePlan {
+    /// The corridor's drive for tests: 7 m at 0.2 m/s, a scan every 0.4 m, the sensor 140 mm
+    /// ahead on a wave 50..340 mm above the upper surface.
+    pub(crate) fn corridor_wave() -> Self {
+        Self {
             speed_mps: 0.2,
-            distance_m,
+            distance_m: 7.0,
             scan_every_m: 0.4,
             sensor_x_m: 0.14,
             low_above_top_mm: 50.0,
@@ -125,6 +124,19 @@ mod tests {
             control_interval_s: 0.02,
             tilt_time_constant_s: 0.5,
             effective_tread_factor: 1.0,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_drive_counts_a_scan_at_the_start_and_every_spacing_short_of_its_end() {
+        let plan = |distance_m: f64| DrivePlan {
+            distance_m,
+            ..DrivePlan::corridor_wave()
         };
         // Scans at 0, 0.4, ... while the travel is short of the distance.
         for (distance_m, scans) in [(7.0, 18), (4.0, 10), (4.1, 11), (0.1, 1)] {

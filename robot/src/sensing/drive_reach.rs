@@ -194,18 +194,7 @@ mod tests {
 
     /// The corridor's wave: 50..340 mm above the upper surface, the sensor 140 mm ahead.
     fn corridor_wave() -> DrivePlan {
-        DrivePlan {
-            speed_mps: 0.2,
-            distance_m: 7.0,
-            scan_every_m: 0.4,
-            sensor_x_m: 0.14,
-            low_above_top_mm: 50.0,
-            high_above_top_mm: 340.0,
-            period_s: 3.1,
-            control_interval_s: 0.02,
-            tilt_time_constant_s: 0.5,
-            effective_tread_factor: 1.0,
-        }
+        DrivePlan::corridor_wave()
     }
 
     /// The crawler's arm with its elbow's zero `elbow_zero_deg` off and its URDF edited
