@@ -17,22 +17,28 @@ use super::scene::WORLD;
 use super::{Recording, SIM_TIME};
 
 impl Recording {
-    /// Sends the default layout, its 3D view opening as `framing` says; `mapping` adds the
-    /// ICP and mapping-error plots.
+    /// Sends the default layout, its 3D view opening as `framing` says; `mapping` (a run
+    /// that drives, the only kind that commands the tracks) adds the track speeds, the ICP
+    /// and the mapping-error plots.
     pub fn send_layout(&self, framing: &Framing, mapping: bool) {
         let Some(stream) = &self.stream else { return };
         self.framing.set(Some(*framing));
-        let mut plots: Vec<ContainerLike> = vec![
-            TimeSeriesView::new("Track speeds (m/s)")
-                .with_origin("plots/tracks")
-                .into(),
+        let mut plots: Vec<ContainerLike> = Vec::new();
+        if mapping {
+            plots.push(
+                TimeSeriesView::new("Track speeds (m/s)")
+                    .with_origin("plots/tracks")
+                    .into(),
+            );
+        }
+        plots.extend::<[ContainerLike; 2]>([
             TimeSeriesView::new("Body tilt (deg)")
                 .with_origin("plots/tilt")
                 .into(),
             TimeSeriesView::new("Arm joints (deg)")
                 .with_origin("plots/joints")
                 .into(),
-        ];
+        ]);
         if mapping {
             plots.push(
                 TimeSeriesView::new("ICP RMS (mm) and iterations")

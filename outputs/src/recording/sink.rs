@@ -4,7 +4,7 @@
 //! pose, on a device from its measured joint angles and its own estimate of where it
 //! stands); at the end the results against the truth and the report.
 
-use crawler_robot::devices::TrackTravel;
+use crawler_robot::devices::{TrackSpeeds, TrackTravel};
 use crawler_robot::kinematics::{ArmJoints, RobotLinkPoses};
 use crawler_robot::planner::{CoverageMap, TakenView};
 use crawler_robot::sensing::RecordedScan;
@@ -39,6 +39,9 @@ pub struct RecordingSink {
     true_path: Vec<Isometry3<f64>>,
     /// The last scan's time, index and base_link in the map, where a planned view is drawn.
     last_scan: Option<(Timestamp, u32, Isometry3<f64>)>,
+    /// The commands in force (they hold until the next), drawn as steps.
+    commanded: Option<TrackSpeeds>,
+    targets: Option<ArmJoints>,
 }
 
 impl RecordingSink {
@@ -63,6 +66,8 @@ impl RecordingSink {
             last_travel: None,
             true_path: Vec::new(),
             last_scan: None,
+            commanded: None,
+            targets: None,
         })
     }
 
@@ -115,18 +120,21 @@ impl RunObserver for RecordingSink {
         match *event {
             RobotEvent::TracksCommanded(speeds) => {
                 recording.at_time(at);
-                recording.scalar("plots/tracks/commanded_left_mps", speeds.left_mps);
-                recording.scalar("plots/tracks/commanded_right_mps", speeds.right_mps);
+                // A command holds until the next: the one before is drawn to this moment.
+                if let Some(before) = self.commanded.filter(|before| *before != speeds) {
+                    log_speeds(recording, before);
+                }
+                log_speeds(recording, speeds);
+                self.commanded = Some(speeds);
             }
             RobotEvent::TrackTravel(travel) => self.log_travel(travel),
             RobotEvent::JointTargets(targets) => {
                 recording.at_time(at);
-                for (name, value) in ArmJoints::NAMES.iter().zip(targets.to_array()) {
-                    recording.scalar(
-                        format!("plots/joints/{name}/target_deg"),
-                        value.to_degrees(),
-                    );
+                if let Some(before) = self.targets.filter(|before| *before != targets) {
+                    log_targets(recording, before);
                 }
+                log_targets(recording, targets);
+                self.targets = Some(targets);
             }
             RobotEvent::JointAngles(angles) => {
                 recording.at_time(at);
@@ -208,6 +216,14 @@ impl RunObserver for RecordingSink {
 impl RunSink for RecordingSink {
     fn finish(self: Box<Self>, end: &RunEnd<'_>) -> Result<()> {
         let recording = &self.recording;
+        // The commands in force drawn on to the run's end.
+        recording.at_time(end.record.end);
+        if let Some(speeds) = self.commanded {
+            log_speeds(recording, speeds);
+        }
+        if let Some(targets) = self.targets {
+            log_targets(recording, targets);
+        }
         recording.log_trajectory("ground_truth", &self.true_path, colors::TRUTH);
         match end.evaluation {
             Evaluation::Mapping(mapping) => recording.log_mapping(mapping),
@@ -231,5 +247,21 @@ impl RunSink for RecordingSink {
 
     fn warnings(&self) -> Vec<String> {
         self.warnings.clone()
+    }
+}
+
+/// The commanded belt speeds, at the recording's current time.
+fn log_speeds(recording: &Recording, speeds: TrackSpeeds) {
+    recording.scalar("plots/tracks/commanded_left_mps", speeds.left_mps);
+    recording.scalar("plots/tracks/commanded_right_mps", speeds.right_mps);
+}
+
+/// The arm's joint targets, deg, at the recording's current time.
+fn log_targets(recording: &Recording, targets: ArmJoints) {
+    for (name, value) in ArmJoints::NAMES.iter().zip(targets.to_array()) {
+        recording.scalar(
+            format!("plots/joints/{name}/target_deg"),
+            value.to_degrees(),
+        );
     }
 }
