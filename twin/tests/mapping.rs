@@ -214,8 +214,8 @@ fn the_corridor_run_measures_every_method_and_both_icp_methods_remove_the_drift(
 /// The paper's robot (the scenario's default, real profile): eq. (1) from the commanded
 /// angles while the arm lags its triangle wave, with the calibration errors and the range
 /// offset. Measured over seeds 0..7 at mirror phases 0, 25, 50 and 75 ms: ICP ATE nearest
-/// 3.5..40.3 mm, interpolated 3.8..35.5 mm, at most 0.35 of the odometry's, map RMS at
-/// most 37.9 mm, p95 75.6 mm, odometry 114.7..115.9 mm (the heading a 0.3 % differential
+/// at most 40.7 mm, interpolated at most 36.3 mm, at most 0.36 of the odometry's, odometry
+/// 115.2 mm on average, 115.7 at most (docs/mapping.md; the heading a 0.3 % differential
 /// gives through the skid-steer's slip); the bounds leave room for seed and platform and
 /// still fail a mapper that does not register (the odometry's 115 mm).
 #[test]
@@ -327,8 +327,8 @@ fn driving_straight_on_true_tracks_while_the_arm_swings_keeps_the_heading() {
 /// sensor mount gives every scan alike (its yaw tolerance is 0.5 deg), which keeps the map
 /// self-consistent. Calibrated first on a known scene, as a user would (`twin run
 /// scenarios/valley.toml`, `twin calibrate`), the same robot maps the corridor well: seed 6,
-/// the worst of seeds 0..7 at phase 0, measured 40.3 / 35.5 / 36.0 mm uncalibrated and
-/// 10.1 / 8.9 / 4.1 mm calibrated (nearest / interpolated / local map).
+/// the worst of seeds 0..7 at phase 0, measured 40.7 / 36.3 / 36.7 mm uncalibrated and
+/// 9.4 / 7.5 / 4.2 mm calibrated (nearest / interpolated / local map).
 #[test]
 fn a_robot_calibrated_on_a_known_scene_maps_the_corridor_within_25_mm() {
     let dir = temp_files(&[]);
