@@ -306,8 +306,8 @@ fn the_corridor_records_each_method_growing_map_and_icp_diagnostics() {
         }
     }
     // The tracks are commanded twice, to drive and to stop; each command holds until the
-    // next, so it is drawn as a step: the drive's speed at the start and again at the stop,
-    // the stop then and at the end.
+    // next, so it is drawn as a step: the drive's speed at the start and again just before
+    // the stop, the stop then and at the end.
     for side in ["left", "right"] {
         let commanded = entity(&entities, &format!("plots/tracks/commanded_{side}_mps"));
         assert_eq!(commanded.rows, 4, "{side}: the commands drawn as steps");

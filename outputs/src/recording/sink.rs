@@ -119,20 +119,23 @@ impl RunObserver for RecordingSink {
         let recording = &self.recording;
         match *event {
             RobotEvent::TracksCommanded(speeds) => {
-                recording.at_time(at);
-                // A command holds until the next: the one before is drawn to this moment.
+                // A command holds until the next: the one before is drawn to just before
+                // this moment (a plot keeps one value per time, so not at it).
                 if let Some(before) = self.commanded.filter(|before| *before != speeds) {
+                    recording.at_time(just_before(at));
                     log_speeds(recording, before);
                 }
+                recording.at_time(at);
                 log_speeds(recording, speeds);
                 self.commanded = Some(speeds);
             }
             RobotEvent::TrackTravel(travel) => self.log_travel(travel),
             RobotEvent::JointTargets(targets) => {
-                recording.at_time(at);
                 if let Some(before) = self.targets.filter(|before| *before != targets) {
+                    recording.at_time(just_before(at));
                     log_targets(recording, before);
                 }
+                recording.at_time(at);
                 log_targets(recording, targets);
                 self.targets = Some(targets);
             }
@@ -248,6 +251,11 @@ impl RunSink for RecordingSink {
     fn warnings(&self) -> Vec<String> {
         self.warnings.clone()
     }
+}
+
+/// A nanosecond before `at`: where a step's old value ends.
+fn just_before(at: Timestamp) -> Timestamp {
+    at.saturating_sub(std::time::Duration::from_nanos(1))
 }
 
 /// The commanded belt speeds, at the recording's current time.
