@@ -103,6 +103,15 @@ impl<'a, R: SessionRobot, O: RunObserver + ?Sized> Observed<'a, R, O> {
         }
     }
 
+    /// Reports an accelerometer sample once the IMU period has passed since the last.
+    fn report_imu_if_due(&mut self) {
+        if let Some(imu_period) = self.imu_period
+            && self.due(self.last_imu_at, imu_period)
+        {
+            self.report_imu();
+        }
+    }
+
     /// Whether `period` has passed since `last` (always, before the first).
     fn due(&self, last: Option<Timestamp>, period: Duration) -> bool {
         last.is_none_or(|last| {
@@ -161,11 +170,7 @@ impl<R: SessionRobot, O: RunObserver + ?Sized> Clock for Observed<'_, R, O> {
             {
                 self.report_pose(None);
             }
-            if let Some(imu_period) = self.imu_period
-                && self.due(self.last_imu_at, imu_period)
-            {
-                self.report_imu();
-            }
+            self.report_imu_if_due();
         }
         Ok(())
     }
@@ -178,11 +183,7 @@ impl<R: SessionRobot, O: RunObserver + ?Sized> RangeFinder for Observed<'_, R, O
         self.report_pose(Some(self.scans));
         self.scans += 1;
         // A sweep waits on no clock of ours: a sample after it keeps the IMU's period.
-        if let Some(imu_period) = self.imu_period
-            && self.due(self.last_imu_at, imu_period)
-        {
-            self.report_imu();
-        }
+        self.report_imu_if_due();
         Ok(scan)
     }
 }

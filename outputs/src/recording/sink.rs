@@ -119,25 +119,11 @@ impl RunObserver for RecordingSink {
         let recording = &self.recording;
         match *event {
             RobotEvent::TracksCommanded(speeds) => {
-                // A command holds until the next: the one before is drawn to just before
-                // this moment (a plot keeps one value per time, so not at it).
-                if let Some(before) = self.commanded.filter(|before| *before != speeds) {
-                    recording.at_time(just_before(at));
-                    log_speeds(recording, before);
-                }
-                recording.at_time(at);
-                log_speeds(recording, speeds);
-                self.commanded = Some(speeds);
+                log_step(recording, &mut self.commanded, at, speeds, log_speeds);
             }
             RobotEvent::TrackTravel(travel) => self.log_travel(travel),
             RobotEvent::JointTargets(targets) => {
-                if let Some(before) = self.targets.filter(|before| *before != targets) {
-                    recording.at_time(just_before(at));
-                    log_targets(recording, before);
-                }
-                recording.at_time(at);
-                log_targets(recording, targets);
-                self.targets = Some(targets);
+                log_step(recording, &mut self.targets, at, targets, log_targets);
             }
             RobotEvent::JointAngles(angles) => {
                 recording.at_time(at);
@@ -253,9 +239,23 @@ impl RunSink for RecordingSink {
     }
 }
 
-/// A nanosecond before `at`: where a step's old value ends.
-fn just_before(at: Timestamp) -> Timestamp {
-    at.saturating_sub(std::time::Duration::from_nanos(1))
+/// A command `value` given at `at`, drawn by `log` as a step: a command holds until the
+/// next, so the one `held` before is drawn again a nanosecond before this moment (a plot
+/// keeps one value per time, so not at it).
+fn log_step<T: Copy + PartialEq>(
+    recording: &Recording,
+    held: &mut Option<T>,
+    at: Timestamp,
+    value: T,
+    log: fn(&Recording, T),
+) {
+    if let Some(before) = held.filter(|before| *before != value) {
+        recording.at_time(at.saturating_sub(std::time::Duration::from_nanos(1)));
+        log(recording, before);
+    }
+    recording.at_time(at);
+    log(recording, value);
+    *held = Some(value);
 }
 
 /// The commanded belt speeds, at the recording's current time.
