@@ -32,7 +32,7 @@ pub use evaluation::Evaluation;
 pub use experiment::{Backend, Experiment, RunEnd, RunOutcome, RunSink};
 pub use formats::{NoiseLabel, RunHeader, RunReport};
 pub use progress::{Progress, ProgressEvent};
-pub use run_folder::{RunDir, ScanLogFile, replay};
+pub use run_folder::{RunDir, ScanLogFile, replay, replay_into};
 
 /// The pages of `docs/`, for rustdoc only: their code blocks compile and run as doctests,
 /// as the README's do, so no snippet in the documentation goes stale unseen.

@@ -16,4 +16,5 @@ pub use definition::Experiment;
 pub use outcome::{Backend, RunOutcome};
 pub use overrides::{parse_setting, set_field};
 pub use progress_sink::ProgressSink;
+pub(crate) use sink::Sinks;
 pub use sink::{RunEnd, RunSink};

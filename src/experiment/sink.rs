@@ -44,17 +44,17 @@ pub trait RunSink: RunObserver {
 }
 
 /// The sinks of one run, seen by the session as one observer (in their order).
-pub(super) struct Sinks(pub(super) Vec<Box<dyn RunSink>>);
+pub(crate) struct Sinks(pub(crate) Vec<Box<dyn RunSink>>);
 
 impl Sinks {
     /// Every sink's warnings, in order.
-    pub(super) fn warnings(&self) -> Vec<String> {
+    pub(crate) fn warnings(&self) -> Vec<String> {
         self.0.iter().flat_map(|sink| sink.warnings()).collect()
     }
 
     /// Ends every sink with `end`, in order; after the first that fails the rest are told
     /// of its error instead, and that error is returned.
-    pub(super) fn finish(self, end: &RunEnd<'_>) -> Result<()> {
+    pub(crate) fn finish(self, end: &RunEnd<'_>) -> Result<()> {
         let mut first_error: Option<Error> = None;
         for sink in self.0 {
             match &first_error {
@@ -70,7 +70,7 @@ impl Sinks {
     }
 
     /// Tells every sink the run failed with `error`.
-    pub(super) fn failed(self, error: &Error) {
+    pub(crate) fn failed(self, error: &Error) {
         for sink in self.0 {
             sink.failed(error);
         }

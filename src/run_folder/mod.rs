@@ -9,7 +9,7 @@ mod scan_log_file;
 
 use std::path::Path;
 
-pub use replay::replay;
+pub use replay::{ReplaySinks, replay, replay_into};
 pub use run_dir::RunDir;
 pub use scan_log_file::ScanLogFile;
 

@@ -26,7 +26,7 @@ macro_rules! out {
 mod args;
 mod progress;
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 use args::{ExperimentArgs, RecordArgs};
@@ -190,10 +190,18 @@ enum Command {
         dir: PathBuf,
     },
     /// Recompute the cloud and the report of a run from its scans.jsonl, without
-    /// simulating: writes DIR/replay/{report.json, cloud.ply}.
+    /// simulating: writes DIR/replay/{report.json, cloud.ply}, and plays the scans into a
+    /// recording or a bag if asked.
     Replay {
         /// The run's output folder.
         dir: PathBuf,
+        /// The recording of the replayed run: its scans at their times, the robot where it
+        /// estimated itself, the results.
+        #[command(flatten)]
+        record: RecordArgs,
+        /// Write the replayed run as a ROS 2 bag to FILE (.mcap).
+        #[arg(long, value_name = "FILE")]
+        mcap: Option<PathBuf>,
     },
     /// Measure what the twin costs, as medians over several runs.
     Bench {
@@ -395,7 +403,7 @@ impl BenchCommand {
     fn open_sinks(
         &self,
         experiment: &Experiment,
-        out: &std::path::Path,
+        out: &Path,
     ) -> crawler_twin::Result<Vec<Box<dyn crawler_twin::RunSink>>> {
         let (record, mcap) = match self {
             Self::Run { record, mcap, .. } => (*record, *mcap),
@@ -472,20 +480,7 @@ fn main() -> ExitCode {
             record,
         } => compare(&experiment, &rigs, out, &record.options()),
         Command::Calibrate { dir } => calibrate(&dir),
-        Command::Replay { dir } => crawler_twin::replay(&dir)
-            .map(|(report, out)| {
-                out!("{}", report.table());
-                outln!(
-                    "wrote {}/{{report.json, cloud.ply{}}}",
-                    out.display(),
-                    if report.as_mapping().is_some() {
-                        ", trajectory_*.tum"
-                    } else {
-                        ""
-                    }
-                );
-            })
-            .map_err(anyhow::Error::from),
+        Command::Replay { dir, record, mcap } => replay(&dir, record.options(), mcap),
         Command::Serve {
             experiment,
             pty,
@@ -643,7 +638,7 @@ fn campaign(what: CampaignCommand) -> ExitCode {
 }
 
 /// `twin calibrate`: the fitted corrections, and the run's errors before and after.
-fn calibrate(dir: &std::path::Path) -> anyhow::Result<()> {
+fn calibrate(dir: &Path) -> anyhow::Result<()> {
     let outcome = crawler_twin::experiment::calibrate(dir)?;
     let fit = &outcome.fit;
     let c = &fit.calibration;
@@ -708,7 +703,7 @@ fn study(
     experiment: &ExperimentArgs,
     seeds: u64,
     json: Option<PathBuf>,
-    calibrate_on: Option<&std::path::Path>,
+    calibrate_on: Option<&Path>,
 ) -> anyhow::Result<()> {
     let experiment = experiment.load()?;
     let calibrate_on = calibrate_on.map(Experiment::load).transpose()?;
@@ -749,7 +744,7 @@ fn compare(
             .map(|name| crawler_twin::compare::Rig::from_name(name))
             .collect::<crawler_twin::Result<Vec<_>>>()?
     };
-    let mut recording = CompareRecording::open(record, &experiment.loaded().scenario)?;
+    let mut recording = CompareRecording::open(record, &experiment.loaded().scenario, &rigs)?;
     let comparison =
         crawler_twin::compare::compare(&experiment, &rigs, &mut recording, &Reporter::on_stderr())?;
     out!("{}", comparison.table());
@@ -758,6 +753,33 @@ fn compare(
     outln!("wrote {}", path.display());
     if let Some(rrd) = &record.rrd {
         outln!("wrote {}", rrd.display());
+    }
+    Ok(())
+}
+
+/// `twin replay`: the recomputed table, and where it and the recording or bag went.
+fn replay(dir: &Path, record: RecordOptions, mcap: Option<PathBuf>) -> anyhow::Result<()> {
+    let outputs = Outputs {
+        dir: None,
+        record,
+        mcap,
+    };
+    let open = |loaded: &crawler_twin::session::Loaded| outputs.sinks(loaded);
+    let wanted = outputs.record.enabled() || outputs.mcap.is_some();
+    let (report, out) = crawler_twin::replay_into(dir, wanted.then_some(&open))?;
+    out!("{}", report.table());
+    outln!(
+        "wrote {}/{{report.json, cloud.ply{}}}{}",
+        out.display(),
+        if report.as_mapping().is_some() {
+            ", trajectory_*.tum"
+        } else {
+            ""
+        },
+        recorded_to(&outputs.record)
+    );
+    if let Some(mcap) = &outputs.mcap {
+        outln!("wrote {} (ROS 2 bag)", mcap.display());
     }
     Ok(())
 }

@@ -10,7 +10,7 @@ use std::path::Path;
 use common::hardware::{
     SPEED, report, run_hw, run_hw_with, serve, serve_at, serve_pty, try_run_hw_with,
 };
-use common::recording::{entity, read_recording, urdf_links};
+use common::recording::{assert_plots_fit_their_data, entity, read_recording, urdf_links};
 use common::{Outcome, report_without_wall_time, temp_files, twin};
 use crawler_robot::mapper::MappingMethod;
 use crawler_twin::formats::report::{MappingReport, SensingReport};
@@ -534,13 +534,22 @@ fn assert_recording_of_a_device_run(rrd: &Path, report: &RunReport) {
         "plots/joints/elbow_pitch/target_deg",
         "plots/tilt/accelerometer_pitch_deg",
         "plots/tilt/estimated_pitch_deg",
-        "world/map/icp_interpolated",
+        "world/map/icp_interpolated/00000",
         "world/scan",
     ] {
         let rows = entity(&entities, plot).rows;
         assert!(rows > 0, "{plot}: {rows} rows");
         println!("{plot}: {rows} rows");
     }
+    // The layout as for a run on the twin: every plot fitted to what it holds, and a view
+    // that follows the robot.
+    let layout = assert_plots_fit_their_data(rrd);
+    assert!(
+        layout.values().any(
+            |view| view.name == "Following the robot" && view.origin == "world/robot/base_link"
+        ),
+        "{layout:#?}"
+    );
 }
 
 /// A DEVICES.toml whose devices are all on a port nothing listens on.

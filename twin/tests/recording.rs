@@ -7,7 +7,10 @@ mod common;
 use std::collections::BTreeMap;
 use std::path::Path;
 
-use common::recording::{Entity, entity, instances, read_eye_controls, read_recording, urdf_links};
+use common::recording::{
+    Entity, LayoutView, assert_plots_fit_their_data, entity, instances, read_eye_controls,
+    read_layout, read_recording, urdf_links,
+};
 use common::{Outcome, report_without_wall_time, root, temp_files, twin};
 use crawler_outputs::recording::Framing;
 use crawler_robot::mapper::MappingMethod;
@@ -50,6 +53,48 @@ fn run_recorded_with(
         std::fs::metadata(&rrd).map(|m| m.len()).unwrap_or(0)
     );
     (report, entities, has_layout)
+}
+
+/// A cloud that grows scan by scan under `parent`: each scan's part its own entity
+/// (`parent/<index>`), logged once at that scan's time (on both timelines), as many as
+/// `scans`; the points of all parts.
+fn assert_grows_by_scan(
+    name: &str,
+    entities: &BTreeMap<String, Entity>,
+    parent: &str,
+    scans: usize,
+) -> usize {
+    let prefix = format!("{parent}/");
+    let parts: Vec<(&String, &Entity)> = entities
+        .iter()
+        .filter(|(path, _)| {
+            path.strip_prefix(&prefix)
+                .is_some_and(|rest| rest.len() == 5 && rest.bytes().all(|b| b.is_ascii_digit()))
+        })
+        .collect();
+    assert_eq!(parts.len(), scans, "{name}: a part of {parent} per scan");
+    for (path, part) in &parts {
+        assert!(
+            part.rows == 1
+                && part.timelines.contains("sim_time")
+                && part.timelines.contains("scan"),
+            "{name}: {path} logged {} times on {:?}",
+            part.rows,
+            part.timelines
+        );
+    }
+    parts
+        .iter()
+        .map(|(_, part)| instances(part, "Points3D:positions"))
+        .sum()
+}
+
+/// Every mapping method's map grows scan by scan, over `scans` scans.
+fn assert_maps_grow_by_scan(entities: &BTreeMap<String, Entity>, scans: usize) {
+    for method in MappingMethod::ALL {
+        let parent = format!("world/map/{method}");
+        assert_grows_by_scan(&method.to_string(), entities, &parent, scans);
+    }
 }
 
 /// What every recorded run holds: the scene boxes, every link moving over sim_time with its
@@ -102,7 +147,7 @@ fn assert_common(
     entity(entities, "world/robot/base_link/visual_0");
     entity(entities, "world/robot/laser");
     let scans = report.header().scans;
-    for path in ["world/scan", "world/scan/error_beams", "world/cloud"] {
+    for path in ["world/scan", "world/scan/error_beams"] {
         let logged = entity(entities, path);
         assert_eq!(logged.rows, scans, "{name}: {path} once per scan");
         assert!(
@@ -111,7 +156,7 @@ fn assert_common(
             logged.timelines
         );
     }
-    let cloud_points = instances(entity(entities, "world/cloud"), "Points3D:positions");
+    let cloud_points = assert_grows_by_scan(name, entities, "world/cloud", scans);
     println!("{name}: {scans} scans, last cloud {cloud_points} points");
     // The real profile's servos report no angle (the host knows its commands only).
     let measured_angles = report.header().profile != ProfileName::Real;
@@ -146,8 +191,8 @@ fn each_static_experiment_records_its_scans_links_and_reference_points() {
         assert_common(name, &report, &entities, has_layout);
         let references = &report.as_sensing().expect("a sensing run").reference_points;
         let points = report.header().points;
-        let cloud = instances(entity(&entities, "world/cloud"), "Points3D:positions");
-        assert_eq!(cloud, points, "{name}: the last cloud is the report's");
+        let cloud = assert_grows_by_scan(name, &entities, "world/cloud", report.header().scans);
+        assert_eq!(cloud, points, "{name}: the whole cloud is the report's");
         if references.is_empty() {
             assert!(!entities.contains_key("world/reference/true"), "{name}");
             continue;
@@ -186,9 +231,9 @@ fn a_planned_run_records_each_view_and_the_coverage_map_growing() {
     for path in [
         "world/planner/coverage",
         "world/planner/view",
-        "plots/planner/expected_gain",
-        "plots/planner/actual_gain",
-        "plots/planner/quality_sum",
+        "plots/planner_gain/expected",
+        "plots/planner_gain/actual",
+        "plots/planner_map/quality_sum",
     ] {
         let logged = entity(&entities, path);
         assert_eq!(logged.rows, count, "{path} once per view");
@@ -204,6 +249,11 @@ fn a_planned_run_records_each_view_and_the_coverage_map_growing() {
         "the map's {voxels} measured voxels hold the region's {}",
         last.measured_voxels
     );
+    let layout = assert_plots_fit_their_data(&dir.path().join("run.rrd"));
+    let names = view_names(&layout);
+    for plot in ["View gain, expected and actual", "Coverage map (voxels)"] {
+        assert!(names.contains(&plot), "no {plot} in {names:?}");
+    }
 }
 
 #[test]
@@ -222,8 +272,8 @@ fn each_recording_opens_framed_on_its_experiment() {
             rrd.as_os_str(),
         ]);
         assert!(outcome.success, "{name}: {}", outcome.stderr);
-        let (view, eye, target) =
-            read_eye_controls(&rrd).unwrap_or_else(|| panic!("{name}: the layout sets no eye"));
+        let (view, eye, target) = read_eye_controls(&rrd, "World")
+            .unwrap_or_else(|| panic!("{name}: the layout sets no eye"));
         assert!(view.starts_with("view/"), "{name}: {view}");
         let scenario = common::scenario(name);
         let framing = Framing::of(&scenario);
@@ -285,13 +335,9 @@ fn the_corridor_records_each_method_growing_map_and_icp_diagnostics() {
     assert_common("corridor", &report, &entities, has_layout);
     let scans = report.header().scans;
     let mapping = report.as_mapping().expect("a mapping run");
+    assert_maps_grow_by_scan(&entities, scans);
     for method in MappingMethod::ALL {
-        let map = entity(&entities, &format!("world/map/{method}"));
-        assert_eq!(map.rows, scans, "{method}: the map at each scan");
-        let error = entity(
-            &entities,
-            &format!("plots/mapping/{method}/position_error_mm"),
-        );
+        let error = entity(&entities, &format!("plots/mapping/{method}"));
         assert_eq!(error.rows, scans, "{method}: the error at each scan");
         entity(&entities, &format!("world/trajectory/{method}"));
         let registered = mapping
@@ -299,25 +345,116 @@ fn the_corridor_records_each_method_growing_map_and_icp_diagnostics() {
             .get(&method)
             .map_or(0, |m| m.registered_scans);
         if registered > 0 {
-            for plot in ["rms_mm", "iterations"] {
-                let logged = entity(&entities, &format!("plots/icp/{method}/{plot}"));
+            for plot in ["icp_rms", "icp_iterations"] {
+                let logged = entity(&entities, &format!("plots/{plot}/{method}"));
                 assert_eq!(logged.rows, registered, "{method}: {plot} per registration");
             }
         }
     }
     // The tracks are commanded twice, to drive and to stop; each command holds until the
-    // next, so it is drawn as a step: the drive's speed at the start and again just before
-    // the stop, the stop then and at the end.
+    // next, so its series is drawn as a step: the drive's speed, the stop, and the stop
+    // again at the run's end.
     for side in ["left", "right"] {
         let commanded = entity(&entities, &format!("plots/tracks/commanded_{side}_mps"));
-        assert_eq!(commanded.rows, 4, "{side}: the commands drawn as steps");
+        assert_eq!(commanded.rows, 3, "{side}: the commands and the end");
+        assert_eq!(
+            instances(commanded, "SeriesLines:interpolation_mode"),
+            1,
+            "{side}: drawn as a step"
+        );
     }
+    // Every trajectory (the truth and each method's) named once at its end.
+    assert_eq!(
+        instances(
+            entity(&entities, "world/trajectory/labels"),
+            "Points3D:labels"
+        ),
+        MappingMethod::ALL.len() + 1
+    );
+    let layout = assert_plots_fit_their_data(&dir.path().join("run.rrd"));
+    let names = view_names(&layout);
+    for plot in [
+        "Position error (mm)",
+        "ICP RMS (mm)",
+        "ICP iterations",
+        "Track speeds (m/s)",
+    ] {
+        assert!(names.contains(&plot), "no {plot} in {names:?}");
+    }
+    assert_follows_the_robot(&layout);
     let link = entity(&entities, "world/robot/base_link");
     assert!(
         link.rows > 500,
         "the drive is recorded: {} poses",
         link.rows
     );
+}
+
+/// The titles of `layout`'s views.
+fn view_names(layout: &BTreeMap<String, LayoutView>) -> Vec<&str> {
+    layout.values().map(|view| view.name.as_str()).collect()
+}
+
+/// A driving run's layout holds, beside the overview, a 3D view in the robot's own frame,
+/// showing the whole world, that opens behind and above the robot.
+fn assert_follows_the_robot(layout: &BTreeMap<String, LayoutView>) {
+    let follow = layout
+        .values()
+        .find(|view| view.name == "Following the robot")
+        .unwrap_or_else(|| panic!("no view follows the robot: {layout:#?}"));
+    assert_eq!(follow.class, "3D");
+    assert_eq!(follow.origin, "world/robot/base_link");
+    assert_eq!(follow.contents, ["+ /world/**"]);
+    assert!(follow.properties.contains("EyeControls3D"), "{follow:?}");
+    assert!(
+        layout
+            .values()
+            .any(|view| view.name == "World" && view.origin == "world"),
+        "{layout:#?}"
+    );
+}
+
+#[test]
+fn a_standing_run_lays_out_its_plots_without_the_tracks() {
+    let dir = temp_files(&[]);
+    let (_, _, has_layout) = run_recorded("scenarios/cave.toml", dir.path());
+    assert!(has_layout);
+    let layout = assert_plots_fit_their_data(&dir.path().join("run.rrd"));
+    let names = view_names(&layout);
+    assert!(
+        names.contains(&"Body tilt (deg)") && names.contains(&"Arm joints (deg)"),
+        "{names:?}"
+    );
+    assert!(
+        !names.contains(&"Track speeds (m/s)") && !names.contains(&"Following the robot"),
+        "a robot that stands has no track plot and needs no view to follow it: {names:?}"
+    );
+}
+
+#[test]
+fn a_replay_records_the_run_from_its_folder() {
+    let dir = temp_files(&[]);
+    let (report, _, _) = run_recorded("scenarios/corridor.toml", dir.path());
+    let rrd = dir.path().join("replay.rrd");
+    let outcome = twin([
+        "replay".as_ref(),
+        dir.path().as_os_str(),
+        "--rrd".as_ref(),
+        rrd.as_os_str(),
+    ]);
+    assert!(outcome.success, "{}", outcome.stderr);
+    assert!(outcome.stdout.contains("replay.rrd"), "{}", outcome.stdout);
+    let (entities, has_layout) = read_recording(&rrd);
+    assert!(has_layout, "no layout");
+    let scans = report.header().scans;
+    for path in ["world/scan", "world/robot/base_link"] {
+        assert_eq!(entity(&entities, path).rows, scans, "{path}: once per scan");
+    }
+    assert_grows_by_scan("replay", &entities, "world/cloud", scans);
+    assert_maps_grow_by_scan(&entities, scans);
+    assert_eq!(entity(&entities, "report").static_rows, 1);
+    let layout = assert_plots_fit_their_data(&rrd);
+    assert_follows_the_robot(&layout);
 }
 
 #[test]
@@ -423,7 +560,7 @@ fn a_compare_recording_holds_each_rigs_cloud_and_coverage_grid() {
         spawn: false,
     };
     let mut recording =
-        crawler_outputs::CompareRecording::open(&options, &experiment.loaded().scenario)
+        crawler_outputs::CompareRecording::open(&options, &experiment.loaded().scenario, &rigs)
             .unwrap_or_else(|err| panic!("{err}"));
     let comparison = crawler_twin::compare::compare(&experiment, &rigs, &mut recording, &())
         .unwrap_or_else(|err| panic!("{err}"));
@@ -455,4 +592,34 @@ fn a_compare_recording_holds_each_rigs_cloud_and_coverage_grid() {
         );
     }
     assert!(entities.contains_key("report"), "{:?}", entities.keys());
+    // A tab per rig, each the scene and that rig alone, beside the legend; the table below.
+    let layout = read_layout(&rrd);
+    for rig in rigs {
+        let name = rig.name();
+        let view = layout
+            .values()
+            .find(|view| view.name == name)
+            .unwrap_or_else(|| panic!("no view of {name}: {layout:#?}"));
+        assert_eq!(view.class, "3D", "{name}");
+        assert!(
+            view.contents
+                .contains(&format!("+ /world/compare/{name}/**"))
+                && view.contents.contains(&"+ /world/scene/**".to_owned()),
+            "{name}: {:?}",
+            view.contents
+        );
+        let others: Vec<&String> = view
+            .contents
+            .iter()
+            .filter(|query| query.contains("/compare/") && !query.contains(name))
+            .collect();
+        assert!(others.is_empty(), "{name} shows {others:?}");
+        assert!(view.properties.contains("EyeControls3D"), "{name}: framed");
+    }
+    let names = view_names(&layout);
+    assert!(
+        names.contains(&"Legend") && names.contains(&"Comparison"),
+        "{names:?}"
+    );
+    assert_eq!(entity(&entities, "legend").static_rows, 1);
 }

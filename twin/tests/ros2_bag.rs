@@ -77,6 +77,28 @@ fn a_mapping_run_gives_each_method_its_odometry_and_map() {
     }
 }
 
+/// `twin replay --mcap`: a run's folder played back into a bag, which reads back as the
+/// run's own did, but for the accelerometer a scan log does not hold.
+#[test]
+fn a_replayed_run_reads_back_as_a_ros2_bag() {
+    let (dir, _) = run_with_bag("scenarios/corridor.toml", &["--profile", "ideal"]);
+    let run = dir.path().join("run");
+    let bag = dir.path().join("replay.mcap");
+    let outcome = twin([
+        "replay".as_ref(),
+        run.as_os_str(),
+        "--mcap".as_ref(),
+        bag.as_os_str(),
+    ]);
+    assert!(outcome.success, "{}", outcome.stderr);
+    assert!(outcome.stdout.contains("(ROS 2 bag)"), "{}", outcome.stdout);
+    let checked = check_bag(&bag, &run, &["--replay"]);
+    assert!(
+        checked.contains("18 poses equal trajectory_icp_interpolated.tum"),
+        "{checked}"
+    );
+}
+
 #[test]
 fn a_run_through_the_drivers_writes_the_same_bag() {
     let dir = temp_files(&[]);

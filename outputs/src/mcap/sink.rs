@@ -223,6 +223,8 @@ impl McapSink {
     ) -> Result<()> {
         self.end = self.end.max(end);
         self.hold_estimate_to_end();
+        // The clock runs to the end, when nothing else ticked it there (a replay).
+        self.tick_clock(self.end);
         self.write_line_truth(lines);
         if let Some(evaluation) = mapping {
             self.write_mapping(evaluation);

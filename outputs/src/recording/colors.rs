@@ -65,3 +65,52 @@ pub fn method(method: crawler_robot::mapper::MappingMethod) -> Rgba32 {
         MappingMethod::IcpPoseGraph => Rgba32::from_rgb(240, 200, 40),
     }
 }
+
+/// The left track's commanded speed, and its measured one (lighter).
+pub const LEFT_COMMANDED: Rgba32 = Rgba32::from_rgb(40, 110, 240);
+pub const LEFT_MEASURED: Rgba32 = Rgba32::from_rgb(130, 190, 255);
+/// The right track's commanded speed, and its measured one (lighter).
+pub const RIGHT_COMMANDED: Rgba32 = Rgba32::from_rgb(235, 110, 20);
+pub const RIGHT_MEASURED: Rgba32 = Rgba32::from_rgb(255, 190, 120);
+/// The body's roll from the accelerometer (light, noisy), true, and as estimated.
+pub const ROLL: [Rgba32; 3] = [
+    Rgba32::from_rgb(150, 170, 230),
+    Rgba32::from_rgb(40, 80, 230),
+    Rgba32::from_rgb(30, 200, 230),
+];
+/// The body's pitch from the accelerometer (light, noisy), true, and as estimated.
+pub const PITCH: [Rgba32; 3] = [
+    Rgba32::from_rgb(240, 170, 150),
+    Rgba32::from_rgb(230, 60, 40),
+    Rgba32::from_rgb(240, 200, 40),
+];
+/// Each arm joint's target and measured angle (shoulder, elbow, wrist; in
+/// `ArmJoints::NAMES` order).
+pub const JOINTS: [[Rgba32; 2]; 3] = [
+    [
+        Rgba32::from_rgb(40, 110, 240),
+        Rgba32::from_rgb(130, 190, 255),
+    ],
+    [
+        Rgba32::from_rgb(235, 110, 20),
+        Rgba32::from_rgb(255, 190, 120),
+    ],
+    [
+        Rgba32::from_rgb(60, 190, 80),
+        Rgba32::from_rgb(160, 230, 150),
+    ],
+];
+
+/// The `index`th of a set of series without colours of their own: distinct hues in turn.
+pub fn series(index: usize) -> Rgba32 {
+    const HUES: [[u8; 3]; 6] = [
+        [40, 110, 240],
+        [235, 110, 20],
+        [60, 190, 80],
+        [220, 60, 160],
+        [240, 200, 40],
+        [30, 200, 230],
+    ];
+    let [r, g, b] = HUES[index % HUES.len()];
+    Rgba32::from_rgb(r, g, b)
+}

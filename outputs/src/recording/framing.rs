@@ -24,6 +24,11 @@ const EYE_DIRECTION: [f64; 3] = [-0.45, 1.0, 0.9];
 const DISTANCE_PER_RADIUS: f64 = 2.4;
 /// The nearest the eye comes to the target, m.
 const MIN_DISTANCE_M: f64 = 1.0;
+/// The eye of the view that follows the robot, in base_link, m:
+/// behind, to its left and above, near enough that the robot fills a third of the view.
+const FOLLOW_EYE_M: [f64; 3] = [-1.1, 0.8, 0.9];
+/// Where that view looks, in base_link, m: the body's centre.
+const FOLLOW_TARGET_M: [f64; 3] = [0.0, 0.0, 0.1];
 
 /// The 3D view's opening eye, in the world frame.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -36,6 +41,12 @@ pub struct Framing {
     pub target_m: Point3<f64>,
     /// Where the eye is, m.
     pub eye_m: Point3<f64>,
+    /// The robot's centre at its start, m: labels keep clear of it.
+    pub robot_centre_m: Point3<f64>,
+    /// Where the view that follows the robot looks, in base_link, m.
+    pub follow_target_in_base_m: Point3<f64>,
+    /// Where that view's eye is, in base_link, m.
+    pub follow_eye_in_base_m: Point3<f64>,
 }
 
 impl Framing {
@@ -111,6 +122,9 @@ impl Framing {
             high_m,
             target_m,
             eye_m: target_m + direction * distance_m,
+            robot_centre_m: world_from_start * Point3::from(FOLLOW_TARGET_M),
+            follow_target_in_base_m: Point3::from(FOLLOW_TARGET_M),
+            follow_eye_in_base_m: Point3::from(FOLLOW_EYE_M),
         }
     }
 }

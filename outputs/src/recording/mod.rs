@@ -14,6 +14,8 @@ mod results;
 pub mod rr;
 mod scans;
 mod scene;
+mod screen;
+mod series;
 mod sink;
 mod urdf_visuals;
 
@@ -44,15 +46,38 @@ pub struct Recording {
     failure: RefCell<Option<String>>,
     /// How the 3D view opens, once the layout is sent: labels are placed for it.
     framing: std::cell::Cell<Option<Framing>>,
+    /// The layout sent, whose plots are fitted to their data at the end.
+    layout: RefCell<Option<blueprint::Layout>>,
+    /// Whether a viewer shows the recording as it goes (its layout is then sent once).
+    live: bool,
+    /// What each plot holds, for fitting its axis.
+    plots: RefCell<series::Plots>,
+    /// How each series not yet logged is drawn.
+    styles: RefCell<series::Styles>,
+    /// The sim_time of what is logged next, ns.
+    now_ns: std::cell::Cell<i64>,
+    /// Each trajectory's name, end and colour, labelled together at the end.
+    trajectory_ends: RefCell<Vec<(String, nalgebra::Point3<f64>, rr::datatypes::Rgba32)>>,
 }
 
 impl Recording {
     /// A recording that records nothing.
     pub fn disabled() -> Self {
+        Self::with_stream(None, false)
+    }
+
+    /// A recording into `stream` (none: one that records nothing), `live` in a viewer.
+    fn with_stream(stream: Option<RecordingStream>, live: bool) -> Self {
         Self {
-            stream: None,
+            stream,
             failure: RefCell::new(None),
             framing: std::cell::Cell::new(None),
+            layout: RefCell::new(None),
+            live,
+            plots: RefCell::new(series::Plots::new()),
+            styles: RefCell::new(series::Styles::new()),
+            now_ns: std::cell::Cell::new(0),
+            trajectory_ends: RefCell::new(Vec::new()),
         }
     }
 
@@ -63,6 +88,8 @@ impl Recording {
 
     /// Sets the time of what is logged next: `sim_time` at `stamp`, no scan index.
     pub fn at_time(&self, stamp: Timestamp) {
+        self.now_ns
+            .set(i64::try_from(stamp.as_nanos()).unwrap_or(i64::MAX));
         if let Some(stream) = &self.stream {
             stream.set_duration_secs(SIM_TIME, stamp.as_secs_f64());
             stream.disable_timeline(SCAN);
@@ -71,6 +98,8 @@ impl Recording {
 
     /// Sets the time of what is logged next: `sim_time` at `stamp` and scan `index`.
     pub fn at_scan(&self, stamp: Timestamp, index: u32) {
+        self.now_ns
+            .set(i64::try_from(stamp.as_nanos()).unwrap_or(i64::MAX));
         if let Some(stream) = &self.stream {
             stream.set_duration_secs(SIM_TIME, stamp.as_secs_f64());
             stream.set_time_sequence(SCAN, i64::from(index));
@@ -99,7 +128,9 @@ impl Recording {
 
     /// Logs one scalar sample of the time series at `path` at the current time.
     pub fn scalar(&self, path: impl Into<EntityPath>, value: f64) {
-        if value.is_finite() {
+        if value.is_finite() && self.is_enabled() {
+            let path = path.into();
+            self.note_value(path.to_string().trim_start_matches('/'), value);
             self.log(path, &rr::Scalars::single(value));
         }
     }
@@ -110,6 +141,8 @@ impl Recording {
         let Some(stream) = &self.stream else {
             return Ok(());
         };
+        self.label_trajectories();
+        self.fit_plot_axes();
         let flushed = stream.flush_blocking();
         if let Some(failure) = self.failure.borrow_mut().take() {
             return Err(Error::Recording(format!(

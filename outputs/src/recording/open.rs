@@ -1,7 +1,6 @@
 //! Opening a recording: a `.rrd` file written as the run goes, a viewer spawned for it, or
 //! both; a clear error naming what to install when the viewer is missing.
 
-use std::cell::RefCell;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
@@ -64,11 +63,7 @@ impl Recording {
             }
             (None, false) => return Ok(Self::disabled()),
         };
-        Ok(Self {
-            stream: Some(stream),
-            failure: RefCell::new(None),
-            framing: std::cell::Cell::new(None),
-        })
+        Ok(Self::with_stream(Some(stream), options.spawn))
     }
 }
 

@@ -14,8 +14,8 @@ impl Recording {
     /// Logs view `view` (the map frame at `world_from_map`, the robot's base_link at
     /// `map_from_base`) with `map` after it, at the current time: `world/planner/coverage` (measured voxels, quality 0 blue .. 1 red),
     /// `world/planner/view` (the scan origin and the laser's facing), and the plots
-    /// `plots/planner/{expected_gain, actual_gain, measured_voxels, quality_sum}`, and how
-    /// well each facing point is read, `plots/planner/facing/<index>`.
+    /// `plots/planner_gain/{expected, actual}`, `plots/planner_map/{measured_voxels,
+    /// quality_sum}` and how well each facing point is read, `plots/planner_facing/<index>`.
     pub fn log_view(
         &self,
         world_from_map: &Isometry3<f64>,
@@ -60,12 +60,22 @@ impl Recording {
                     view.actual_gain
                 )]),
         );
-        self.scalar("plots/planner/expected_gain", view.view.gain.total());
-        self.scalar("plots/planner/actual_gain", view.actual_gain);
-        self.scalar("plots/planner/measured_voxels", view.counts.measured as f64);
-        self.scalar("plots/planner/quality_sum", view.counts.quality_sum);
+        self.scalar("plots/planner_gain/expected", view.view.gain.total());
+        self.scalar("plots/planner_gain/actual", view.actual_gain);
+        self.scalar(
+            "plots/planner_map/measured_voxels",
+            view.counts.measured as f64,
+        );
+        self.scalar("plots/planner_map/quality_sum", view.counts.quality_sum);
         for (index, quality) in view.facing_quality.iter().enumerate() {
-            self.scalar(format!("plots/planner/facing/{index}"), *quality);
+            let path = format!("plots/planner_facing/{index}");
+            self.style_series(
+                &path,
+                &format!("point {index}"),
+                colors::series(index),
+                false,
+            );
+            self.scalar(path, *quality);
         }
     }
 }

@@ -1,5 +1,7 @@
 //! Each scan as the controller recorded it, at its time: its points by eq. (1), coloured by
-//! height, its error-code beams apart, and the cloud accumulated so far.
+//! height, its error-code beams apart, and the cloud accumulated so far (each scan's points
+//! stored once, as their own entity, so that a recording grows with its scans and not with
+//! their square).
 
 use super::rr::datatypes::Rgba32;
 use crawler_robot::devices::RangeReading;
@@ -16,19 +18,23 @@ use super::{Recording, colors};
 pub const SCAN_ENTITY: &str = "world/scan";
 /// The current scan's error-code beams.
 pub const SCAN_ERRORS_ENTITY: &str = "world/scan/error_beams";
-/// Every scan's points so far.
+/// Every scan's points so far: scan `i`'s under `world/cloud/<i>` (five digits), logged at
+/// its time, so that the cloud at any time is every scan logged by then.
 pub const CLOUD_ENTITY: &str = "world/cloud";
+
+/// The entity under `parent` that holds scan `index`'s part of a growing cloud.
+pub fn scan_part(parent: &str, index: u32) -> String {
+    format!("{parent}/{index:05}")
+}
 
 /// Where an error-code beam is drawn: this far out along the beam from the sensor, m.
 const ERROR_BEAM_MARK_M: f64 = 0.12;
 
-/// Logs the scans of a run one by one, keeping the cloud they add up to.
+/// Logs the scans of a run one by one, and the cloud they add up to.
 #[derive(Debug)]
 pub struct ScanRecorder {
     world_from_map: Isometry3<f64>,
     height_range_m: (f64, f64),
-    cloud: Vec<[f32; 3]>,
-    cloud_colours: Vec<Rgba32>,
 }
 
 impl ScanRecorder {
@@ -39,13 +45,11 @@ impl ScanRecorder {
         Self {
             world_from_map,
             height_range_m: height_range_m(scenario),
-            cloud: Vec::new(),
-            cloud_colours: Vec::new(),
         }
     }
 
     /// Logs `scan` into `recording` at its time and scan index.
-    pub fn record(&mut self, recording: &Recording, scan: &RecordedScan) {
+    pub fn record(&self, recording: &Recording, scan: &RecordedScan) {
         if !recording.is_enabled() {
             return;
         }
@@ -79,19 +83,17 @@ impl ScanRecorder {
                 .with_radii([rr::Radius::new_ui_points(2.5)]),
         );
         recording.log(
+            scan_part(CLOUD_ENTITY, scan.index),
+            &rr::Points3D::new(positions)
+                .with_colors(colours)
+                .with_radii([rr::Radius::new_ui_points(1.5)]),
+        );
+        recording.log(
             SCAN_ERRORS_ENTITY,
             &rr::Points3D::new(marks)
                 .with_colors(mark_colours)
                 .with_class_ids(codes)
                 .with_radii([rr::Radius::new_ui_points(2.0)]),
-        );
-        self.cloud.extend(positions);
-        self.cloud_colours.extend(colours);
-        recording.log(
-            CLOUD_ENTITY,
-            &rr::Points3D::new(self.cloud.iter().copied())
-                .with_colors(self.cloud_colours.iter().copied())
-                .with_radii([rr::Radius::new_ui_points(1.5)]),
         );
         recording.log(
             format!("{WORLD}/scan_origin"),

@@ -1,10 +1,13 @@
 //! The scene as the viewer shows it: the world frame (z up), the scenario's boxes, meshes
-//! and height maps by name, and the ground as a grid, all static.
+//! and height maps by name (no two names overlapping where the view opens), and the ground
+//! as a grid, all static.
 
 use crawler_sim::scenario::{Scenario, Surface};
 use nalgebra::{Point3, UnitQuaternion, Vector3};
 
+use super::framing::Framing;
 use super::rr;
+use super::screen::without_overlaps;
 use super::{Recording, colors};
 
 /// The root of everything placed in the world.
@@ -19,10 +22,17 @@ impl Recording {
         self.log_static(WORLD, &rr::ViewCoordinates::RIGHT_HAND_Z_UP());
         let (mut low, mut high) = (scenario.robot.position_m, scenario.robot.position_m);
         let scene = &scenario.scene;
-        // A rubble pile's pieces go unlabelled: their names would cover the pile.
+        // A rubble pile's pieces go unlabelled: their names would cover the pile. Of the
+        // others, a box whose label would overlap an earlier one's where the view opens
+        // goes unlabelled too (the viewer still names it under the pointer).
         let first_rubble_box = scene.first_rubble_box();
+        let candidates: Vec<(Point3<f64>, &str)> = scene.boxes[..first_rubble_box]
+            .iter()
+            .map(|obstacle| (Point3::from(obstacle.center_m), obstacle.name.as_str()))
+            .collect();
+        let shown = without_overlaps(&candidates, Some(&Framing::of(scenario)));
         for (index, obstacle) in scene.boxes.iter().enumerate() {
-            let labels: &[&str] = if index < first_rubble_box {
+            let labels: &[&str] = if shown.get(index).copied().unwrap_or(false) {
                 &[obstacle.name.as_str()]
             } else {
                 &[]

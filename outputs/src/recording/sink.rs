@@ -14,7 +14,7 @@ use nalgebra::{Isometry3, UnitQuaternion};
 use super::{Framing, RecordOptions, Recording, ScanRecorder, colors};
 use crawler_twin::evaluation::Evaluation;
 use crawler_twin::experiment::{RunEnd, RunSink};
-use crawler_twin::session::{Loaded, RobotEvent, RunObserver, RunStart};
+use crawler_twin::session::{Loaded, RobotEvent, RunKind, RunObserver, RunStart};
 use crawler_twin::{Error, Result};
 
 /// Robot time between two logged true poses: 25 Hz, smooth in the viewer and small.
@@ -52,7 +52,13 @@ impl RecordingSink {
         let recording = Recording::open(options, &scenario.name)?;
         recording.log_scene(scenario);
         let warnings = recording.log_robot_model(&loaded.description);
-        recording.send_layout(&Framing::of(scenario), scenario.mapping.is_some());
+        // A scenario with nothing to run fails the run before the layout is looked at.
+        let kind = crawler_twin::session::run_kind(loaded).unwrap_or(RunKind::Sensing);
+        recording.send_layout(
+            &Framing::of(scenario),
+            kind,
+            &super::urdf_visuals::link_entity(loaded.description.root_link()),
+        );
         Ok(Self {
             recording,
             title: scenario.name.clone(),
@@ -173,7 +179,7 @@ impl RunObserver for RecordingSink {
 
     fn scan(&mut self, scan: &RecordedScan) {
         self.last_scan = Some((scan.stamp(), scan.index, scan.map_from_base));
-        if let Some(scans) = &mut self.scans {
+        if let Some(scans) = &self.scans {
             scans.record(&self.recording, scan);
         }
         if !self.has_truth && self.recording.is_enabled() {
@@ -239,9 +245,8 @@ impl RunSink for RecordingSink {
     }
 }
 
-/// A command `value` given at `at`, drawn by `log` as a step: a command holds until the
-/// next, so the one `held` before is drawn again a nanosecond before this moment (a plot
-/// keeps one value per time, so not at it).
+/// A command `value` given at `at`, logged by `log` when it differs from the one `held`
+/// before: its series are drawn as steps, each value held until the next.
 fn log_step<T: Copy + PartialEq>(
     recording: &Recording,
     held: &mut Option<T>,
@@ -249,13 +254,11 @@ fn log_step<T: Copy + PartialEq>(
     value: T,
     log: fn(&Recording, T),
 ) {
-    if let Some(before) = held.filter(|before| *before != value) {
-        recording.at_time(at.saturating_sub(std::time::Duration::from_nanos(1)));
-        log(recording, before);
+    if *held != Some(value) {
+        recording.at_time(at);
+        log(recording, value);
+        *held = Some(value);
     }
-    recording.at_time(at);
-    log(recording, value);
-    *held = Some(value);
 }
 
 /// The commanded belt speeds, at the recording's current time.

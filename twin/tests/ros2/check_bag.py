@@ -5,7 +5,7 @@ scans.jsonl, the TF tree against the URDF, and each mapping method's poses again
 trajectory; and every message against rosbags' own copy of the ROS 2 (Humble) message
 types: it must decode and encode back to the same bytes.
 
-Usage: check_bag.py BAG RUN_DIR [--hardware]
+Usage: check_bag.py BAG RUN_DIR [--hardware | --replay]
 
 Prints one line per check passed; exits 1 with the failed check's measured values.
 """
@@ -170,7 +170,10 @@ def check_rosbags_reader(path, counts):
 
 def main():
     bag_path, run_dir = Path(sys.argv[1]), Path(sys.argv[2])
-    hardware = "--hardware" in sys.argv[3:]
+    # A replay's bag (`twin replay --mcap`) holds what the scan log does: no true poses as
+    # they came (as through the drivers) and no accelerometer samples.
+    replay = "--replay" in sys.argv[3:]
+    hardware = "--hardware" in sys.argv[3:] or replay
     report = json.loads((run_dir / "report.json").read_text())
     lines = [json.loads(line) for line in (run_dir / "scans.jsonl").read_text().splitlines()]
     mapping = "mapping" in report
@@ -201,6 +204,8 @@ def main():
         "/robot_description": "std_msgs/msg/String",
         "/clock": "rosgraph_msgs/msg/Clock",
     }
+    if replay:
+        del expected_types["/imu/data_raw"]
     with_truth = all(line.get("truth") for line in lines)
     if with_truth:
         expected_types["/ground_truth/odometry"] = "nav_msgs/msg/Odometry"
@@ -221,7 +226,7 @@ def main():
     check(counts["/odom"] == scans, "one /odom per scan", counts["/odom"])
     check(counts["/robot_description"] == 1, "one /robot_description", counts["/robot_description"])
     check(counts["/tf_static"] == 1, "one /tf_static", counts["/tf_static"])
-    check(counts["/imu/data_raw"] > 0 and counts["/joint_states"] >= scans, "IMU and joints", counts)
+    check((replay or counts["/imu/data_raw"] > 0) and counts["/joint_states"] >= scans, "IMU and joints", counts)
     odom_stamps = [log_time for log_time, _, _ in by_topic["/odom"]]
     if with_truth:
         truth_stamps = [log_time for log_time, _, _ in by_topic["/ground_truth/odometry"]]
@@ -303,13 +308,16 @@ def main():
 
     joints = by_topic["/joint_states"][0][1]
     check(list(joints.name) == ["shoulder_pitch", "elbow_pitch", "wrist_pitch"], "joint names", joints.name)
-    gravity = [
-        math.sqrt(m.linear_acceleration.x**2 + m.linear_acceleration.y**2 + m.linear_acceleration.z**2)
-        for _, m, _ in by_topic["/imu/data_raw"]
-    ]
-    check(all(8.8 < g < 10.8 for g in gravity), "the accelerometer feels gravity", (min(gravity), max(gravity)))
-    check(by_topic["/imu/data_raw"][0][1].orientation_covariance[0] == -1.0, "no orientation", "")
-    print(f"JointState names ok; Imu |a| {min(gravity):.3f}..{max(gravity):.3f} m/s^2")
+    if replay:
+        print("JointState names ok; no Imu (a scan log holds no accelerometer samples)")
+    else:
+        gravity = [
+            math.sqrt(m.linear_acceleration.x**2 + m.linear_acceleration.y**2 + m.linear_acceleration.z**2)
+            for _, m, _ in by_topic["/imu/data_raw"]
+        ]
+        check(all(8.8 < g < 10.8 for g in gravity), "the accelerometer feels gravity", (min(gravity), max(gravity)))
+        check(by_topic["/imu/data_raw"][0][1].orientation_covariance[0] == -1.0, "no orientation", "")
+        print(f"JointState names ok; Imu |a| {min(gravity):.3f}..{max(gravity):.3f} m/s^2")
 
     # Each mapping method's poses are its TUM trajectory's.
     if mapping:
