@@ -94,10 +94,20 @@ impl Experiment {
     /// (`"sensors.lrf.noise_scale"`, `"sensing.sweep.0.x_m"`); the scenario is
     /// checked again as if read from its file, so a bad value is an error naming it.
     pub fn with_field(mut self, path: &str, value: impl Into<toml::Value>) -> Result<Self> {
-        set_field(&mut self.table, path, value.into())?;
+        let value = value.into();
+        set_field(&mut self.table, path, value.clone())?;
         let text = toml::to_string(&self.table)
             .map_err(|err| Error::setting(path, format!("cannot be written as TOML: {err}")))?;
-        let scenario = Scenario::from_toml_str(&text, &self.loaded.scenario.source)?;
+        // A value the scenario refuses: the error names the setting, where the parser's
+        // own (a line of the scenario as rewritten) may not.
+        let scenario =
+            Scenario::from_toml_str(&text, &self.loaded.scenario.source).map_err(|err| {
+                if err.to_string().contains(path) {
+                    Error::from(err)
+                } else {
+                    Error::setting(path, format!("set to {value}: {err}"))
+                }
+            })?;
         let calibration = self.loaded.calibration;
         self.loaded = Loaded::new(scenario)?;
         if let Some(calibration) = calibration {

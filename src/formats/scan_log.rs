@@ -107,18 +107,8 @@ impl ScanLine {
     /// The recorded scan this line holds; the geometry is the URG-04LX's, with the stored
     /// step range. An error if the readings do not fill the step range.
     pub fn to_recorded(&self) -> Result<RecordedScan> {
+        self.check_steps(&format!("scan {}", self.index))?;
         let geometry = self.geometry();
-        if self.last_step < self.first_step || geometry.beam_count() != self.ranges_mm.len() {
-            return Err(Error::format(
-                format!("scan {}", self.index),
-                format!(
-                    "{} readings for steps {}..={}",
-                    self.ranges_mm.len(),
-                    self.first_step,
-                    self.last_step
-                ),
-            ));
-        }
         Ok(RecordedScan {
             index: self.index,
             sweep: self.sweep,
@@ -139,6 +129,26 @@ impl ScanLine {
     }
 }
 
+impl ScanLine {
+    /// An error naming `location` if the readings do not fill the step range.
+    fn check_steps(&self, location: &str) -> Result<()> {
+        let fills = self.last_step >= self.first_step
+            && self.geometry().beam_count() == self.ranges_mm.len();
+        if fills {
+            return Ok(());
+        }
+        Err(Error::format(
+            location,
+            format!(
+                "ranges_mm holds {} readings for steps first_step..=last_step = {}..={}",
+                self.ranges_mm.len(),
+                self.first_step,
+                self.last_step
+            ),
+        ))
+    }
+}
+
 /// Appends one line and flushes it, so the file holds every scan taken so far.
 pub fn append(writer: &mut impl Write, line: &ScanLine) -> std::io::Result<()> {
     serde_json::to_writer(&mut *writer, line)?;
@@ -146,7 +156,8 @@ pub fn append(writer: &mut impl Write, line: &ScanLine) -> std::io::Result<()> {
     writer.flush()
 }
 
-/// Reads every line of a `scans.jsonl`; errors name `source` and the line.
+/// Reads every line of a `scans.jsonl`, each checked to hold a reading per step; errors
+/// name `source` and the line.
 pub fn read(reader: impl BufRead, source: &str) -> Result<Vec<ScanLine>> {
     let mut lines = Vec::new();
     for (number, text) in reader.lines().enumerate() {
@@ -161,6 +172,7 @@ pub fn read(reader: impl BufRead, source: &str) -> Result<Vec<ScanLine>> {
             serde_json::from_str(&text)
         }
         .map_err(|err| Error::format(&location, format!("not a scan record: {err}")))?;
+        line.check_steps(&location)?;
         lines.push(line);
     }
     Ok(lines)

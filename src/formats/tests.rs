@@ -107,7 +107,17 @@ fn a_scan_line_whose_readings_do_not_fill_its_steps_is_refused() {
     bad.last_step = 60;
     let err = bad.to_recorded().expect_err("17 steps, 4 readings");
     assert!(
-        err.to_string().contains("4 readings for steps 44..=60"),
+        err.to_string()
+            .contains("ranges_mm holds 4 readings for steps first_step..=last_step = 44..=60"),
+        "{err}"
+    );
+    // Read from a file, the line says where it is.
+    let mut text = serde_json::to_string(&bad).expect("json");
+    text.push('\n');
+    let err = read_scan_log(text.as_bytes(), "scans.jsonl").expect_err("a short line");
+    assert!(
+        err.to_string()
+            .starts_with("scans.jsonl:1: ranges_mm holds 4 readings"),
         "{err}"
     );
     let text = "{\"index\": 1}\n";

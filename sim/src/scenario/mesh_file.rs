@@ -62,6 +62,49 @@ pub enum SceneFileError {
     },
 }
 
+/// A binary STL's 80-byte header and triangle count, and each triangle's bytes.
+const STL_HEADER_BYTES: u64 = 84;
+const STL_TRIANGLE_BYTES: u64 = 50;
+
+/// Refuses a binary STL whose header counts more or fewer triangles than the file holds
+/// (a truncated file); an ASCII one (opening with `solid`) is left to the reader. The
+/// reader is left at the start.
+fn check_binary_stl_length(
+    reader: &mut (impl std::io::Read + std::io::Seek),
+) -> Result<(), String> {
+    use std::io::SeekFrom;
+    let length = reader
+        .seek(SeekFrom::End(0))
+        .map_err(|err| err.to_string())?;
+    reader
+        .seek(SeekFrom::Start(0))
+        .map_err(|err| err.to_string())?;
+    let mut header = [0_u8; STL_HEADER_BYTES as usize];
+    let read = reader.read(&mut header).map_err(|err| err.to_string());
+    reader
+        .seek(SeekFrom::Start(0))
+        .map_err(|err| err.to_string())?;
+    let read = read?;
+    let ascii = header[..read].trim_ascii_start().starts_with(b"solid");
+    if ascii {
+        return Ok(());
+    }
+    if (read as u64) < STL_HEADER_BYTES {
+        return Err(format!(
+            "a binary STL opens with an 84-byte header, the file has {length} bytes"
+        ));
+    }
+    let count = u32::from_le_bytes([header[80], header[81], header[82], header[83]]);
+    let needed = STL_HEADER_BYTES + STL_TRIANGLE_BYTES * u64::from(count);
+    if needed != length {
+        return Err(format!(
+            "the binary STL's header counts {count} triangles ({needed} bytes), the file has \
+             {length} bytes"
+        ));
+    }
+    Ok(())
+}
+
 impl MeshFile {
     /// Reads the mesh at `path`, by its extension (`obj`, `stl`, `ply`, any case).
     pub fn read_file(path: &Path) -> Result<Self, SceneFileError> {
@@ -141,8 +184,11 @@ impl MeshFile {
         Ok(mesh)
     }
 
-    /// An STL's triangles, ASCII or binary, with coincident corners merged.
+    /// An STL's triangles, ASCII or binary, with coincident corners merged. A binary file
+    /// (one that does not open with `solid`) must hold the 50 bytes of each triangle its
+    /// header counts.
     pub fn from_stl(reader: &mut (impl std::io::Read + std::io::Seek)) -> Result<Self, String> {
+        check_binary_stl_length(reader)?;
         let stl = stl_io::read_stl(reader).map_err(|err| err.to_string())?;
         let index = |i: usize| u32::try_from(i).map_err(|_| format!("vertex index {i} too large"));
         let triangles = stl
