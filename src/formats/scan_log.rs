@@ -127,9 +127,7 @@ impl ScanLine {
             motion: self.motion,
         })
     }
-}
 
-impl ScanLine {
     /// An error naming `location` if the readings do not fill the step range.
     fn check_steps(&self, location: &str) -> Result<()> {
         let fills = self.last_step >= self.first_step

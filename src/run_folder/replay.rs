@@ -18,7 +18,7 @@ use crate::error::{Error, Result};
 use crate::evaluation::Evaluation;
 use crate::experiment::{RunEnd, RunSink, Sinks};
 use crate::formats::{RunHeader, RunReport, ScanLine, read_scan_log};
-use crate::session::{Loaded, RunObserver, RunRecord, RunStart, run_kind};
+use crate::session::{Loaded, RunKind, RunObserver, RunRecord, RunStart, run_kind};
 
 /// Opens the sinks of a replay of `loaded`'s run.
 pub type ReplaySinks<'a> = &'a dyn Fn(&Loaded) -> Result<Vec<Box<dyn RunSink>>>;
@@ -66,10 +66,9 @@ pub fn replay_into(dir: &Path, sinks: Option<ReplaySinks<'_>>) -> Result<(RunRep
             }
         }
     };
-    let played = match sinks {
-        Some(open) => Some(play(scenario.clone(), &lines, &world_from_map, open)?),
-        None => None,
-    };
+    let played = sinks
+        .map(|open| play(scenario.clone(), &lines, &world_from_map, open))
+        .transpose()?;
     let evaluated = Evaluation::of_run(&scenario, &lines, &world_from_map, header).and_then(
         |mut evaluation| {
             evaluation.header_mut().wall_time_s = wall.elapsed().as_secs_f64();
@@ -77,19 +76,24 @@ pub fn replay_into(dir: &Path, sinks: Option<ReplaySinks<'_>>) -> Result<(RunRep
             Ok(evaluation)
         },
     );
-    let evaluation = match (evaluated, played) {
-        (Ok(evaluation), played) => (evaluation, played),
-        (Err(err), Some((_, sinks))) => {
-            sinks.failed(&err);
+    let evaluation = match evaluated {
+        Ok(evaluation) => evaluation,
+        Err(err) => {
+            if let Some(played) = played {
+                played.sinks.failed(&err);
+            }
             return Err(err);
         }
-        (Err(err), None) => return Err(err),
     };
-    let (evaluation, played) = evaluation;
     let report = evaluation.report();
-    if let Some((loaded, sinks)) = played {
+    if let Some(Played {
+        loaded,
+        kind,
+        sinks,
+    }) = played
+    {
         let record = RunRecord {
-            kind: run_kind(&loaded)?,
+            kind,
             end,
             lines,
             true_start: None,
@@ -108,15 +112,23 @@ pub fn replay_into(dir: &Path, sinks: Option<ReplaySinks<'_>>) -> Result<(RunRep
     Ok((report, out.path().to_owned()))
 }
 
+/// A run played into its sinks, to be finished with its evaluation.
+struct Played {
+    loaded: Loaded,
+    kind: RunKind,
+    sinks: Sinks,
+}
+
 /// Opens the sinks of `scenario`'s run and plays `lines` into them, as the robot's own
-/// (it reported no true pose); the loaded run and its sinks, to be finished.
+/// (it reported no true pose).
 fn play(
     scenario: Scenario,
     lines: &[ScanLine],
     world_from_map: &Isometry3<f64>,
     open: ReplaySinks<'_>,
-) -> Result<(Loaded, Sinks)> {
+) -> Result<Played> {
     let loaded = Loaded::new(scenario)?;
+    let kind = run_kind(&loaded)?;
     let mut sinks = Sinks(open(&loaded)?);
     sinks.started(&RunStart {
         scenario: &loaded.scenario,
@@ -132,5 +144,9 @@ fn play(
             }
         }
     }
-    Ok((loaded, sinks))
+    Ok(Played {
+        loaded,
+        kind,
+        sinks,
+    })
 }

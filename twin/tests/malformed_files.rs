@@ -112,49 +112,48 @@ fn mesh_and_height_map_files_are_refused_naming_the_file_and_the_field() {
 #[test]
 fn devices_and_calibration_files_are_refused_naming_the_line_and_the_field() {
     let dir = temp_files(&[]);
-    let devices = [
+    // `twin run scenarios/valley.toml`, the file given after `flags`.
+    let hardware: &[&str] = &["--backend", "hw", "--hw"];
+    let calibration: &[&str] = &["--calibration"];
+    let cases = [
         (
+            hardware,
             "devices-unknown-key.toml",
             "line 4",
             "unknown field `baudrate`",
         ),
-        ("devices-bad-type.toml", "line 6", "counts_per_m = \"many\""),
-        ("devices-truncated.toml", "line 3", "invalid basic string"),
-    ];
-    for (file, line, what) in devices {
-        let outcome = twin([
-            "run".as_ref(),
-            "scenarios/valley.toml".as_ref(),
-            "--backend".as_ref(),
-            "hw".as_ref(),
-            "--hw".as_ref(),
-            corpus(file).as_os_str(),
-            "--out".as_ref(),
-            dir.path().as_os_str(),
-        ]);
-        assert_refused(&outcome, file, &[file, line, what]);
-    }
-    let calibrations = [
         (
+            hardware,
+            "devices-bad-type.toml",
+            "line 6",
+            "counts_per_m = \"many\"",
+        ),
+        (
+            hardware,
+            "devices-truncated.toml",
+            "line 3",
+            "invalid basic string",
+        ),
+        (
+            calibration,
             "calibration-short-array.toml",
             "line 1",
             "invalid length 2, expected an array of length 3",
         ),
         (
+            calibration,
             "calibration-bad-type.toml",
             "line 2",
             "shoulder_height_m = \"tall\"",
         ),
     ];
-    for (file, line, what) in calibrations {
-        let outcome = twin([
-            "run".as_ref(),
-            "scenarios/valley.toml".as_ref(),
-            "--calibration".as_ref(),
-            corpus(file).as_os_str(),
-            "--out".as_ref(),
-            dir.path().as_os_str(),
-        ]);
+    for (flags, file, line, what) in cases {
+        let mut args: Vec<&std::ffi::OsStr> =
+            vec!["run".as_ref(), "scenarios/valley.toml".as_ref()];
+        args.extend(flags.iter().map(std::ffi::OsStr::new));
+        let path = corpus(file);
+        args.extend([path.as_os_str(), "--out".as_ref(), dir.path().as_os_str()]);
+        let outcome = twin(args);
         assert_refused(&outcome, file, &[file, line, what]);
     }
 }

@@ -300,7 +300,7 @@ fn each_recording_opens_framed_on_its_experiment() {
             let [x, y] = pile.center_m;
             assert!(inside([x, y, 0.0].into()), "{name}: the pile {}", pile.name);
         }
-        let radius_m = (framing.high_m - framing.low_m).norm() / 2.0;
+        let radius_m = framing.radius_m();
         let distance_m = (framing.eye_m - framing.target_m).norm();
         let span_deg = 2.0 * (radius_m / distance_m).min(1.0).asin().to_degrees();
         println!(

@@ -18,9 +18,10 @@ use re_sdk_types::{AsComponents, SerializedComponentBatch};
 
 use crawler_twin::session::RunKind;
 
-use super::framing::Framing;
+use super::framing::{FOLLOW_EYE_IN_BASE_M, FOLLOW_TARGET_IN_BASE_M, Framing};
 use super::open::APPLICATION_ID;
 use super::results::REPORT_ENTITY;
+use super::scans::to_f32;
 use super::scene::WORLD;
 use super::series::PlotData;
 use super::{Recording, SIM_TIME};
@@ -257,8 +258,8 @@ fn run_root(
         // The robot's own frame as the view's origin: the robot stays where the eye
         // looks, behind and above it, and the world moves past.
         let follow = EyeControls3D::new()
-            .with_position(to_f32(&framing.follow_eye_in_base_m))
-            .with_look_target(to_f32(&framing.follow_target_in_base_m))
+            .with_position(FOLLOW_EYE_IN_BASE_M.map(|c| c as f32))
+            .with_look_target(FOLLOW_TARGET_IN_BASE_M.map(|c| c as f32))
             .with_eye_up([0.0, 0.0, 1.0]);
         let view: ContainerLike = Spatial3DView::new("Following the robot")
             .with_origin(robot_entity)
@@ -322,18 +323,14 @@ impl Recording {
     }
 }
 
-fn to_f32(point: &nalgebra::Point3<f64>) -> [f32; 3] {
-    [point.x as f32, point.y as f32, point.z as f32]
-}
-
 /// Sends `blueprint` to `stream` with `properties` (each at its path in the blueprint
 /// store): the blueprint is built into memory, the properties logged into the same store,
-/// and both sent before the blueprint's activation. Returns the blueprint's store.
+/// and both sent before the blueprint's activation.
 fn send_with_properties(
     stream: &RecordingStream,
     blueprint: &Blueprint,
     properties: &[(EntityPath, Vec<SerializedComponentBatch>)],
-) -> RecordingStreamResult<Option<StoreId>> {
+) -> RecordingStreamResult<()> {
     let (capture, storage) = rr::RecordingStreamBuilder::new(APPLICATION_ID).memory()?;
     blueprint.send(&capture, BlueprintActivation::default())?;
     let messages = storage.take();
@@ -343,9 +340,9 @@ fn send_with_properties(
         .find(|store| store.kind() == StoreKind::Blueprint)
         .cloned();
     let Some(blueprint_store) = blueprint_store else {
-        return Ok(None);
+        return Ok(());
     };
-    let mut pending = Some(property_messages(&blueprint_store, 0, properties)?);
+    let mut pending = Some(property_messages(&blueprint_store, properties)?);
     for msg in messages {
         if *msg.store_id() != blueprint_store {
             continue;
@@ -360,20 +357,20 @@ fn send_with_properties(
     for extra in pending.take().unwrap_or_default() {
         stream.record_msg(extra);
     }
-    Ok(Some(blueprint_store))
+    Ok(())
 }
 
-/// The messages that log `properties` into the blueprint store `store` at its `time`.
+/// The messages that log `properties` into the blueprint store `store`, at the time the
+/// blueprint itself is logged at.
 fn property_messages(
     store: &StoreId,
-    time: i64,
     properties: &[(EntityPath, Vec<SerializedComponentBatch>)],
 ) -> RecordingStreamResult<Vec<LogMsg>> {
     let (property, storage) = rr::RecordingStreamBuilder::new(APPLICATION_ID)
         .recording_id(store.recording_id().clone())
         .blueprint()
         .memory()?;
-    property.set_time_sequence("blueprint", time);
+    property.set_time_sequence("blueprint", 0);
     for (path, batches) in properties {
         property.log_serialized_batches(path.clone(), false, batches.iter().cloned())?;
     }

@@ -66,12 +66,28 @@ pub fn method(method: crawler_robot::mapper::MappingMethod) -> Rgba32 {
     }
 }
 
+/// Distinct hues for series without colours of their own, in turn; the first three also
+/// in a lighter shade, for a measured value beside its command.
+const HUES: [Rgba32; 6] = [
+    Rgba32::from_rgb(40, 110, 240),
+    Rgba32::from_rgb(235, 110, 20),
+    Rgba32::from_rgb(60, 190, 80),
+    Rgba32::from_rgb(220, 60, 160),
+    Rgba32::from_rgb(240, 200, 40),
+    Rgba32::from_rgb(30, 200, 230),
+];
+const LIGHT_HUES: [Rgba32; 3] = [
+    Rgba32::from_rgb(130, 190, 255),
+    Rgba32::from_rgb(255, 190, 120),
+    Rgba32::from_rgb(160, 230, 150),
+];
+
 /// The left track's commanded speed, and its measured one (lighter).
-pub const LEFT_COMMANDED: Rgba32 = Rgba32::from_rgb(40, 110, 240);
-pub const LEFT_MEASURED: Rgba32 = Rgba32::from_rgb(130, 190, 255);
+pub const LEFT_COMMANDED: Rgba32 = HUES[0];
+pub const LEFT_MEASURED: Rgba32 = LIGHT_HUES[0];
 /// The right track's commanded speed, and its measured one (lighter).
-pub const RIGHT_COMMANDED: Rgba32 = Rgba32::from_rgb(235, 110, 20);
-pub const RIGHT_MEASURED: Rgba32 = Rgba32::from_rgb(255, 190, 120);
+pub const RIGHT_COMMANDED: Rgba32 = HUES[1];
+pub const RIGHT_MEASURED: Rgba32 = LIGHT_HUES[1];
 /// The body's roll from the accelerometer (light, noisy), true, and as estimated.
 pub const ROLL: [Rgba32; 3] = [
     Rgba32::from_rgb(150, 170, 230),
@@ -87,30 +103,12 @@ pub const PITCH: [Rgba32; 3] = [
 /// Each arm joint's target and measured angle (shoulder, elbow, wrist; in
 /// `ArmJoints::NAMES` order).
 pub const JOINTS: [[Rgba32; 2]; 3] = [
-    [
-        Rgba32::from_rgb(40, 110, 240),
-        Rgba32::from_rgb(130, 190, 255),
-    ],
-    [
-        Rgba32::from_rgb(235, 110, 20),
-        Rgba32::from_rgb(255, 190, 120),
-    ],
-    [
-        Rgba32::from_rgb(60, 190, 80),
-        Rgba32::from_rgb(160, 230, 150),
-    ],
+    [HUES[0], LIGHT_HUES[0]],
+    [HUES[1], LIGHT_HUES[1]],
+    [HUES[2], LIGHT_HUES[2]],
 ];
 
 /// The `index`th of a set of series without colours of their own: distinct hues in turn.
 pub fn series(index: usize) -> Rgba32 {
-    const HUES: [[u8; 3]; 6] = [
-        [40, 110, 240],
-        [235, 110, 20],
-        [60, 190, 80],
-        [220, 60, 160],
-        [240, 200, 40],
-        [30, 200, 230],
-    ];
-    let [r, g, b] = HUES[index % HUES.len()];
-    Rgba32::from_rgb(r, g, b)
+    HUES[index % HUES.len()]
 }

@@ -36,9 +36,10 @@ impl CompareRecording {
     pub fn open(options: &RecordOptions, scenario: &Scenario, rigs: &[Rig]) -> Result<Self> {
         let title = format!("{} compare", scenario.name);
         let recording = Recording::open(options, &title)?;
-        recording.log_scene(scenario);
+        let framing = Framing::of(scenario);
+        recording.log_scene(scenario, &framing);
         let names: Vec<&str> = rigs.iter().map(|rig| rig.name()).collect();
-        recording.send_compare_layout(&Framing::of(scenario), &names);
+        recording.send_compare_layout(&framing, &names);
         recording.log_static(LEGEND_ENTITY, &rr::TextDocument::from_markdown(LEGEND));
         Ok(Self {
             recording: Some(recording),

@@ -26,9 +26,9 @@ const DISTANCE_PER_RADIUS: f64 = 2.4;
 const MIN_DISTANCE_M: f64 = 1.0;
 /// The eye of the view that follows the robot, in base_link, m:
 /// behind, to its left and above, near enough that the robot fills a third of the view.
-const FOLLOW_EYE_M: [f64; 3] = [-1.1, 0.8, 0.9];
+pub const FOLLOW_EYE_IN_BASE_M: [f64; 3] = [-1.1, 0.8, 0.9];
 /// Where that view looks, in base_link, m: the body's centre.
-const FOLLOW_TARGET_M: [f64; 3] = [0.0, 0.0, 0.1];
+pub const FOLLOW_TARGET_IN_BASE_M: [f64; 3] = [0.0, 0.0, 0.1];
 
 /// The 3D view's opening eye, in the world frame.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -43,10 +43,6 @@ pub struct Framing {
     pub eye_m: Point3<f64>,
     /// The robot's centre at its start, m: labels keep clear of it.
     pub robot_centre_m: Point3<f64>,
-    /// Where the view that follows the robot looks, in base_link, m.
-    pub follow_target_in_base_m: Point3<f64>,
-    /// Where that view's eye is, in base_link, m.
-    pub follow_eye_in_base_m: Point3<f64>,
 }
 
 impl Framing {
@@ -114,18 +110,40 @@ impl Framing {
         }
         let (low_m, high_m) = (region.low, region.high);
         let target_m = nalgebra::center(&low_m, &high_m);
-        let radius_m = (high_m - low_m).norm() / 2.0;
-        let direction = world_from_start.rotation * Vector3::from(EYE_DIRECTION).normalize();
-        let distance_m = (DISTANCE_PER_RADIUS * radius_m).max(MIN_DISTANCE_M);
-        Self {
+        let mut framing = Self {
             low_m,
             high_m,
             target_m,
-            eye_m: target_m + direction * distance_m,
-            robot_centre_m: world_from_start * Point3::from(FOLLOW_TARGET_M),
-            follow_target_in_base_m: Point3::from(FOLLOW_TARGET_M),
-            follow_eye_in_base_m: Point3::from(FOLLOW_EYE_M),
-        }
+            eye_m: target_m,
+            robot_centre_m: world_from_start * Point3::from(FOLLOW_TARGET_IN_BASE_M),
+        };
+        let direction = world_from_start.rotation * Vector3::from(EYE_DIRECTION).normalize();
+        let distance_m = (DISTANCE_PER_RADIUS * framing.radius_m()).max(MIN_DISTANCE_M);
+        framing.eye_m = target_m + direction * distance_m;
+        framing
+    }
+
+    /// The radius of the framed region's bounding sphere, m.
+    pub fn radius_m(&self) -> f64 {
+        (self.high_m - self.low_m).norm() / 2.0
+    }
+
+    /// The eye's line of sight, a unit vector (`None` if the eye sits on its target).
+    pub fn sight(&self) -> Option<Vector3<f64>> {
+        (self.target_m - self.eye_m).try_normalize(1e-9)
+    }
+
+    /// `v` without its component along the line of sight: as it lies on the screen.
+    pub fn across_sight(&self, v: Vector3<f64>) -> Vector3<f64> {
+        self.sight().map_or(v, |sight| v - sight * sight.dot(&v))
+    }
+
+    /// Up on the screen, in the world: z across the line of sight (z itself if the eye
+    /// looks straight down or has no sight).
+    pub fn screen_up(&self) -> Vector3<f64> {
+        self.across_sight(Vector3::z())
+            .try_normalize(1e-6)
+            .unwrap_or_else(Vector3::z)
     }
 }
 

@@ -88,8 +88,7 @@ impl Recording {
 
     /// Sets the time of what is logged next: `sim_time` at `stamp`, no scan index.
     pub fn at_time(&self, stamp: Timestamp) {
-        self.now_ns
-            .set(i64::try_from(stamp.as_nanos()).unwrap_or(i64::MAX));
+        self.set_now(stamp);
         if let Some(stream) = &self.stream {
             stream.set_duration_secs(SIM_TIME, stamp.as_secs_f64());
             stream.disable_timeline(SCAN);
@@ -98,12 +97,17 @@ impl Recording {
 
     /// Sets the time of what is logged next: `sim_time` at `stamp` and scan `index`.
     pub fn at_scan(&self, stamp: Timestamp, index: u32) {
-        self.now_ns
-            .set(i64::try_from(stamp.as_nanos()).unwrap_or(i64::MAX));
+        self.set_now(stamp);
         if let Some(stream) = &self.stream {
             stream.set_duration_secs(SIM_TIME, stamp.as_secs_f64());
             stream.set_time_sequence(SCAN, i64::from(index));
         }
+    }
+
+    /// Notes `stamp` as the time of what is logged next, for the plots' time axes.
+    fn set_now(&self, stamp: Timestamp) {
+        self.now_ns
+            .set(i64::try_from(stamp.as_nanos()).unwrap_or(i64::MAX));
     }
 
     /// Logs `data` at `path` at the current time.

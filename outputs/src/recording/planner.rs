@@ -69,12 +69,11 @@ impl Recording {
         self.scalar("plots/planner_map/quality_sum", view.counts.quality_sum);
         for (index, quality) in view.facing_quality.iter().enumerate() {
             let path = format!("plots/planner_facing/{index}");
-            self.style_series(
-                &path,
-                &format!("point {index}"),
-                colors::series(index),
-                false,
-            );
+            // A facing point is styled once, before its first value.
+            if !self.has_series(&path) {
+                let name = format!("point {index}");
+                self.style_series(&path, &name, colors::series(index), false);
+            }
             self.scalar(path, *quality);
         }
     }

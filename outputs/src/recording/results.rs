@@ -243,17 +243,12 @@ const STACK_SPACING_M: f64 = 0.15;
 /// Where the labels of `ends` go: above their centre on the screen of `framing`'s eye
 /// (up across the line of sight), one above the other in the order given.
 fn stacked_anchors(ends: &[Point3<f64>], framing: Option<&Framing>) -> Vec<Point3<f64>> {
-    let centre =
-        ends.iter().fold(Vector3::zeros(), |sum, p| sum + p.coords) / ends.len().max(1) as f64;
+    let centre = centroid(ends);
     let (up, offset_m, spacing_m) =
         framing.map_or((Vector3::z(), STACK_OFFSET_M, STACK_SPACING_M), |framing| {
-            let radius_m = (framing.high_m - framing.low_m).norm() / 2.0;
-            let up = (framing.target_m - framing.eye_m)
-                .try_normalize(1e-9)
-                .and_then(|sight| (Vector3::z() - sight * sight.z).try_normalize(1e-6))
-                .unwrap_or_else(Vector3::z);
+            let radius_m = framing.radius_m();
             (
-                up,
+                framing.screen_up(),
                 STACK_OFFSET_PER_RADIUS * radius_m,
                 STACK_SPACING_PER_RADIUS * radius_m,
             )
@@ -283,18 +278,11 @@ const ROBOT_CLEARANCE_M: f64 = 0.35;
 /// of `framing`'s eye (so that the labels spread on the screen as the points do; up on the
 /// screen for a point in line with the centre), and out of the robot's way on the screen.
 fn label_anchors(points: &[Point3<f64>], framing: Option<&Framing>) -> Vec<Point3<f64>> {
-    let centre = points
-        .iter()
-        .fold(Vector3::zeros(), |sum, p| sum + p.coords)
-        / points.len().max(1) as f64;
-    let (sight, offset_m) = framing.map_or((None, LABEL_OFFSET_M), |framing| {
-        let radius_m = (framing.high_m - framing.low_m).norm() / 2.0;
-        (
-            (framing.target_m - framing.eye_m).try_normalize(1e-9),
-            LABEL_OFFSET_PER_RADIUS * radius_m,
-        )
+    let centre = centroid(points);
+    let offset_m = framing.map_or(LABEL_OFFSET_M, |framing| {
+        LABEL_OFFSET_PER_RADIUS * framing.radius_m()
     });
-    let across = |v: Vector3<f64>| sight.map_or(v, |s| v - s * s.dot(&v));
+    let across = |v: Vector3<f64>| framing.map_or(v, |framing| framing.across_sight(v));
     points
         .iter()
         .map(|point| {
@@ -316,6 +304,14 @@ fn label_anchors(points: &[Point3<f64>], framing: Option<&Framing>) -> Vec<Point
             anchor + away * (ROBOT_CLEARANCE_M - clear_m)
         })
         .collect()
+}
+
+/// The mean of `points` (the origin for none).
+fn centroid(points: &[Point3<f64>]) -> Vector3<f64> {
+    points
+        .iter()
+        .fold(Vector3::zeros(), |sum, p| sum + p.coords)
+        / points.len().max(1) as f64
 }
 
 #[cfg(test)]
@@ -375,13 +371,10 @@ mod tests {
             target_m: Point3::new(2.75, 0.0, 0.3),
             eye_m: Point3::new(0.0, 6.0, 5.5),
             robot_centre_m: Point3::new(0.0, 0.0, 0.1),
-            follow_target_in_base_m: Point3::new(0.0, 0.0, 0.1),
-            follow_eye_in_base_m: Point3::new(-1.1, 0.8, 0.9),
         };
         let anchors = stacked_anchors(&ends, Some(&framing));
-        let radius_m = (framing.high_m - framing.low_m).norm() / 2.0;
-        let sight = (framing.target_m - framing.eye_m).normalize();
-        let on_screen = |v: Vector3<f64>| v - sight * sight.dot(&v);
+        let radius_m = framing.radius_m();
+        let on_screen = |v: Vector3<f64>| framing.across_sight(v);
         for (i, a) in anchors.iter().enumerate() {
             for b in &anchors[i + 1..] {
                 let apart_m = on_screen(a - b).norm();

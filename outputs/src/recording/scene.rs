@@ -17,8 +17,9 @@ pub const WORLD: &str = "world";
 const GROUND_GRID_M: f64 = 0.5;
 
 impl Recording {
-    /// Logs the world frame and `scenario`'s scene.
-    pub fn log_scene(&self, scenario: &Scenario) {
+    /// Logs the world frame and `scenario`'s scene, its names placed for the view opening
+    /// as `framing` says.
+    pub fn log_scene(&self, scenario: &Scenario, framing: &Framing) {
         self.log_static(WORLD, &rr::ViewCoordinates::RIGHT_HAND_Z_UP());
         let (mut low, mut high) = (scenario.robot.position_m, scenario.robot.position_m);
         let scene = &scenario.scene;
@@ -30,7 +31,7 @@ impl Recording {
             .iter()
             .map(|obstacle| (Point3::from(obstacle.center_m), obstacle.name.as_str()))
             .collect();
-        let shown = without_overlaps(&candidates, Some(&Framing::of(scenario)));
+        let shown = without_overlaps(&candidates, Some(framing));
         for (index, obstacle) in scene.boxes.iter().enumerate() {
             let labels: &[&str] = if shown.get(index).copied().unwrap_or(false) {
                 &[obstacle.name.as_str()]

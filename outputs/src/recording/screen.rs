@@ -28,7 +28,7 @@ impl ScreenBox {
 /// Where `point` lands on the image plane of `framing`'s eye (right, up), or `None`
 /// behind the eye.
 fn project(framing: &Framing, point: &Point3<f64>) -> Option<[f64; 2]> {
-    let sight = (framing.target_m - framing.eye_m).try_normalize(1e-9)?;
+    let sight = framing.sight()?;
     let right = sight.cross(&Vector3::z()).try_normalize(1e-9)?;
     let up = right.cross(&sight);
     let to_point = point - framing.eye_m;
@@ -77,8 +77,6 @@ mod tests {
             target_m: Point3::origin(),
             eye_m: Point3::new(-3.0, 0.0, 0.0),
             robot_centre_m: Point3::origin(),
-            follow_target_in_base_m: Point3::origin(),
-            follow_eye_in_base_m: Point3::new(-1.0, 0.0, 1.0),
         }
     }
 

@@ -100,28 +100,37 @@ impl Recording {
                 .with_aggregation_policy(AggregationPolicy::Off);
         }
         let path = path.trim_start_matches('/');
-        if plot_of(path).is_some_and(|plot| {
-            self.plots
-                .borrow()
-                .get(plot)
-                .is_some_and(|data| data.series.contains(path))
-        }) {
+        if self.has_series(path) {
             self.log_static(path, &lines);
         } else {
             self.styles.borrow_mut().insert(path.to_owned(), lines);
         }
     }
 
+    /// Whether the series at `path` (no leading slash) has a value logged.
+    pub(super) fn has_series(&self, path: &str) -> bool {
+        plot_of(path).is_some_and(|plot| {
+            self.plots
+                .borrow()
+                .get(plot)
+                .is_some_and(|data| data.series.contains(path))
+        })
+    }
+
     /// Notes `value` of the series at `path` (no leading slash) in its plot, logging the
     /// series' style with its first value.
     pub(super) fn note_value(&self, path: &str, value: f64) {
         let Some(plot) = plot_of(path) else { return };
-        let first = self
-            .plots
-            .borrow_mut()
-            .entry(plot.to_owned())
-            .or_default()
-            .add(path, value, self.now_ns.get());
+        let at_ns = self.now_ns.get();
+        let mut plots = self.plots.borrow_mut();
+        let first = match plots.get_mut(plot) {
+            Some(data) => data.add(path, value, at_ns),
+            None => plots
+                .entry(plot.to_owned())
+                .or_default()
+                .add(path, value, at_ns),
+        };
+        drop(plots);
         if first {
             let style = self.styles.borrow_mut().remove(path);
             if let Some(style) = style {

@@ -50,12 +50,13 @@ impl RecordingSink {
     pub fn open(options: &RecordOptions, loaded: &Loaded) -> Result<Self> {
         let scenario = &loaded.scenario;
         let recording = Recording::open(options, &scenario.name)?;
-        recording.log_scene(scenario);
+        let framing = Framing::of(scenario);
+        recording.log_scene(scenario, &framing);
         let warnings = recording.log_robot_model(&loaded.description);
         // A scenario with nothing to run fails the run before the layout is looked at.
         let kind = crawler_twin::session::run_kind(loaded).unwrap_or(RunKind::Sensing);
         recording.send_layout(
-            &Framing::of(scenario),
+            &framing,
             kind,
             &super::urdf_visuals::link_entity(loaded.description.root_link()),
         );

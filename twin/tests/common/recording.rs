@@ -38,6 +38,14 @@ fn chunks(path: &Path) -> impl Iterator<Item = (re_log_types::StoreId, re_chunk:
     })
 }
 
+/// Every value of `component` (e.g. `"Scalars:scalars"`) that `chunk` holds, in order.
+fn values<C: re_sdk_types::Component>(chunk: &re_chunk::Chunk, component: &'static str) -> Vec<C> {
+    chunk
+        .iter_component::<C>(component.into())
+        .flat_map(|batch| batch.to_vec())
+        .collect()
+}
+
 /// Decodes the recording at `path` (its data store; the layout is a separate store).
 pub fn read_recording(path: &Path) -> (BTreeMap<String, Entity>, bool) {
     let mut entities: BTreeMap<String, Entity> = BTreeMap::new();
@@ -114,10 +122,8 @@ pub fn read_eye_controls(path: &Path, view_name: &str) -> Option<(String, [f32; 
             continue;
         }
         let first = |component: &'static str| -> [f32; 3] {
-            chunk
-                .iter_component::<Position3D>(component.into())
-                .flat_map(|batch| batch.to_vec())
-                .next()
+            values::<Position3D>(&chunk, component)
+                .first()
                 .unwrap_or_else(|| panic!("{entity}: no {component}"))
                 .0
                 .0
@@ -171,40 +177,29 @@ pub fn read_layout(path: &Path) -> BTreeMap<String, LayoutView> {
         let view = views.entry(format!("view/{id}")).or_default();
         match property {
             "" => {
-                let text = |component: &'static str| -> Option<String> {
-                    chunk
-                        .iter_component::<ViewClass>(component.into())
-                        .flat_map(|batch| batch.to_vec())
-                        .next()
-                        .map(|value| value.0.as_str().to_owned())
-                };
-                view.class = text("ViewBlueprint:class_identifier").unwrap_or_default();
-                view.name = chunk
-                    .iter_component::<Name>("ViewBlueprint:display_name".into())
-                    .flat_map(|batch| batch.to_vec())
-                    .next()
+                view.class = values::<ViewClass>(&chunk, "ViewBlueprint:class_identifier")
+                    .first()
+                    .map(|class| class.0.as_str().to_owned())
+                    .unwrap_or_default();
+                view.name = values::<Name>(&chunk, "ViewBlueprint:display_name")
+                    .first()
                     .map(|name| name.0.as_str().to_owned())
                     .unwrap_or_default();
-                view.origin = chunk
-                    .iter_component::<ViewOrigin>("ViewBlueprint:space_origin".into())
-                    .flat_map(|batch| batch.to_vec())
-                    .next()
+                view.origin = values::<ViewOrigin>(&chunk, "ViewBlueprint:space_origin")
+                    .first()
                     .map(|origin| origin.0.0.as_str().trim_start_matches('/').to_owned())
                     .unwrap_or_default();
             }
             "ViewContents" => {
-                view.contents = chunk
-                    .iter_component::<QueryExpression>("ViewContents:query".into())
-                    .flat_map(|batch| batch.to_vec())
+                view.contents = values::<QueryExpression>(&chunk, "ViewContents:query")
+                    .iter()
                     .map(|query| query.0.as_str().to_owned())
                     .collect();
             }
             other => {
                 if other == "ScalarAxis" {
-                    view.scalar_range = chunk
-                        .iter_component::<Range1D>("ScalarAxis:range".into())
-                        .flat_map(|batch| batch.to_vec())
-                        .next()
+                    view.scalar_range = values::<Range1D>(&chunk, "ScalarAxis:range")
+                        .first()
                         .map(|range| range.0.0);
                 }
                 view.properties.insert(other.to_owned());
@@ -228,11 +223,11 @@ pub fn read_scalars(path: &Path, prefix: &str) -> BTreeMap<String, Vec<f64>> {
         if !entity.starts_with(prefix) || chunk.is_static() {
             continue;
         }
-        let values = chunk
-            .iter_component::<Scalar>("Scalars:scalars".into())
-            .flat_map(|batch| batch.to_vec())
-            .map(|scalar| scalar.0.0);
-        series.entry(entity.to_owned()).or_default().extend(values);
+        let scalars = values::<Scalar>(&chunk, "Scalars:scalars");
+        series
+            .entry(entity.to_owned())
+            .or_default()
+            .extend(scalars.iter().map(|scalar| scalar.0.0));
     }
     series
 }
