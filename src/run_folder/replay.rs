@@ -42,6 +42,18 @@ pub fn replay_into(dir: &Path, sinks: Option<ReplaySinks<'_>>) -> Result<(RunRep
         BufReader::new(File::open(&scans_path).map_err(Error::io("opening", &scans_path))?),
         &scans_path.display().to_string(),
     )?;
+    // A log cut at a line's end parses whole: only the report's count shows what is gone.
+    if lines.len() != header.scans {
+        return Err(Error::format(
+            scans_path.display(),
+            format!(
+                "holds {} scans where the run's report.json counts {}: the log was cut short, \
+                 or belongs to another run",
+                lines.len(),
+                header.scans
+            ),
+        ));
+    }
     let out = RunDir::create(&dir.join("replay"))?;
     header.wall_time_s = 0.0;
     // The run went on past its last scan (the arm parked, the tracks stopped) to the end

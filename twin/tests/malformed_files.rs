@@ -208,7 +208,20 @@ fn a_damaged_run_folder_is_refused_by_replay_naming_the_file_and_the_line() {
     let dir = temp_files(&[]);
     let run = dir.path().join("run");
     run_ok("scenarios/valley.toml", &run, &[]);
-    let cut_in_half = |bytes: Vec<u8>| bytes[..bytes.len() / 2].to_vec();
+    // Cut within a line, 10 bytes into the one half the file is in (a cut at a line's end
+    // is a case of its own).
+    let cut_in_half = |bytes: Vec<u8>| {
+        let line_start = bytes[..bytes.len() / 2]
+            .iter()
+            .rposition(|&b| b == b'\n')
+            .map_or(0, |newline| newline + 1);
+        bytes[..line_start + 10].to_vec()
+    };
+    // The first three scans' lines only: a log that parses, short of the run.
+    let three_lines = |bytes: Vec<u8>| {
+        let text = String::from_utf8(bytes).expect("utf-8");
+        text.split_inclusive('\n').take(3).collect::<String>().into_bytes()
+    };
     // Scan 3 (line 4) one reading short of its steps.
     let short_scan = |bytes: Vec<u8>| {
         let text = String::from_utf8(bytes).expect("utf-8");
@@ -231,7 +244,7 @@ fn a_damaged_run_folder_is_refused_by_replay_naming_the_file_and_the_line() {
         bytes
     };
     type Damage<'a> = &'a dyn Fn(Vec<u8>) -> Vec<u8>;
-    let cases: [(&str, &str, Damage<'_>, &[&str]); 4] = [
+    let cases: [(&str, &str, Damage<'_>, &[&str]); 5] = [
         (
             "truncated report",
             "report.json",
@@ -247,6 +260,12 @@ fn a_damaged_run_folder_is_refused_by_replay_naming_the_file_and_the_line() {
             "scans.jsonl",
             &cut_in_half,
             &["scans.jsonl:", "not a scan record", "EOF while parsing"],
+        ),
+        (
+            "a scan log cut at a line's end",
+            "scans.jsonl",
+            &three_lines,
+            &["scans.jsonl", "holds 3 scans", "report.json counts 51"],
         ),
         (
             "a scan short of readings",
