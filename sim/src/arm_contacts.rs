@@ -9,6 +9,11 @@ use crawler_robot::time::Timestamp;
 use rapier3d::prelude::{ColliderHandle, NarrowPhase};
 use serde::{Deserialize, Serialize};
 
+/// How far apart a touching pair must come for its touch to end, m: more than a held
+/// contact's step-to-step jitter about zero distance, well inside rapier's contact
+/// prediction distance (20 mm), inside which the points are known.
+const RELEASE_GAP_M: f64 = 0.001;
+
 /// One touch of the arm and the scene.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct ArmContact {
@@ -58,15 +63,21 @@ impl ArmContactLog {
                 let Some((_, name)) = scene.iter().find(|(handle, _)| *handle == other) else {
                     continue;
                 };
-                let touches = pair
-                    .manifolds()
-                    .iter()
-                    .any(|manifold| manifold.points.iter().any(|point| point.dist <= 0.0));
+                let key = (arm_handle.into_raw_parts().0, other.into_raw_parts().0);
+                let was_touching = self.touching.contains(&key);
+                // A touch begins at zero distance and ends beyond the release gap: the
+                // solver's push-out leaves a held touch a hair apart in some steps.
+                let within_m = if was_touching { RELEASE_GAP_M } else { 0.0 };
+                let touches = pair.manifolds().iter().any(|manifold| {
+                    manifold
+                        .points
+                        .iter()
+                        .any(|point| f64::from(point.dist) <= within_m)
+                });
                 if !touches {
                     continue;
                 }
-                let key = (arm_handle.into_raw_parts().0, other.into_raw_parts().0);
-                if !self.touching.contains(&key) {
+                if !was_touching {
                     self.contacts.push(ArmContact {
                         at_s: now.as_secs_f64(),
                         link: link.clone(),
