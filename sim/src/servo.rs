@@ -1,9 +1,11 @@
 //! An RC servo on a multibody joint: it moves toward its commanded angle at no more than
 //! its rated speed, pushing with no more than its rated torque.
 //!
-//! The speed limit is a setpoint that ramps toward the command (as a servo's internal
-//! controller effectively does); between it and the joint a PD law (N m/rad, N m s/rad)
-//! plays the servo's position loop, capped at the stall torque.
+//! The speed limit is a setpoint that moves toward the command (as a servo's internal
+//! controller effectively does) by [`ServoResponse`]: at the rated speed, or with a time
+//! constant (`physics.servo_response_s`) at its error over that time below the rated
+//! speed. Between it and the joint a PD law (N m/rad, N m s/rad) plays the servo's
+//! position loop, capped at the stall torque.
 //!
 //! Below the stall torque the PD law is the multibody joint's own implicit spring and
 //! damper, integrated with the generalised dynamics: `k (s - q) + d (s' - q')` is a spring
@@ -19,6 +21,7 @@
 //! play on the side the gravity load pushes it. Its position loop's finite stiffness lets
 //! the load bend it (sag). An error-free servo is the ideal twin's.
 
+use crawler_robot::kinematics::ServoResponse;
 use rapier3d::prelude::*;
 
 use crate::profile::ServoErrors;
@@ -52,6 +55,9 @@ pub struct ServoGains {
     pub stiffness: f64,
     /// N m per rad/s of velocity error.
     pub damping: f64,
+    /// Time constant of the setpoint's approach to the command below the rated speed, s
+    /// (0: it moves at the rated speed until it arrives).
+    pub response_s: f64,
 }
 
 /// One servo-driven arm joint.
@@ -98,6 +104,7 @@ impl Servo {
         ServoGains {
             stiffness,
             damping: physics.servo_damping_s * stiffness,
+            response_s: physics.servo_response_s,
         }
     }
 
@@ -115,6 +122,7 @@ impl Servo {
             gains: ServoGains {
                 stiffness: 0.0,
                 damping: 0.0,
+                response_s: 0.0,
             },
             viscous_damping,
             target_rad: initial_rad,
@@ -163,7 +171,6 @@ impl Servo {
 
     /// Moves the setpoint one step toward the target and hands it to the joint motor.
     pub(crate) fn advance(&mut self, dt_s: f64, multibody_joints: &mut MultibodyJointSet) {
-        let max_step = self.limits.velocity_radps * dt_s;
         let goal_rad = self.target_rad + self.errors.zero_offset_rad;
         let error = goal_rad - self.setpoint_rad;
         // Within half the dead band of the goal the servo does not move; outside, it moves
@@ -174,7 +181,13 @@ impl Servo {
         } else {
             error - half_band.copysign(error)
         };
-        let step = travel.clamp(-max_step, max_step);
+        // The exact step of the approach, so that its path does not depend on the step.
+        let step = travel
+            - ServoResponse::new(self.gains.response_s).error_after(
+                travel,
+                dt_s,
+                self.limits.velocity_radps,
+            );
         self.setpoint_rad += step;
         let setpoint_velocity = step / dt_s;
         if self.errors.backlash_rad > 0.0 {

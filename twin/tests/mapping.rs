@@ -561,17 +561,38 @@ fn true_laser_height(
 }
 
 /// Each beam of a moving scan is placed at its own time with the laser's velocity on the
-/// arm. Without angle feedback the host has only its setpoints, and it sends none while it
-/// waits on a scan: the arm comes to the last one and stays. The recorded velocity used to
-/// be the wave's rate (0.187 m/s) while the arm all but stood: from the scan's first beam
-/// (its time and its truth's) to its end, 72 ms, the laser moves 1.0 mm at most (a
-/// velocity of 0.187 m/s would say 13.5 mm). The mount is left true so that the truth's
-/// scan frame is the laser's.
+/// arm. Without angle feedback the host has only its commands, and it sends none while it
+/// waits on a scan: it predicts the arm from them by the servos' response
+/// (`mapping.drive.servo_response_s`), set here to the twin's (`physics.servo_response_s`).
+/// Measured from the scan's first beam to its end, 72 ms: with servos at their rated speed
+/// to each command (0) the laser moves 1.0 mm at most, recorded as 0; with a 20 ms
+/// response the arm closes its lag during the scan, 3.1..3.3 mm, recorded 3.9..4.1 mm
+/// (the chord over the beams of the predicted approach). Taken as standing, 3.3 mm would
+/// be lost; the wave's rate (0.187 m/s) would have recorded 13.5 mm. The mount is left
+/// true so that the truth's scan frame is the laser's.
 #[test]
 fn a_moving_scan_s_arm_motion_is_what_the_arm_did_while_it_was_taken() {
+    for response_s in [0.0, 0.02] {
+        let worst_mm = arm_motion_error_mm(response_s);
+        assert_within(
+            &format!(
+                "largest error of a scan's recorded arm motion with a {response_s} s servo response, mm"
+            ),
+            worst_mm,
+            0.0,
+            1.5,
+        );
+    }
+}
+
+/// The largest difference between a scan's recorded and true rise of the laser over the
+/// corridor's first 2.5 m, with servos of time constant `response_s` that the host knows.
+fn arm_motion_error_mm(response_s: f64) -> f64 {
     let experiment = crawler_twin::Experiment::load(common::root().join("scenarios/corridor.toml"))
         .and_then(|e| e.with_field("mapping.drive.distance_m", 2.5))
         .and_then(|e| e.with_field("profile.kinematic_errors", false))
+        .and_then(|e| e.with_field("physics.servo_response_s", response_s))
+        .and_then(|e| e.with_field("mapping.drive.servo_response_s", response_s))
         .unwrap_or_else(|err| panic!("{err}"));
     // True poses every 20 ms of robot time and right after each scan.
     let heights = Events::new(
@@ -599,18 +620,13 @@ fn a_moving_scan_s_arm_motion_is_what_the_arm_did_while_it_was_taken() {
         let moved_mm = (end_z_m - first.translation.z) * 1e3;
         let recorded_mm = line.motion.laser_velocity_mps[2] * (end_s - first_s) * 1e3;
         println!(
-            "scan {}: over the {:.0} ms from its first beam to its end the laser rose \
-             {moved_mm:.1} mm, recorded {recorded_mm:.1} mm",
+            "response {response_s} s, scan {}: over the {:.0} ms from its first beam to its end \
+             the laser rose {moved_mm:.1} mm, recorded {recorded_mm:.1} mm",
             line.index,
             (end_s - first_s) * 1e3
         );
         worst_mm = worst_mm.max((recorded_mm - moved_mm).abs());
     }
     assert!(outcome.lines.len() >= 6, "{} scans", outcome.lines.len());
-    assert_within(
-        "largest error of a scan's recorded arm motion, mm",
-        worst_mm,
-        0.0,
-        2.5,
-    );
+    worst_mm
 }

@@ -14,6 +14,7 @@ mod joint_limit;
 mod link_poses;
 mod planar_chain;
 mod planar_pose;
+mod servo_response;
 
 pub use arm_joints::ArmJoints;
 pub use arm_model::ArmModel;
@@ -23,6 +24,7 @@ pub use error::IkError;
 pub use joint_limit::JointLimit;
 pub use link_poses::RobotLinkPoses;
 pub use planar_pose::PlanarPose;
+pub use servo_response::ServoResponse;
 
 #[cfg(test)]
 mod tests;

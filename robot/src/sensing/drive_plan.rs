@@ -36,6 +36,12 @@ pub struct DrivePlan {
     /// [`OdometryConfig`](crate::odometry::OdometryConfig)). Default 1.
     #[serde(default = "default_tread_factor")]
     pub effective_tread_factor: f64,
+    /// Time constant of the servos' approach to a command, as the host predicts its arm
+    /// from its commands without angle feedback
+    /// ([`ServoResponse`](crate::kinematics::ServoResponse)), s; 0: at the rated speed
+    /// until it arrives. Default 0, the twin's servos' (`physics.servo_response_s`).
+    #[serde(default = "default_servo_response_s")]
+    pub servo_response_s: f64,
 }
 
 fn default_scan_every_m() -> f64 {
@@ -49,6 +55,9 @@ fn default_tilt_time_constant_s() -> f64 {
 }
 fn default_tread_factor() -> f64 {
     1.0
+}
+fn default_servo_response_s() -> f64 {
+    crate::kinematics::ServoResponse::default().time_constant_s
 }
 
 impl DrivePlan {
@@ -97,6 +106,13 @@ impl DrivePlan {
                 ),
             ));
         }
+        if !(self.servo_response_s.is_finite() && (0.0..=1.0).contains(&self.servo_response_s)) {
+            return Err(ConfigError::new(
+                "servo_response_s",
+                self.servo_response_s,
+                "a time constant in [0, 1], s",
+            ));
+        }
         if !self.sensor_x_m.is_finite() {
             return Err(ConfigError::new(
                 "sensor_x_m",
@@ -124,6 +140,7 @@ impl DrivePlan {
             control_interval_s: 0.02,
             tilt_time_constant_s: 0.5,
             effective_tread_factor: 1.0,
+            servo_response_s: default_servo_response_s(),
         }
     }
 }

@@ -17,8 +17,9 @@ use super::scan_motion::ScanMotion;
 use super::settle::{ArmSettle, wait_for_arm};
 use super::tilt::{estimate_tilt, tilt_from_specific_force};
 use crate::devices::{Robot, TrackSpeeds};
-use crate::kinematics::ArmModel;
+use crate::kinematics::{ArmJoints, ArmModel, ServoResponse};
 use crate::odometry::{OdometryConfig, Pose2, SkidSteerOdometry};
+use crate::time::Timestamp;
 
 /// A moving run's scans with the odometry pose each was taken at.
 #[derive(Debug, Clone, Default)]
@@ -91,7 +92,7 @@ fn drive(
         ..MovingRun::default()
     };
     let mut next_scan_m = 0.0;
-    let mut last_joints = {
+    let first_joints = {
         // Before the first scan the robot waits, standing, for the arm to reach the
         // drive's first height: a first scan swept while the arm still swings up from its
         // parking pose is smeared, and every later scan is registered onto it. With
@@ -123,15 +124,24 @@ fn drive(
         joints
     };
     let start = robot.now();
+    // Where the host believes its arm is without feedback: at the first height, settled.
+    let mut predicted = PredictedArm {
+        response: ServoResponse::new(plan.servo_response_s),
+        limits: arm.joint_limits(),
+        joints: first_joints,
+        at: start,
+        command: first_joints,
+    };
     robot.set_track_speeds(TrackSpeeds::straight(plan.speed_mps))?;
     loop {
-        let t_s = (robot.now() - start).as_secs_f64();
+        let now = robot.now();
+        let t_s = (now - start).as_secs_f64();
         let height_m = plan.height_above_top_m(t_s);
         // A height out of reach (on the drive's branch, for the tilt now) keeps the last
         // setpoint.
         if let Ok(joints) = solve_at(height_m, tilt.pitch_rad) {
             robot.set_joint_targets(joints)?;
-            last_joints = joints;
+            predicted.command_at(now, joints);
         }
         let travel = robot.track_travel()?;
         let pose = odometry.update(travel);
@@ -153,9 +163,18 @@ fn drive(
                 (after_travel.stamp, after_pose),
                 scan.first_beam_stamp(),
             );
-            let joints = angles_for_scan(feedback, last_joints, before_joints, after_joints);
+            // Without feedback: where the servos' response to the commands puts the arm at
+            // the scan's first beam, and how it moves over the beams. The loop sends no
+            // setpoint while it waits on the scan, so the arm closes its lag to the last
+            // one (measured on the twin in the corridor: 3 mm over the 80 ms, where the
+            // wave's rate would have moved it 15 mm).
+            let first_beam = scan.first_beam_stamp();
+            let last_beam = scan.time_of_step(scan.geometry.last_step);
+            let predicted_first = predicted.at_time(first_beam);
+            let joints = angles_for_scan(feedback, predicted_first, before_joints, after_joints);
             let base_from_laser = arm.base_from_laser(joints);
             let span_s = (after_travel.stamp - travel.stamp).as_secs_f64();
+            let beams_s = (last_beam - first_beam).as_secs_f64();
             let laser_velocity_mps = match (before_joints, after_joints) {
                 // With feedback: the measured angles before and after the sweep.
                 (Some(before), Some(after)) if span_s > 0.0 => {
@@ -163,10 +182,15 @@ fn drive(
                         - arm.base_from_laser(before).translation.vector)
                         / span_s
                 }
-                // Without: at rest. The loop sends no setpoint while it waits on the scan,
-                // so the arm comes to the last one and stops there (measured on the twin
-                // in the corridor: 2..4 mm of its lag closed over the 80 ms, where the
-                // wave's rate would have moved it 15 mm).
+                (Some(_), Some(_)) => Vector3::zeros(),
+                // Without: the predicted motion from the first beam to the last.
+                _ if beams_s > 0.0 => {
+                    (arm.base_from_laser(predicted.at_time(last_beam))
+                        .translation
+                        .vector
+                        - base_from_laser.translation.vector)
+                        / beams_s
+                }
                 _ => Vector3::zeros(),
             };
             let motion = base_motion(&before_pose, &after_pose, span_s, laser_velocity_mps);
@@ -199,6 +223,32 @@ fn drive(
     Ok(run)
 }
 
+/// The arm as the host predicts it from its commands: the angles at a time, and the
+/// command it has followed since.
+struct PredictedArm {
+    response: ServoResponse,
+    limits: [crate::kinematics::JointLimit; 3],
+    joints: ArmJoints,
+    at: Timestamp,
+    command: ArmJoints,
+}
+
+impl PredictedArm {
+    /// The predicted angles at `time` (no earlier than the last command).
+    fn at_time(&self, time: Timestamp) -> ArmJoints {
+        let elapsed_s = time.saturating_since(self.at).as_secs_f64();
+        self.response
+            .advance(self.joints, self.command, elapsed_s, &self.limits)
+    }
+
+    /// A new command sent at `time`.
+    fn command_at(&mut self, time: Timestamp, command: ArmJoints) {
+        self.joints = self.at_time(time);
+        self.at = time;
+        self.command = command;
+    }
+}
+
 /// The base's motion between two odometry poses `span_s` apart (in base_link, at the
 /// later heading), with the laser's velocity on the arm.
 fn base_motion(
@@ -226,11 +276,7 @@ fn base_motion(
 
 /// The odometry pose at `time`, linearly between two stamped poses (clamped to them); the
 /// first pose when they share a stamp.
-fn pose_at(
-    (t0, p0): (crate::time::Timestamp, Pose2),
-    (t1, p1): (crate::time::Timestamp, Pose2),
-    time: crate::time::Timestamp,
-) -> Pose2 {
+fn pose_at((t0, p0): (Timestamp, Pose2), (t1, p1): (Timestamp, Pose2), time: Timestamp) -> Pose2 {
     let span_s = (t1 - t0).as_secs_f64();
     if span_s <= 0.0 {
         return p0;

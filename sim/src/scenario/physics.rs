@@ -36,6 +36,12 @@ pub struct PhysicsConfig {
     pub servo_stiffness_per_rad: f64,
     /// Servo damping, as a fraction of the position gain, s. Default 0.02.
     pub servo_damping_s: f64,
+    /// Time constant of a servo's approach to its command below its rated speed, s: it
+    /// moves at its error over this time, up to the rated speed. Default 0: it runs at the
+    /// rated speed until it arrives. An analog RC servo corrects its error in proportion
+    /// to it once per 20 ms control frame, about 0.02 s; a host without angle feedback
+    /// predicts its arm with `mapping.drive.servo_response_s`, which should match.
+    pub servo_response_s: f64,
     /// Body tilt (angle between base_link z and world up) past which the robot is taken to
     /// have tipped over and the run stops with an error, deg. Default 60.
     pub tip_limit_deg: f64,
@@ -56,6 +62,7 @@ impl Default for PhysicsConfig {
             track_ground_speed_error: [0.0, 0.0],
             servo_stiffness_per_rad: 60.0,
             servo_damping_s: 0.02,
+            servo_response_s: crawler_robot::kinematics::ServoResponse::default().time_constant_s,
             tip_limit_deg: 60.0,
             max_body_speed_mps: 20.0,
         }
@@ -104,6 +111,13 @@ impl PhysicsConfig {
                     format!("a value in the allowed range ({low}, {high}]"),
                 ));
             }
+        }
+        if !(self.servo_response_s >= 0.0 && self.servo_response_s <= 1.0) {
+            return Err(ConfigError::new(
+                "physics.servo_response_s",
+                self.servo_response_s,
+                "a value in the allowed range [0, 1]",
+            ));
         }
         if !self
             .track_ground_speed_error
