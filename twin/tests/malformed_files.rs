@@ -220,7 +220,10 @@ fn a_damaged_run_folder_is_refused_by_replay_naming_the_file_and_the_line() {
     // The first three scans' lines only: a log that parses, short of the run.
     let three_lines = |bytes: Vec<u8>| {
         let text = String::from_utf8(bytes).expect("utf-8");
-        text.split_inclusive('\n').take(3).collect::<String>().into_bytes()
+        text.split_inclusive('\n')
+            .take(3)
+            .collect::<String>()
+            .into_bytes()
     };
     // Scan 3 (line 4) one reading short of its steps.
     let short_scan = |bytes: Vec<u8>| {
