@@ -147,14 +147,10 @@ fn slope_creep_mm(set: &Set) -> Result<f64> {
     Ok((end - start).norm() * 1e3)
 }
 
-/// The yaw rate spinning in place on flat ground (belts at 0.2 m/s), over the rate the
+/// The yaw rate spinning in place on `scenarios/flat.toml` (belts at 0.2 m/s), over the rate the
 /// belts would turn the robot without slip.
 fn spin_ratio(set: &Set) -> Result<f64> {
-    let text = "name = \"flat\"\n[robot]\nurdf = \"../urdf/crawler.urdf\"\n";
-    let mut robot = twin(set(Experiment::from_toml_str(
-        text,
-        "scenarios/inline.toml",
-    )?)?)?;
+    let mut robot = twin(set(Experiment::load("scenarios/flat.toml")?)?)?;
     let belt_mps = 0.2;
     robot.set_track_speeds(TrackSpeeds::spin(belt_mps))?;
     robot.wait(Duration::from_secs(1))?;

@@ -48,16 +48,15 @@ impl ServoLimits {
     }
 }
 
-/// PD gains of the servo's position loop.
+/// PD gains of the servo's position loop, and how its setpoint approaches the command.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ServoGains {
     /// N m per rad of error.
     pub stiffness: f64,
     /// N m per rad/s of velocity error.
     pub damping: f64,
-    /// Time constant of the setpoint's approach to the command below the rated speed, s
-    /// (0: it moves at the rated speed until it arrives).
-    pub response_s: f64,
+    /// The setpoint's approach to the command (`physics.servo_response_s`).
+    pub response: ServoResponse,
 }
 
 /// One servo-driven arm joint.
@@ -104,7 +103,7 @@ impl Servo {
         ServoGains {
             stiffness,
             damping: physics.servo_damping_s * stiffness,
-            response_s: physics.servo_response_s,
+            response: ServoResponse::new(physics.servo_response_s),
         }
     }
 
@@ -122,7 +121,7 @@ impl Servo {
             gains: ServoGains {
                 stiffness: 0.0,
                 damping: 0.0,
-                response_s: 0.0,
+                response: ServoResponse::default(),
             },
             viscous_damping,
             target_rad: initial_rad,
@@ -183,11 +182,10 @@ impl Servo {
         };
         // The exact step of the approach, so that its path does not depend on the step.
         let step = travel
-            - ServoResponse::new(self.gains.response_s).error_after(
-                travel,
-                dt_s,
-                self.limits.velocity_radps,
-            );
+            - self
+                .gains
+                .response
+                .error_after(travel, dt_s, self.limits.velocity_radps);
         self.setpoint_rad += step;
         let setpoint_velocity = step / dt_s;
         if self.errors.backlash_rad > 0.0 {

@@ -190,6 +190,8 @@ pub(super) fn replay(bench: &Replay, progress: &dyn Progress) -> Result<String> 
     }
 }
 
+/// The twin the schedule is replayed on: `loaded`'s world with no errors drawn and no
+/// noise, as the schedule was recorded (the ideal twin, seed 0).
 fn robot_for(loaded: &Loaded) -> Result<SimBackend> {
     let world = SimWorld::new(&loaded.scenario, &loaded.description)?;
     Ok(SimBackend::new(
@@ -250,11 +252,7 @@ fn play(
         }
         if scans == ReplayScans::EverySweep && now_ns >= next_sweep_ns {
             next_sweep_ns += sweep_ns;
-            let world_from_laser = robot
-                .world()
-                .world_from_link("laser")
-                .ok_or_else(no_laser)?;
-            std::hint::black_box(robot.lrf().cast_scan_at(&world_from_laser));
+            std::hint::black_box(robot.lrf().cast_scan_at(&world_from_laser(robot)?));
             scans_cast += 1;
         }
         let before = trace.is_some().then(|| laser_position(robot)).transpose()?;
@@ -277,13 +275,14 @@ fn play(
     Ok((steps, scans_cast))
 }
 
+/// The laser's pose in the world now.
+fn world_from_laser(robot: &SimBackend) -> Result<nalgebra::Isometry3<f64>> {
+    robot.world().world_from_link("laser").ok_or_else(no_laser)
+}
+
 /// The laser's position in the world now.
 fn laser_position(robot: &SimBackend) -> Result<nalgebra::Vector3<f64>> {
-    let world_from_laser = robot
-        .world()
-        .world_from_link("laser")
-        .ok_or_else(no_laser)?;
-    Ok(world_from_laser.translation.vector)
+    Ok(world_from_laser(robot)?.translation.vector)
 }
 
 impl ReplayResult {

@@ -17,7 +17,7 @@ use super::scan_motion::ScanMotion;
 use super::settle::{ArmSettle, wait_for_arm};
 use super::tilt::{estimate_tilt, tilt_from_specific_force};
 use crate::devices::{Robot, TrackSpeeds};
-use crate::kinematics::{ArmJoints, ArmModel, ServoResponse};
+use crate::kinematics::{ArmJoints, ArmModel, JointLimit, ServoResponse};
 use crate::odometry::{OdometryConfig, Pose2, SkidSteerOdometry};
 use crate::time::Timestamp;
 
@@ -166,8 +166,8 @@ fn drive(
             // Without feedback: where the servos' response to the commands puts the arm at
             // the scan's first beam, and how it moves over the beams. The loop sends no
             // setpoint while it waits on the scan, so the arm closes its lag to the last
-            // one (measured on the twin in the corridor: 3 mm over the 80 ms, where the
-            // wave's rate would have moved it 15 mm).
+            // one (measured on the twin in the corridor with a 20 ms response: 3 mm over
+            // the 72 ms, where the wave's rate would have moved it 13.5 mm).
             let first_beam = scan.first_beam_stamp();
             let last_beam = scan.time_of_step(scan.geometry.last_step);
             let predicted_first = predicted.at_time(first_beam);
@@ -182,6 +182,7 @@ fn drive(
                         - arm.base_from_laser(before).translation.vector)
                         / span_s
                 }
+                // With feedback read twice at one instant: no motion to measure.
                 (Some(_), Some(_)) => Vector3::zeros(),
                 // Without: the predicted motion from the first beam to the last.
                 _ if beams_s > 0.0 => {
@@ -227,7 +228,7 @@ fn drive(
 /// command it has followed since.
 struct PredictedArm {
     response: ServoResponse,
-    limits: [crate::kinematics::JointLimit; 3],
+    limits: [JointLimit; 3],
     joints: ArmJoints,
     at: Timestamp,
     command: ArmJoints,
