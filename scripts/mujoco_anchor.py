@@ -70,6 +70,7 @@ TWIN_PHYSICS_DEFAULTS = {
     "track_ground_speed_error": [0.0, 0.0],
     "servo_stiffness_per_rad": 60.0,
     "servo_damping_s": 0.02,
+    "servo_response_s": 0.0,
 }
 # The scene's default friction (sim/src/scenario/scene.rs), for the ground and each box.
 TWIN_SCENE_FRICTION = 0.8
@@ -393,7 +394,7 @@ def build_model(scenario: Scenario, time_step_s: float, cone: str) -> MujocoMode
     actuators = []
     for s in servos:
         # The servo's setpoint is the actuator's activation, integrated from its control
-        # (the setpoint's rate, ramped at the URDF velocity as the twin ramps it) and used
+        # (the setpoint's rate, moved as the twin moves it, at most the URDF velocity) and used
         # in the same step (actearly); the loop k (s - q) - d q' on top, and the twin's
         # feed-forward d s' as a motor of its own; the joint caps their sum at the effort.
         actuators.append(
@@ -425,9 +426,27 @@ def build_model(scenario: Scenario, time_step_s: float, cone: str) -> MujocoMode
 # --- MuJoCo's replay ------------------------------------------------------------------
 
 
+def servo_error_after(error: float, dt: float, speed: float, tau: float) -> float:
+    """The error left after `dt` of a servo `error` from its command, rated speed `speed`:
+    the twin's `ServoResponse::error_after` (robot/src/kinematics/servo_response.rs),
+    de/dt = -clamp(e / tau, +-speed) solved exactly."""
+    if speed <= 0.0:
+        return error
+    magnitude, tau = abs(error), max(tau, 0.0)
+    run_s = max(magnitude - speed * tau, 0.0) / speed
+    if dt <= run_s:
+        left = magnitude - speed * dt
+    elif tau > 0.0:
+        left = min(magnitude, speed * tau) * math.exp(-(dt - run_s) / tau)
+    else:
+        left = 0.0
+    return math.copysign(left, error)
+
+
 class MujocoReplay:
     """A scenario's MuJoCo model replaying a command schedule as the twin's bench does:
-    belts ramped at the motors' acceleration, servo setpoints ramped at their rated speed,
+    belts ramped at the motors' acceleration, servo setpoints moved as the twin's
+    (`physics.servo_response_s`, at most their rated speed),
     each command applied at the first step at or after its time."""
 
     def __init__(self, scenario: Scenario, time_step_s: float, cone: str):
@@ -493,6 +512,7 @@ class MujocoReplay:
         belt_change = self.physics["track_acceleration_mps2"] * dt
         targets = list(model.arm_rad)
         rates = [s.velocity * dt for s in model.servos]
+        response_s = self.physics["servo_response_s"]
         belt, belt_cmd = [0.0, 0.0], [0.0, 0.0]
         now_ns, steps, next_command, next_sweep = 0, 0, 0, 0
         scans_cast, contacts, contacts_max, at_scans = 0, 0, 0, []
@@ -525,13 +545,16 @@ class MujocoReplay:
                     belt[side], belts_moved = belt_cmd[side], True
             for i, s in enumerate(model.servos):
                 error = targets[i] - act[i]
+                beyond = abs(error) - s.velocity * response_s
                 if abs(error) <= SETTLED:
                     step = 0.0
-                elif abs(error) >= rates[i]:
+                elif beyond >= rates[i]:
+                    # A whole step at the rated speed; the steps that follow alike keep the
+                    # same control.
                     step = math.copysign(rates[i], error)
-                    steady = min(steady, int(abs(error) / rates[i]))
+                    steady = min(steady, int(beyond / rates[i]))
                 else:
-                    step, steady = error, 1
+                    step, steady = error - servo_error_after(error, dt, s.velocity, response_s), 1
                 ctrl[2 * i] = step / dt
                 ctrl[2 * i + 1] = s.damping * step / dt
             if belts_moved:

@@ -7,6 +7,7 @@ mod common;
 
 use common::{inline_scenario, root};
 use crawler_robot::devices::ScanGeometry;
+use crawler_robot::kinematics::ServoResponse;
 use crawler_sim::TrackSide;
 use crawler_sim::scenario::PhysicsConfig;
 
@@ -76,6 +77,7 @@ fn the_anchors_physics_defaults_are_the_twins() {
             vec![twin.servo_stiffness_per_rad],
         ),
         ("servo_damping_s", vec![twin.servo_damping_s]),
+        ("servo_response_s", vec![twin.servo_response_s]),
     ];
     for (name, twin_value) in expected {
         let anchor = values(text, name);
@@ -134,4 +136,63 @@ fn the_anchors_scene_and_laser_defaults_are_the_twins() {
             side.link_name()
         );
     }
+}
+
+/// The script moves MuJoCo's servo setpoints by its own copy of the twin's servo law
+/// (`servo_error_after`): run by python3 over errors, steps and time constants, it gives the
+/// twin's `ServoResponse::error_after` to rounding.
+#[test]
+fn the_anchors_servo_law_is_the_twins() {
+    let script = script();
+    let start = script
+        .find("def servo_error_after(")
+        .expect("the script has servo_error_after");
+    let body = &script[start..];
+    let function = &body[..body.find("\n\n\n").unwrap_or(body.len())];
+    let cases: Vec<(f64, f64, f64, f64)> = [0.0, 0.01, 0.02, 0.1]
+        .into_iter()
+        .flat_map(|tau| {
+            [-1.0, -0.05, 0.0, 0.02, 0.3, 2.0]
+                .into_iter()
+                .flat_map(move |error| {
+                    [0.001, 0.008, 0.05, 0.3]
+                        .into_iter()
+                        .map(move |dt| (error, dt, 5.2, tau))
+                })
+        })
+        .collect();
+    let calls: Vec<String> = cases
+        .iter()
+        .map(|(e, dt, v, tau)| {
+            format!("print(repr(servo_error_after({e:?}, {dt:?}, {v:?}, {tau:?})))")
+        })
+        .collect();
+    let program = format!("import math\n{function}\n{}\n", calls.join("\n"));
+    let output = std::process::Command::new("python3")
+        .args(["-c", &program])
+        .output()
+        .expect("python3 runs");
+    assert!(
+        output.status.success(),
+        "{}",
+        String::from_utf8_lossy(&output.stderr)
+    );
+    let anchor: Vec<f64> = String::from_utf8_lossy(&output.stdout)
+        .lines()
+        .map(|line| line.trim().parse().expect("a number"))
+        .collect();
+    assert_eq!(anchor.len(), cases.len());
+    let mut worst: f64 = 0.0;
+    for ((error, dt, speed, tau), anchor) in cases.iter().zip(&anchor) {
+        let twin = ServoResponse::new(*tau).error_after(*error, *dt, *speed);
+        worst = worst.max((twin - anchor).abs());
+    }
+    println!(
+        "largest difference over {} cases: {worst:e} rad",
+        cases.len()
+    );
+    assert!(
+        worst < 1e-12,
+        "the script's servo law is {worst} rad off the twin's"
+    );
 }
